@@ -1,0 +1,206 @@
+//! `fbpack pack`: one packing from flags.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use fbpack_kernel::{Growth, Packer, Packing, Params, RunState};
+
+/// Flags of `fbpack pack`.
+#[derive(Args, Debug)]
+pub struct PackArgs {
+    /// Number of particles N (eq. 17 sets a minimum that grows with gamma).
+    #[arg(long, default_value_t = 2000)]
+    pub n: usize,
+    /// Aspect ratio gamma = l/d of species 1 (0 = spheres).
+    #[arg(long, default_value_t = 0.0)]
+    pub gamma: f64,
+    /// Aspect ratio of species 2 (makes a bidisperse mixture with equal particle volumes).
+    #[arg(long)]
+    pub gamma2: Option<f64>,
+    /// Number fraction of species 1 in a mixture (with --gamma2).
+    #[arg(long, default_value_t = 0.5)]
+    pub x1: f64,
+    /// Translation factor epsilon (eq. 1), > 0.
+    #[arg(long, default_value_t = 0.1)]
+    pub eps: f64,
+    /// Rotation factor epsilon_r (eq. 11), >= 0; 0 disables rotation.
+    #[arg(long = "eps-r", default_value_t = 0.02)]
+    pub eps_r: f64,
+    /// Contraction parameter N_tau: the first step is 1/(2 N_tau); larger is slower and denser.
+    #[arg(long = "n-tau", default_value_t = 10000.0)]
+    pub n_tau: f64,
+    /// Nominal (initial) density eta_0 in (0, 1]; default 0.8, or lower where eq. (17) needs it.
+    #[arg(long)]
+    pub eta0: Option<f64>,
+    /// Seed of the initial configuration (same seed, same packing, bit for bit).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Iteration limit (default 64 N_tau + 10000); a run that reaches it has not converged.
+    #[arg(long = "max-iter")]
+    pub max_iter: Option<u64>,
+    /// Growth phase for rods: first growth factor g_0 (0 = no growth phase).
+    #[arg(long = "growth-g0", default_value_t = 0.0)]
+    pub growth_g0: f64,
+    /// Growth phase: iterations allowed to one growth attempt.
+    #[arg(long = "growth-iter", default_value_t = 200)]
+    pub growth_iter: u64,
+    /// Growth phase: stop when the growth factor falls below this.
+    #[arg(long = "growth-tol", default_value_t = 1e-4)]
+    pub growth_tol: f64,
+    /// Write the final packing as JSON: {"box", "phi", "nematic_s", "particles": [{"center", "axis", "diameter", "length"}]}.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write the final packing as extended XYZ (opens in OVITO).
+    #[arg(long)]
+    pub xyz: Option<PathBuf>,
+    /// Check the final packing for overlaps over all N(N-1)/2 pairs (slow for large N).
+    #[arg(long)]
+    pub check: bool,
+}
+
+/// Parameters from the flags.
+pub fn params(a: &PackArgs) -> Params {
+    let mut p = match a.gamma2 {
+        Some(g2) => Params::bidisperse_equal_volume(a.n, a.gamma, g2, a.x1),
+        None => Params::monodisperse(a.n, a.gamma),
+    };
+    p.eps = a.eps;
+    p.eps_r = a.eps_r;
+    p.n_tau = a.n_tau;
+    p.growth = Growth { g0: a.growth_g0, max_iter: a.growth_iter, tol: a.growth_tol };
+    p.eta0 = match a.eta0 {
+        Some(e) => e,
+        None => default_eta0(&p),
+    };
+    p.max_iter = a.max_iter.unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(a.n_tau));
+    p
+}
+
+/// 0.8, or 95 % of the largest value eq. (17) allows when that is lower.
+pub fn default_eta0(p: &Params) -> f64 {
+    let max = fbpack_kernel::max_eta0(&p.species);
+    if max.is_finite() && max > 0.0 {
+        fbpack_kernel::scene::DEFAULT_ETA0.min(0.95 * max)
+    } else {
+        fbpack_kernel::scene::DEFAULT_ETA0
+    }
+}
+
+/// Runs `fbpack pack`.
+pub fn run(a: PackArgs) -> Result<ExitCode> {
+    let p = params(&a);
+    let scene = p.validate().context("invalid parameters")?;
+    let start = cpu_time::ProcessTime::now();
+    let wall = std::time::Instant::now();
+    let mut packer = Packer::new(scene, a.seed);
+    let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = loop {
+        let pr = packer.step(500);
+        if interactive {
+            eprint!("\riteration {:>9}  eta_nom {:.5}  eta_act {:.5}  {:?}   ", pr.iteration, pr.eta_nom, pr.eta_act, pr.state);
+        }
+        if pr.state.is_finished() {
+            break pr;
+        }
+    };
+    if interactive {
+        eprintln!();
+    }
+    let cpu = start.elapsed().as_secs_f64();
+    let wall = wall.elapsed().as_secs_f64();
+    let converged = progress.state == RunState::Converged;
+    println!("n           {}", p.n());
+    println!("eta0        {}", p.eta0);
+    println!("converged   {converged}");
+    println!("iterations  {}", progress.iteration);
+    println!("cpu_seconds {cpu:.3}");
+    println!("wall_seconds {wall:.3}");
+    let Some(packing) = packer.packing() else {
+        println!("phi         -");
+        eprintln!("error: no packing: the run stopped at the iteration limit ({}) before converging", progress.iteration);
+        return Ok(ExitCode::from(2));
+    };
+    println!("phi         {:.6}", packing.phi);
+    match packing.nematic_s {
+        Some(s) => println!("nematic_s   {s:.6}"),
+        None => println!("nematic_s   -"),
+    }
+    if a.check {
+        if let Some(o) = fbpack_kernel::check::find_overlap_brute_force(&packing, 1e-9) {
+            anyhow::bail!("overlap check failed: {o}");
+        }
+        println!("check       no overlaps (all pairs)");
+    }
+    if let Some(path) = &a.out {
+        write_atomic(path, &packing_json(&packing)?).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(path) = &a.xyz {
+        write_atomic(path, packing_xyz(&packing).as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The documented JSON format of a packing.
+pub fn packing_json(p: &Packing) -> Result<Vec<u8>> {
+    let particles: Vec<serde_json::Value> = p
+        .particles
+        .iter()
+        .map(|q| {
+            serde_json::json!({"center": q.center, "axis": q.axis, "diameter": q.diameter, "length": q.length, "species": q.species})
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "box": p.box_len,
+        "phi": p.phi,
+        "nematic_s": p.nematic_s,
+        "iterations": p.iterations,
+        "particles": particles,
+    });
+    Ok(serde_json::to_vec_pretty(&doc)?)
+}
+
+/// Extended XYZ: per particle species, position, axis, diameter, length, and an OVITO
+/// orientation quaternion that turns the z axis onto the particle axis.
+pub fn packing_xyz(p: &Packing) -> String {
+    let l = p.box_len;
+    let mut s = String::new();
+    s.push_str(&format!("{}\n", p.particles.len()));
+    s.push_str(&format!(
+        "Lattice=\"{l} 0 0 0 {l} 0 0 0 {l}\" Origin=\"0 0 0\" pbc=\"T T T\" \
+         Properties=species:S:1:pos:R:3:axis:R:3:diameter:R:1:length:R:1:orientation:R:4 phi={}\n",
+        p.phi
+    ));
+    for q in &p.particles {
+        let [x, y, z] = q.axis;
+        // quaternion rotating (0,0,1) onto (x,y,z): axis (−y, x, 0), half angle
+        let (qx, qy, qz, qw) = {
+            let w = 1.0 + z;
+            if w < 1e-12 {
+                (1.0, 0.0, 0.0, 0.0)
+            } else {
+                let n = (2.0 * w).sqrt();
+                (-y / n, x / n, 0.0, w / n)
+            }
+        };
+        s.push_str(&format!(
+            "S{} {} {} {} {} {} {} {} {} {} {} {} {}\n",
+            q.species, q.center[0], q.center[1], q.center[2], x, y, z, q.diameter, q.length, qx, qy, qz, qw
+        ));
+    }
+    s
+}
+
+/// Writes a file through a temporary sibling and a rename: never half-written.
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
+    {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}

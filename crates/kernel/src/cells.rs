@@ -1,0 +1,229 @@
+//! Neighbour search: Verlet pair lists with a skin, built from a cell list of points
+//! sampled along the shafts.
+//!
+//! Each shaft of (scaled) length `l` is cut into `m = max(1, ⌈l / h⌉)` pieces of length
+//! `l/m ≤ h` and represented by their midpoints; every point of the shaft lies within
+//! `e = l / (2m)` of a sample. Two shafts closer than `R` therefore have samples closer
+//! than `R + e_i + e_j`, and a cell edge of at least `R_max + skin + 2 e_max` finds every
+//! pair within `contact + skin` among the 27 neighbouring cells. Spheres and short rods
+//! (`l ≤ h`) have one sample, their centre; a γ = 80 rod has about 80, so cells stay of
+//! the order of a diameter and the build stays linear in N.
+//!
+//! The list is valid while every particle's shaft has moved less than `skin / 2` since the
+//! build (a centre shift plus `l/2` times the axis change bounds it) and the scale has not
+//! grown. Pairs are kept sorted (`i < j`, lexicographic), so the order of force
+//! accumulation depends only on the set of overlapping pairs, never on when the list was
+//! rebuilt.
+
+use nalgebra::Vector3;
+
+use crate::distance::shaft_shaft;
+use crate::periodic::{minimum_image, wrap_vec};
+
+/// The geometry the neighbour search needs.
+pub struct Geometry<'a> {
+    /// Box edge.
+    pub box_len: f64,
+    /// Centres (inside the box or not: they are folded).
+    pub pos: &'a [Vector3<f64>],
+    /// Unit axes.
+    pub axis: &'a [Vector3<f64>],
+    /// Diameters at the current scale.
+    pub diam: &'a [f64],
+    /// Shaft lengths at the current scale.
+    pub len: &'a [f64],
+}
+
+/// A Verlet list of candidate pairs.
+#[derive(Clone, Debug, Default)]
+pub struct PairList {
+    /// Candidate pairs `(i, j)`, `i < j`, sorted.
+    pub pairs: Vec<(u32, u32)>,
+    ref_pos: Vec<Vector3<f64>>,
+    ref_axis: Vec<Vector3<f64>>,
+    ref_scale: f64,
+    skin: f64,
+    builds: u64,
+}
+
+impl PairList {
+    /// An empty list that must be built before use.
+    pub fn new() -> Self {
+        PairList { ref_scale: f64::NEG_INFINITY, ..Default::default() }
+    }
+
+    /// Number of builds so far.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Whether the list still holds every pair closer than contact at `scale`
+    /// (`g.diam`/`g.len` are taken at `scale`; the list remembers its own).
+    pub fn is_valid(&self, g: &Geometry, scale: f64, rods: bool) -> bool {
+        if self.ref_pos.len() != g.pos.len() || scale > self.ref_scale {
+            return false;
+        }
+        let limit = 0.5 * self.skin;
+        let limit2 = limit * limit;
+        if !rods {
+            return g
+                .pos
+                .iter()
+                .zip(&self.ref_pos)
+                .all(|(p, q)| minimum_image(p - q, g.box_len).norm_squared() <= limit2);
+        }
+        let grow = self.ref_scale / scale;
+        for i in 0..g.pos.len() {
+            let dr = minimum_image(g.pos[i] - self.ref_pos[i], g.box_len).norm();
+            let du = (g.axis[i] - self.ref_axis[i]).norm();
+            if dr + 0.5 * g.len[i] * grow * du > limit {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Rebuilds the list for the geometry at `scale` with the given skin.
+    pub fn build(&mut self, g: &Geometry, scale: f64, skin: f64, rods: bool) {
+        let n = g.pos.len();
+        self.pairs.clear();
+        self.skin = skin;
+        self.ref_scale = scale;
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(g.pos);
+        self.ref_axis.clear();
+        self.ref_axis.extend_from_slice(g.axis);
+        self.builds += 1;
+        let l = g.box_len;
+        let d_max = g.diam.iter().cloned().fold(0.0, f64::max);
+        let l_max = g.len.iter().cloned().fold(0.0, f64::max);
+        // Sample spacing: one diameter, or the whole shaft when that is shorter.
+        let h = d_max.max(1e-300);
+        let pieces = |li: f64| if li <= h { 1usize } else { (li / h).ceil() as usize };
+        let e_max = if l_max <= h { 0.5 * l_max } else { 0.5 * l_max / pieces(l_max) as f64 };
+        let cutoff = d_max + skin + 2.0 * e_max;
+        let ncell = (l / cutoff).floor() as usize;
+
+        // Samples: (particle, point).
+        let mut owner: Vec<u32> = Vec::with_capacity(n);
+        let mut pts: Vec<Vector3<f64>> = Vec::with_capacity(n);
+        for i in 0..n {
+            let m = pieces(g.len[i]);
+            for k in 0..m {
+                let lam = g.len[i] * (-0.5 + (k as f64 + 0.5) / m as f64);
+                owner.push(i as u32);
+                pts.push(wrap_vec(g.pos[i] + g.axis[i] * lam, l));
+            }
+        }
+
+        let keep = |i: usize, j: usize| -> bool {
+            let r = minimum_image(g.pos[j] - g.pos[i], l);
+            let sigma = 0.5 * (g.diam[i] + g.diam[j]);
+            let reach = sigma + skin;
+            if rods {
+                let ext = 0.5 * (g.len[i] + g.len[j]) + reach;
+                if r.norm_squared() >= ext * ext {
+                    return false;
+                }
+                let c = shaft_shaft(r, g.axis[i], 0.5 * g.len[i], g.axis[j], 0.5 * g.len[j]);
+                c.dist2 < reach * reach
+            } else {
+                r.norm_squared() < reach * reach
+            }
+        };
+
+        if ncell < 3 {
+            for i in 0..n {
+                for j in i + 1..n {
+                    if keep(i, j) {
+                        self.pairs.push((i as u32, j as u32));
+                    }
+                }
+            }
+            return;
+        }
+
+        // Counting sort of samples into cells (keeps particle order inside a cell).
+        let cell_of = |p: &Vector3<f64>| -> usize {
+            let f = ncell as f64 / l;
+            let cx = ((p.x * f) as usize).min(ncell - 1);
+            let cy = ((p.y * f) as usize).min(ncell - 1);
+            let cz = ((p.z * f) as usize).min(ncell - 1);
+            (cx * ncell + cy) * ncell + cz
+        };
+        let ncells = ncell * ncell * ncell;
+        let mut start = vec![0u32; ncells + 1];
+        let cells: Vec<usize> = pts.iter().map(cell_of).collect();
+        for &c in &cells {
+            start[c + 1] += 1;
+        }
+        for c in 0..ncells {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; pts.len()];
+        for (k, &c) in cells.iter().enumerate() {
+            items[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        }
+        // First sample of each particle.
+        let mut first = vec![0usize; n + 1];
+        for &o in &owner {
+            first[o as usize + 1] += 1;
+        }
+        for i in 0..n {
+            first[i + 1] += first[i];
+        }
+
+        let mut cand: Vec<u32> = Vec::new();
+        let nc = ncell as isize;
+        for i in 0..n {
+            cand.clear();
+            for k in first[i]..first[i + 1] {
+                let c = cells[k];
+                let (cx, cy, cz) = ((c / (ncell * ncell)) as isize, ((c / ncell) % ncell) as isize, (c % ncell) as isize);
+                for dx in -1..=1isize {
+                    let x = (cx + dx).rem_euclid(nc);
+                    for dy in -1..=1isize {
+                        let y = (cy + dy).rem_euclid(nc);
+                        for dz in -1..=1isize {
+                            let z = (cz + dz).rem_euclid(nc);
+                            let cc = ((x * nc + y) * nc + z) as usize;
+                            for &q in &items[start[cc] as usize..start[cc + 1] as usize] {
+                                let j = owner[q as usize];
+                                if j as usize > i {
+                                    cand.push(j);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            cand.sort_unstable();
+            cand.dedup();
+            for &j in &cand {
+                if keep(i, j as usize) {
+                    self.pairs.push((i as u32, j));
+                }
+            }
+        }
+    }
+}
+
+/// All pairs `(i, j)`, `i < j`, whose shafts are closer than `σ_ij + skin`, by brute
+/// force over the minimum image (the oracle of the tests).
+pub fn brute_force_pairs(g: &Geometry, skin: f64) -> Vec<(u32, u32)> {
+    let n = g.pos.len();
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let r = minimum_image(g.pos[j] - g.pos[i], g.box_len);
+            let reach = 0.5 * (g.diam[i] + g.diam[j]) + skin;
+            let c = shaft_shaft(r, g.axis[i], 0.5 * g.len[i], g.axis[j], 0.5 * g.len[j]);
+            if c.dist2 < reach * reach {
+                out.push((i as u32, j as u32));
+            }
+        }
+    }
+    out
+}

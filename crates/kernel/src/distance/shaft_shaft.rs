@@ -1,0 +1,176 @@
+//! Closest points of two shafts (segments), eq. (7)–(10).
+//!
+//! Shaft `i` is centred at the origin with unit axis `u_i` and half-length `a`; shaft `j`
+//! is centred at `r` (the minimum-image vector `r_j − r_i`) with axis `u_j`, half-length
+//! `b`. Points are `λ_i u_i` and `r + λ_j u_j` with `|λ_i| ≤ a`, `|λ_j| ≤ b`.
+//!
+//! Numerics (see `fb-algorithm.md`, "Numerical hard cases"):
+//! - `1 − (u_i·u_j)²` is computed as `|u_i × u_j|²` and the unconstrained line parameter
+//!   as `r·(u_j × (u_i × u_j)) / |u_i × u_j|²`: both keep their relative accuracy as the
+//!   shafts turn parallel, where `1 − c²` would cancel catastrophically.
+//! - The squared distance is evaluated explicitly at the chosen points (never by a
+//!   closed formula), so it is the distance of two real points on the shafts.
+//! - Below a parallel tolerance scaled to the lengths, `sin θ (1 + a + b) < 10⁻⁶`, the
+//!   shafts are treated as parallel (eq. 10) and the contact is the midpoint of the
+//!   interval where their projections overlap.
+//! - Between that tolerance and `sin θ = 10⁻⁴` the *contact points* (used for the force
+//!   direction and the torque arm) are blended smoothly from the exact closest points to
+//!   the parallel midpoint, so they are continuous as the angle passes through zero; the
+//!   *distance* stays the exact minimum.
+
+use nalgebra::Vector3;
+
+/// Upper edge of the blend band, in `sin θ`.
+const BLEND_SIN: f64 = 1e-4;
+
+/// The result of [`shaft_shaft`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Squared minimum distance between the shafts.
+    pub dist2: f64,
+    /// Contact parameter `λ_i ∈ [−a, a]` on shaft `i`.
+    pub s: f64,
+    /// Contact parameter `λ_j ∈ [−b, b]` on shaft `j`.
+    pub t: f64,
+    /// `q_j − q_i` at the contact points (eq. 8). Its length equals `dist2.sqrt()` except
+    /// in the near-parallel blend band, where it may exceed it by at most `2·10⁻⁴ (a+b)`.
+    pub delta: Vector3<f64>,
+}
+
+#[inline]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    x.max(lo).min(hi)
+}
+
+/// Closest points of two shafts. Never returns NaN for finite input with unit axes and
+/// non-negative half-lengths (zero lengths, parallel and crossing shafts included).
+#[inline]
+pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, b: f64) -> Contact {
+    if a == 0.0 && b == 0.0 {
+        return Contact { dist2: r.norm_squared(), s: 0.0, t: 0.0, delta: r };
+    }
+    if a == 0.0 {
+        let t = clamp(-uj.dot(&r), -b, b);
+        let delta = r + uj * t;
+        return Contact { dist2: delta.norm_squared(), s: 0.0, t, delta };
+    }
+    if b == 0.0 {
+        let s = clamp(ui.dot(&r), -a, a);
+        let delta = r - ui * s;
+        return Contact { dist2: delta.norm_squared(), s, t: 0.0, delta };
+    }
+    let w = ui.cross(&uj);
+    let w2 = w.norm_squared();
+    let c = ui.dot(&uj);
+    let e = ui.dot(&r);
+    let f = uj.dot(&r);
+    let scale = 1.0 + a + b;
+    let sin_sw2 = 1e-12 / (scale * scale);
+    if w2 <= sin_sw2 {
+        let (s, t) = parallel_midpoint(a, b, c, e, f);
+        let delta = r + uj * t - ui * s;
+        return Contact { dist2: delta.norm_squared(), s, t, delta };
+    }
+    // Exact closest points (Ericson's clamping order, with robust line parameters).
+    let s0 = r.dot(&uj.cross(&w)) / w2;
+    let mut s = clamp(s0, -a, a);
+    let mut t = s * c - f;
+    if t < -b {
+        t = -b;
+        s = clamp(e - b * c, -a, a);
+    } else if t > b {
+        t = b;
+        s = clamp(e + b * c, -a, a);
+    }
+    let exact = r + uj * t - ui * s;
+    let dist2 = exact.norm_squared();
+    if w2 >= BLEND_SIN * BLEND_SIN {
+        return Contact { dist2, s, t, delta: exact };
+    }
+    // Blend band: contact points move smoothly to the parallel midpoint.
+    let sin_sw = sin_sw2.sqrt();
+    let x = ((w2.sqrt() - sin_sw) / (BLEND_SIN - sin_sw)).clamp(0.0, 1.0);
+    let weight = x * x * (3.0 - 2.0 * x);
+    let (sm, tm) = parallel_midpoint(a, b, c, e, f);
+    let sb = weight * s + (1.0 - weight) * sm;
+    let tb = weight * t + (1.0 - weight) * tm;
+    Contact { dist2, s: sb, t: tb, delta: r + uj * tb - ui * sb }
+}
+
+/// Contact of (nearly) parallel shafts: the midpoint of the interval of shaft `i` onto
+/// which shaft `j` projects, or the nearest end when the projections do not overlap.
+#[inline]
+fn parallel_midpoint(a: f64, b: f64, c: f64, e: f64, f: f64) -> (f64, f64) {
+    let half = b * c.abs();
+    let lo = (e - half).max(-a);
+    let hi = (e + half).min(a);
+    let s = if lo <= hi {
+        0.5 * (lo + hi)
+    } else if e - half > a {
+        a
+    } else {
+        -a
+    };
+    let t = clamp(s * c - f, -b, b);
+    // With t fixed, the best s (matters when the projections do not overlap).
+    let s = if lo <= hi { s } else { clamp(e + t * c, -a, a) };
+    (s, t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, b: f64) -> f64 {
+        let n = 400;
+        let mut best = f64::INFINITY;
+        for k in 0..=n {
+            let s = -a + 2.0 * a * k as f64 / n as f64;
+            // For fixed s the best t is a clamp: exact 1-D minimum.
+            let t = clamp(uj.dot(&(ui * s - r)), -b, b);
+            best = best.min((r + uj * t - ui * s).norm_squared());
+        }
+        best
+    }
+
+    #[test]
+    fn perpendicular_crossing_is_zero_and_finite() {
+        let c = shaft_shaft(Vector3::zeros(), Vector3::x(), 1.0, Vector3::y(), 1.0);
+        assert_eq!(c.dist2, 0.0);
+        assert!(c.delta.iter().all(|x| x.is_finite()));
+    }
+
+    #[test]
+    fn parallel_side_by_side_takes_midpoint() {
+        let r = Vector3::new(0.5, 0.3, 0.0);
+        let c = shaft_shaft(r, Vector3::x(), 1.0, Vector3::x(), 1.0);
+        assert!((c.dist2 - 0.09).abs() < 1e-15);
+        // overlap of projections: [-0.5, 1] on i -> midpoint 0.25
+        assert!((c.s - 0.25).abs() < 1e-15, "{c:?}");
+        assert!((c.t + 0.25).abs() < 1e-15, "{c:?}");
+    }
+
+    #[test]
+    fn collinear_end_to_end() {
+        let r = Vector3::new(3.0, 0.0, 0.0);
+        for uj in [Vector3::x(), -Vector3::x()] {
+            let c = shaft_shaft(r, Vector3::x(), 1.0, uj, 0.5);
+            assert!((c.dist2 - 1.5 * 1.5).abs() < 1e-12, "{c:?}");
+        }
+    }
+
+    #[test]
+    fn random_cases_agree_with_brute_force() {
+        let mut rng = crate::rng::PortableRng::new(3);
+        for _ in 0..2000 {
+            let ui = rng.unit_vector();
+            let uj = rng.unit_vector();
+            let r = Vector3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5) * 4.0;
+            let (a, b) = (rng.uniform() * 2.0, rng.uniform() * 2.0);
+            let c = shaft_shaft(r, ui, a, uj, b);
+            let bf = brute(r, ui, a, uj, b);
+            assert!(c.dist2 <= bf + 1e-12, "{c:?} vs {bf}");
+            assert!(c.dist2.sqrt() >= bf.sqrt() - 2e-2 * (a + b) / 400.0 - 1e-9);
+        }
+    }
+}

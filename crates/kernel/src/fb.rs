@@ -1,0 +1,739 @@
+//! The force-biased packer: a state machine that can be stepped, snapshotted and resumed.
+
+use nalgebra::Vector3;
+use thiserror::Error;
+
+use crate::cells::{Geometry, PairList};
+use crate::distance::shaft_shaft;
+use crate::order::nematic_order;
+use crate::periodic::{minimum_image, wrap_vec};
+use crate::rng::{pair_direction, PortableRng};
+use crate::scene::Scene;
+use crate::snapshot::{Phase, Snapshot, SNAPSHOT_VERSION};
+
+/// The gap thresholds of the contraction schedule: the `k`-th halving of the step comes
+/// when `η_nom − η_act` first falls below `10^-(k+1)` (written out: `log10` is not
+/// bit-portable between platforms).
+const GAP_THRESHOLDS: [f64; 8] = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+
+/// Verlet skin, as a fraction of the largest (current) diameter.
+const SKIN: f64 = 0.3;
+
+/// One point of the convergence history.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct HistoryPoint {
+    /// Iteration number.
+    pub iteration: u64,
+    /// Nominal density `η_nom` (outer scale).
+    pub eta_nom: f64,
+    /// Actual density `η_act` (inner scale, overlap-free).
+    pub eta_act: f64,
+}
+
+/// Where a packer stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum RunState {
+    /// Contracting (the main phase).
+    Contracting,
+    /// The growth phase after the contraction converged.
+    Growing,
+    /// Finished: an overlap-free packing is available.
+    Converged,
+    /// Stopped at the iteration limit before converging: no packing.
+    IterationLimit,
+}
+
+impl RunState {
+    /// Whether more steps would change anything.
+    pub fn is_finished(self) -> bool {
+        matches!(self, RunState::Converged | RunState::IterationLimit)
+    }
+}
+
+/// Progress of a packer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Iterations done.
+    pub iteration: u64,
+    /// Current nominal density.
+    pub eta_nom: f64,
+    /// Current actual (overlap-free) density.
+    pub eta_act: f64,
+    /// Phase.
+    pub state: RunState,
+}
+
+/// One particle of a finished packing, at the inner (overlap-free) scale.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Particle {
+    /// Centre, in `[0, L)³`.
+    pub center: [f64; 3],
+    /// Unit axis.
+    pub axis: [f64; 3],
+    /// Diameter.
+    pub diameter: f64,
+    /// Shaft length (0 for a sphere).
+    pub length: f64,
+    /// Index of its species.
+    pub species: usize,
+}
+
+/// A finished packing.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Packing {
+    /// Box edge `L`.
+    pub box_len: f64,
+    /// Packing fraction `φ = η_act`, recomputed from the particles.
+    pub phi: f64,
+    /// Nematic order parameter of the rods (`None` when there are none).
+    pub nematic_s: Option<f64>,
+    /// Iterations taken, growth phase included.
+    pub iterations: u64,
+    /// Iterations of the contraction phase alone.
+    pub contraction_iterations: u64,
+    /// Density at the end of the contraction, before the growth phase.
+    pub phi_contraction: f64,
+    /// The particles.
+    pub particles: Vec<Particle>,
+    /// Coarse history of `(iteration, η_nom, η_act)`.
+    pub history: Vec<HistoryPoint>,
+}
+
+/// A snapshot that does not fit the scene it is restored into.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SnapshotError {
+    /// Written by another snapshot version.
+    #[error("snapshot version {found} is not {expected}")]
+    Version {
+        /// Found.
+        found: u32,
+        /// Expected.
+        expected: u32,
+    },
+    /// Particle count differs from the scene's.
+    #[error("snapshot holds {found} particles, the scene {expected}")]
+    Count {
+        /// Found.
+        found: usize,
+        /// Expected.
+        expected: usize,
+    },
+    /// A number in the snapshot is not finite or out of range.
+    #[error("snapshot field {0} holds a non-finite or out-of-range value")]
+    Corrupt(&'static str),
+}
+
+/// Why a start configuration is refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ConfigError {
+    /// Wrong number of centres or axes.
+    #[error("{what}: {found} given, the scene has {expected} particles")]
+    Count {
+        /// Which array.
+        what: &'static str,
+        /// Found.
+        found: usize,
+        /// Expected.
+        expected: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("particle {index}: {what} is not finite")]
+    NonFinite {
+        /// Particle index.
+        index: usize,
+        /// Which field.
+        what: &'static str,
+    },
+    /// An axis of zero length.
+    #[error("particle {index}: the axis has zero length")]
+    ZeroAxis {
+        /// Particle index.
+        index: usize,
+    },
+}
+
+/// The force-biased packer of one scene.
+#[derive(Clone, Debug)]
+pub struct Packer {
+    scene: Scene,
+    seed: u64,
+    d_ref: Vec<f64>,
+    l_ref: Vec<f64>,
+    species: Vec<usize>,
+    vfrac: f64,
+    pos: Vec<Vector3<f64>>,
+    axis: Vec<Vector3<f64>>,
+    rho_out: f64,
+    rho_in: f64,
+    step: f64,
+    halvings: u32,
+    iteration: u64,
+    phase: Phase,
+    history: Vec<HistoryPoint>,
+    // Derived state, rebuilt at will: never changes a result.
+    size_scale: f64,
+    diam: Vec<f64>,
+    len: Vec<f64>,
+    list: PairList,
+    dr: Vec<Vector3<f64>>,
+    du: Vec<Vector3<f64>>,
+}
+
+impl Packer {
+    /// A packer at iteration 0: centres uniform in the box, axes uniform on the sphere,
+    /// all drawn from the portable stream of `seed` (centres first, then axes).
+    pub fn new(scene: Scene, seed: u64) -> Packer {
+        let mut rng = PortableRng::new(seed);
+        let l = scene.box_len;
+        let n = scene.n;
+        let pos: Vec<_> = (0..n)
+            .map(|_| Vector3::new(rng.uniform() * l, rng.uniform() * l, rng.uniform() * l))
+            .map(|p| wrap_vec(p, l))
+            .collect();
+        let axis: Vec<_> = (0..n).map(|_| rng.unit_vector()).collect();
+        Packer::assemble(scene, seed, pos, axis)
+    }
+
+    /// A packer that starts from a given configuration (centres anywhere: they are folded
+    /// into the box; axes of any non-zero length: they are normalised).
+    pub fn with_configuration(
+        scene: Scene,
+        centres: &[[f64; 3]],
+        axes: &[[f64; 3]],
+    ) -> Result<Packer, ConfigError> {
+        let n = scene.n;
+        if centres.len() != n {
+            return Err(ConfigError::Count { what: "centres", found: centres.len(), expected: n });
+        }
+        if axes.len() != n {
+            return Err(ConfigError::Count { what: "axes", found: axes.len(), expected: n });
+        }
+        let l = scene.box_len;
+        let mut pos = Vec::with_capacity(n);
+        let mut axis = Vec::with_capacity(n);
+        for (index, (c, a)) in centres.iter().zip(axes).enumerate() {
+            if c.iter().any(|x| !x.is_finite()) {
+                return Err(ConfigError::NonFinite { index, what: "centre" });
+            }
+            if a.iter().any(|x| !x.is_finite()) {
+                return Err(ConfigError::NonFinite { index, what: "axis" });
+            }
+            let u = Vector3::from(*a);
+            let norm = u.norm();
+            if !(norm > 0.0) || !norm.is_finite() {
+                return Err(ConfigError::ZeroAxis { index });
+            }
+            pos.push(wrap_vec(Vector3::from(*c), l));
+            axis.push(u / norm);
+        }
+        Ok(Packer::assemble(scene, 0, pos, axis))
+    }
+
+    fn assemble(scene: Scene, seed: u64, pos: Vec<Vector3<f64>>, axis: Vec<Vector3<f64>>) -> Packer {
+        let n = scene.n;
+        let mut d_ref = Vec::with_capacity(n);
+        let mut l_ref = Vec::with_capacity(n);
+        let mut species = Vec::with_capacity(n);
+        let mut volume = 0.0;
+        for (k, s) in scene.params.species.iter().enumerate() {
+            for _ in 0..s.count {
+                d_ref.push(s.diameter);
+                l_ref.push(s.gamma * s.diameter);
+                species.push(k);
+            }
+            volume += s.count as f64 * s.volume();
+        }
+        let l = scene.box_len;
+        let vfrac = volume / (l * l * l);
+        let step = 1.0 / (2.0 * scene.params.n_tau);
+        Packer {
+            scene,
+            seed,
+            d_ref,
+            l_ref,
+            species,
+            vfrac,
+            pos,
+            axis,
+            rho_out: 1.0,
+            rho_in: 0.0,
+            step,
+            halvings: 0,
+            iteration: 0,
+            phase: Phase::Contract,
+            history: Vec::new(),
+            size_scale: f64::NAN,
+            diam: Vec::new(),
+            len: Vec::new(),
+            list: PairList::new(),
+            dr: vec![Vector3::zeros(); n],
+            du: Vec::new(),
+        }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The seed it was made with (0 for [`Packer::with_configuration`]).
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Density at a scale.
+    fn eta(&self, rho: f64) -> f64 {
+        rho * rho * rho * self.vfrac
+    }
+
+    /// Where the packer stands.
+    pub fn progress(&self) -> Progress {
+        let state = match &self.phase {
+            Phase::Contract => RunState::Contracting,
+            Phase::Grow { .. } => RunState::Growing,
+            Phase::Done { converged: true, .. } => RunState::Converged,
+            Phase::Done { converged: false, .. } => RunState::IterationLimit,
+        };
+        Progress { iteration: self.iteration, eta_nom: self.eta(self.rho_out), eta_act: self.eta(self.rho_in), state }
+    }
+
+    /// Number of neighbour-list builds so far (a diagnostic; not part of the state).
+    pub fn list_builds(&self) -> u64 {
+        self.list.builds()
+    }
+
+    /// Current centres and axes (the contraction's state, overlapping at `ρ_out`).
+    pub fn configuration(&self) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+        (self.pos.iter().map(|p| [p.x, p.y, p.z]).collect(), self.axis.iter().map(|p| [p.x, p.y, p.z]).collect())
+    }
+
+    /// Runs at most `max_iterations` iterations (fewer when it finishes) and returns the
+    /// progress. The kernel decides nothing about time: the caller chooses the budget.
+    pub fn step(&mut self, max_iterations: u64) -> Progress {
+        let rods = self.scene.has_rods;
+        let poly = self.scene.polydisperse;
+        let rot = self.scene.rotates();
+        match (rods, poly, rot) {
+            (false, false, _) => self.run::<false, false, false>(max_iterations),
+            (false, true, _) => self.run::<false, true, false>(max_iterations),
+            (true, false, false) => self.run::<true, false, false>(max_iterations),
+            (true, true, false) => self.run::<true, true, false>(max_iterations),
+            (true, false, true) => self.run::<true, false, true>(max_iterations),
+            (true, true, true) => self.run::<true, true, true>(max_iterations),
+        }
+        self.progress()
+    }
+
+    /// Steps until finished.
+    pub fn run_to_end(&mut self) -> Progress {
+        loop {
+            let p = self.step(1 << 20);
+            if p.state.is_finished() {
+                return p;
+            }
+        }
+    }
+
+    fn run<const RODS: bool, const POLY: bool, const ROT: bool>(&mut self, budget: u64) {
+        let p = &self.scene.params;
+        let (max_iter, stride) = (p.max_iter, p.history_stride);
+        let growth = p.growth.clone();
+        let grows = self.scene.grows();
+        for _ in 0..budget {
+            if matches!(self.phase, Phase::Done { .. }) {
+                return;
+            }
+            if self.iteration >= max_iter {
+                self.finish_at_limit();
+                return;
+            }
+            let free = self.iterate::<RODS, POLY, ROT>();
+            if !free && self.iteration % stride == 0 {
+                self.push_history();
+            }
+            match &mut self.phase {
+                Phase::Contract => {
+                    if free {
+                        self.push_history();
+                        let rho = self.rho_out;
+                        let it = self.iteration;
+                        if grows {
+                            self.phase = Phase::Grow {
+                                g: growth.g0,
+                                k: 0,
+                                rho_acc: rho,
+                                contraction_iterations: it,
+                                rho_contraction: rho,
+                                saved_pos: to_arrays(&self.pos),
+                                saved_axis: to_arrays(&self.axis),
+                            };
+                            self.rho_out = rho * (1.0 + growth.g0);
+                        } else {
+                            self.phase = Phase::Done { converged: true, rho, contraction_iterations: it, rho_contraction: rho };
+                        }
+                    } else {
+                        self.contract();
+                    }
+                }
+                Phase::Grow { g, k, rho_acc, saved_pos, saved_axis, .. } => {
+                    if free {
+                        *rho_acc = self.rho_out;
+                        *k = 0;
+                        *saved_pos = to_arrays(&self.pos);
+                        *saved_axis = to_arrays(&self.axis);
+                        self.rho_out = *rho_acc * (1.0 + *g);
+                    } else {
+                        *k += 1;
+                        if *k >= growth.max_iter {
+                            self.pos = from_arrays(saved_pos);
+                            self.axis = from_arrays(saved_axis);
+                            *g *= 0.5;
+                            *k = 0;
+                            if *g < growth.tol {
+                                self.end_growth();
+                            } else {
+                                self.rho_out = *rho_acc * (1.0 + *g);
+                            }
+                        }
+                    }
+                }
+                Phase::Done { .. } => unreachable!("checked at the top of the loop"),
+            }
+        }
+    }
+
+    fn end_growth(&mut self) {
+        if let Phase::Grow { rho_acc, contraction_iterations, rho_contraction, saved_pos, saved_axis, .. } =
+            std::mem::replace(&mut self.phase, Phase::Contract)
+        {
+            self.pos = from_arrays(&saved_pos);
+            self.axis = from_arrays(&saved_axis);
+            self.rho_out = rho_acc;
+            self.rho_in = rho_acc;
+            self.push_history();
+            self.phase = Phase::Done { converged: true, rho: rho_acc, contraction_iterations, rho_contraction };
+        }
+    }
+
+    fn finish_at_limit(&mut self) {
+        match &self.phase {
+            // The contraction converged: the last accepted growth state is a valid packing.
+            Phase::Grow { .. } => self.end_growth(),
+            _ => {
+                self.push_history();
+                let rho = self.rho_in;
+                self.phase = Phase::Done { converged: false, rho, contraction_iterations: self.iteration, rho_contraction: rho };
+            }
+        }
+    }
+
+    fn push_history(&mut self) {
+        let h = HistoryPoint { iteration: self.iteration, eta_nom: self.eta(self.rho_out), eta_act: self.eta(self.rho_in) };
+        if self.history.last() != Some(&h) {
+            self.history.push(h);
+        }
+    }
+
+    /// Bargieł's ratchet: halve the step as the gap passes each power of ten, then shrink.
+    fn contract(&mut self) {
+        let gap = self.eta(self.rho_out) - self.eta(self.rho_in);
+        while (self.halvings as usize) < GAP_THRESHOLDS.len() && gap < GAP_THRESHOLDS[self.halvings as usize] {
+            self.step *= 0.5;
+            self.halvings += 1;
+        }
+        self.rho_out = (self.rho_out - self.step).max(self.rho_in);
+    }
+
+    fn update_sizes(&mut self) {
+        if self.size_scale == self.rho_out {
+            return;
+        }
+        let rho = self.rho_out;
+        self.diam.clear();
+        self.diam.extend(self.d_ref.iter().map(|d| rho * d));
+        self.len.clear();
+        self.len.extend(self.l_ref.iter().map(|l| rho * l));
+        self.size_scale = rho;
+    }
+
+    /// One overlap-elimination iteration at `ρ_out`. Updates `ρ_in` of the current
+    /// configuration; returns whether it was already overlap-free (then nothing moves).
+    fn iterate<const RODS: bool, const POLY: bool, const ROT: bool>(&mut self) -> bool {
+        self.update_sizes();
+        let l = self.scene.box_len;
+        let rho = self.rho_out;
+        {
+            let g = Geometry { box_len: l, pos: &self.pos, axis: &self.axis, diam: &self.diam, len: &self.len };
+            let d_max = rho * self.scene.d_max;
+            if !self.list.is_valid(&g, rho, RODS) {
+                self.list.build(&g, rho, SKIN * d_max, RODS);
+            }
+        }
+        let eps = self.scene.params.eps;
+        let eps_r = self.scene.params.eps_r;
+        let d_mono = rho * self.scene.d_min;
+        let d_mono2 = d_mono * d_mono;
+        let d1 = rho * self.scene.d_min;
+        for v in self.dr.iter_mut() {
+            *v = Vector3::zeros();
+        }
+        if ROT {
+            self.du.resize(self.pos.len(), Vector3::zeros());
+            for v in self.du.iter_mut() {
+                *v = Vector3::zeros();
+            }
+        }
+        let mut rho_min = rho;
+        let mut any = false;
+        for &(i, j) in &self.list.pairs {
+            let (i, j) = (i as usize, j as usize);
+            let r = minimum_image(self.pos[j] - self.pos[i], l);
+            let (sigma, sigma2) = if POLY {
+                let s = 0.5 * (self.diam[i] + self.diam[j]);
+                (s, s * s)
+            } else {
+                (d_mono, d_mono2)
+            };
+            let dist2;
+            let dir;
+            let mut arms = (0.0, 0.0);
+            if RODS {
+                let ext = 0.5 * (self.len[i] + self.len[j]) + sigma;
+                if r.norm_squared() >= ext * ext {
+                    continue;
+                }
+                let c = shaft_shaft(r, self.axis[i], 0.5 * self.len[i], self.axis[j], 0.5 * self.len[j]);
+                if c.dist2 >= sigma2 {
+                    continue;
+                }
+                dist2 = c.dist2;
+                let n2 = c.delta.norm_squared();
+                dir = if n2 > 1e-24 * sigma2 {
+                    c.delta / n2.sqrt()
+                } else {
+                    let w = self.axis[i].cross(&self.axis[j]);
+                    let w2 = w.norm_squared();
+                    if w2 > 1e-20 {
+                        w / w2.sqrt()
+                    } else {
+                        pair_direction(i, j)
+                    }
+                };
+                arms = (c.s, c.t);
+                let sref = sigma / rho;
+                let lo = dist2.sqrt() / sref;
+                if lo < rho_min {
+                    let s = self.contact_scale(r, i, j, sref, lo, rho, dist2.sqrt() - sigma);
+                    rho_min = rho_min.min(s);
+                }
+            } else {
+                dist2 = r.norm_squared();
+                if dist2 >= sigma2 {
+                    continue;
+                }
+                dir = if dist2 > 1e-24 * sigma2 { r / dist2.sqrt() } else { pair_direction(i, j) };
+                rho_min = rho_min.min(rho * dist2.sqrt() / sigma);
+            }
+            any = true;
+            let overlap = 1.0 - dist2 / sigma2;
+            let (pi, pj) = if POLY {
+                let (di, dj) = (self.diam[i], self.diam[j]);
+                (d1 * (dj / di) * overlap, d1 * (di / dj) * overlap)
+            } else {
+                (d_mono * overlap, d_mono * overlap)
+            };
+            self.dr[i] -= dir * (eps * pi);
+            self.dr[j] += dir * (eps * pj);
+            if ROT {
+                let (s, t) = arms;
+                if self.len[i] > 0.0 {
+                    let ui = self.axis[i];
+                    let nr = dir - ui * dir.dot(&ui);
+                    let nr2 = nr.norm_squared();
+                    if nr2 > 1e-24 {
+                        self.du[i] -= nr * (eps_r * self.diam[i] * overlap * (s / self.len[i]) / nr2.sqrt());
+                    }
+                }
+                if self.len[j] > 0.0 {
+                    let uj = self.axis[j];
+                    let back = -dir;
+                    let nr = back - uj * back.dot(&uj);
+                    let nr2 = nr.norm_squared();
+                    if nr2 > 1e-24 {
+                        self.du[j] -= nr * (eps_r * self.diam[j] * overlap * (t / self.len[j]) / nr2.sqrt());
+                    }
+                }
+            }
+        }
+        self.rho_in = rho_min;
+        if !any {
+            return true;
+        }
+        for (p, d) in self.pos.iter_mut().zip(&self.dr) {
+            *p = wrap_vec(*p + d, l);
+        }
+        if ROT {
+            for (u, d) in self.axis.iter_mut().zip(&self.du) {
+                if *d != Vector3::zeros() {
+                    let v = *u + d;
+                    let n = v.norm();
+                    if n > 0.0 && n.is_finite() {
+                        *u = v / n;
+                    }
+                }
+            }
+        }
+        self.iteration += 1;
+        false
+    }
+
+    /// The scale `s* ∈ [lo, hi]` at which the pair `(i, j)` just touches: the root of
+    /// `h(s) = dist(shafts at s) − s σ_ref`, one sign change (see `fb-algorithm.md`).
+    /// `lo = dist(hi)/σ_ref` is a proven non-overlapping scale. Returns the
+    /// non-overlapping end of the final bracket. Depends on the pair only, never on the
+    /// order pairs are visited.
+    #[allow(clippy::too_many_arguments)]
+    fn contact_scale(&self, r: Vector3<f64>, i: usize, j: usize, sref: f64, lo: f64, hi: f64, h_hi: f64) -> f64 {
+        let h = |s: f64| -> f64 {
+            let c = shaft_shaft(r, self.axis[i], 0.5 * s * self.l_ref[i], self.axis[j], 0.5 * s * self.l_ref[j]);
+            c.dist2.sqrt() - s * sref
+        };
+        let (mut a, mut b) = (lo, hi);
+        let (mut fa, mut fb) = (h(lo), h_hi);
+        if fa < 0.0 {
+            // Rounding at the proven bound: step just below it.
+            a = lo * (1.0 - 1e-12);
+            fa = h(a).max(0.0);
+        }
+        let mut side = 0i8;
+        for _ in 0..60 {
+            if b - a <= 1e-13 * b {
+                break;
+            }
+            // Illinois regula falsi, safeguarded into the bracket.
+            let mut m = b - fb * (b - a) / (fb - fa);
+            if !(m > a && m < b) {
+                m = 0.5 * (a + b);
+            }
+            let fm = h(m);
+            if fm >= 0.0 {
+                a = m;
+                fa = fm;
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            } else {
+                b = m;
+                fb = fm;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        a
+    }
+
+    /// The finished packing (`None` until the packer has converged).
+    pub fn packing(&self) -> Option<Packing> {
+        let Phase::Done { converged: true, rho, contraction_iterations, rho_contraction } = self.phase else {
+            return None;
+        };
+        let l = self.scene.box_len;
+        let particles: Vec<Particle> = (0..self.pos.len())
+            .map(|i| {
+                let p = wrap_vec(self.pos[i], l);
+                Particle {
+                    center: [p.x, p.y, p.z],
+                    axis: [self.axis[i].x, self.axis[i].y, self.axis[i].z],
+                    diameter: rho * self.d_ref[i],
+                    length: rho * self.l_ref[i],
+                    species: self.species[i],
+                }
+            })
+            .collect();
+        let phi = packing_fraction(&particles, l);
+        let rods: Vec<[f64; 3]> = particles.iter().filter(|p| p.length > 0.0).map(|p| p.axis).collect();
+        Some(Packing {
+            box_len: l,
+            phi,
+            nematic_s: if rods.is_empty() { None } else { Some(nematic_order(&rods)) },
+            iterations: self.iteration,
+            contraction_iterations,
+            phi_contraction: self.eta(rho_contraction),
+            particles,
+            history: self.history.clone(),
+        })
+    }
+
+    /// The whole state as plain data.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            version: SNAPSHOT_VERSION,
+            seed: self.seed,
+            iteration: self.iteration,
+            rho_out: self.rho_out,
+            rho_in: self.rho_in,
+            step: self.step,
+            halvings: self.halvings,
+            phase: self.phase.clone(),
+            positions: to_arrays(&self.pos),
+            axes: to_arrays(&self.axis),
+            history: self.history.clone(),
+        }
+    }
+
+    /// A packer that continues exactly where the snapshot was taken.
+    pub fn from_snapshot(scene: Scene, snap: &Snapshot) -> Result<Packer, SnapshotError> {
+        if snap.version != SNAPSHOT_VERSION {
+            return Err(SnapshotError::Version { found: snap.version, expected: SNAPSHOT_VERSION });
+        }
+        let n = scene.n;
+        if snap.positions.len() != n || snap.axes.len() != n {
+            return Err(SnapshotError::Count { found: snap.positions.len(), expected: n });
+        }
+        let finite = |x: &[[f64; 3]]| x.iter().all(|p| p.iter().all(|c| c.is_finite()));
+        if !finite(&snap.positions) || !finite(&snap.axes) {
+            return Err(SnapshotError::Corrupt("positions/axes"));
+        }
+        if !(snap.rho_out.is_finite() && snap.rho_out > 0.0 && snap.rho_in.is_finite() && snap.step.is_finite()) {
+            return Err(SnapshotError::Corrupt("rho_out/rho_in/step"));
+        }
+        if let Phase::Grow { saved_pos, saved_axis, .. } = &snap.phase {
+            if saved_pos.len() != n || saved_axis.len() != n {
+                return Err(SnapshotError::Corrupt("phase.saved"));
+            }
+        }
+        let mut p = Packer::assemble(scene, snap.seed, from_arrays(&snap.positions), from_arrays(&snap.axes));
+        p.iteration = snap.iteration;
+        p.rho_out = snap.rho_out;
+        p.rho_in = snap.rho_in;
+        p.step = snap.step;
+        p.halvings = snap.halvings;
+        p.phase = snap.phase.clone();
+        p.history = snap.history.clone();
+        Ok(p)
+    }
+}
+
+/// `φ = Σ (π D³/6 + π D² L/4) / L_box³` over the particles.
+pub fn packing_fraction(particles: &[Particle], box_len: f64) -> f64 {
+    let v: f64 = particles
+        .iter()
+        .map(|p| std::f64::consts::PI * p.diameter * p.diameter * (p.diameter / 6.0 + p.length / 4.0))
+        .sum();
+    v / (box_len * box_len * box_len)
+}
+
+fn to_arrays(v: &[Vector3<f64>]) -> Vec<[f64; 3]> {
+    v.iter().map(|p| [p.x, p.y, p.z]).collect()
+}
+
+fn from_arrays(v: &[[f64; 3]]) -> Vec<Vector3<f64>> {
+    v.iter().map(|p| Vector3::from(*p)).collect()
+}

@@ -1,0 +1,37 @@
+//! # fbpack-kernel
+//!
+//! Dense random packings of hard spheres and spherocylinders with the force-biased
+//! algorithm (Mościński & Bargieł; Bargiel, ICCS 2008), as specified in
+//! `shared/docs/fb-algorithm.md`.
+//!
+//! **Architecture invariant:** the kernel never does I/O and never fails inside its
+//! loops. Parameters are validated up front ([`Params::validate`]); the packer is then a
+//! state machine that the caller steps ([`Packer::step`]), snapshots
+//! ([`Packer::snapshot`]) and resumes ([`Packer::from_snapshot`]).
+//!
+//! ```
+//! use fbpack_kernel::{Packer, Params};
+//! let mut params = Params::monodisperse(200, 0.0);
+//! params.n_tau = 100.0;
+//! let scene = params.validate().unwrap();
+//! let mut packer = Packer::new(scene, 1);
+//! packer.run_to_end();
+//! let packing = packer.packing().expect("converged");
+//! assert!(packing.phi > 0.5 && packing.phi < 0.7);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod cells;
+pub mod check;
+pub mod distance;
+pub mod fb;
+pub mod order;
+pub mod periodic;
+pub mod rng;
+pub mod scene;
+pub mod snapshot;
+
+pub use fb::{ConfigError, HistoryPoint, Packer, Packing, Particle, Progress, RunState, SnapshotError};
+pub use scene::{max_eta0, min_n_eq17, Growth, ParamError, Params, Scene, Species};
+pub use snapshot::{Phase, Snapshot};

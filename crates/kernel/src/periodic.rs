@@ -1,0 +1,52 @@
+//! Periodic boundary conditions of the cubic box.
+
+use nalgebra::Vector3;
+
+/// Minimum-image vector of `d` in a cubic periodic box of edge `l`.
+///
+/// Each component of the result lies in `[-l/2, l/2]` whatever the size of `d`
+/// (a separation of several box lengths folds back as well), so the result is the
+/// shortest periodic image of `d`.
+///
+/// ```
+/// use fbpack_kernel::periodic::minimum_image;
+/// use nalgebra::Vector3;
+/// let d = minimum_image(Vector3::new(0.9, -2.6, 10.0), 1.0);
+/// assert!((d.x + 0.1).abs() < 1e-12 && (d.y - 0.4).abs() < 1e-12 && d.z.abs() < 1e-12);
+/// ```
+#[inline]
+pub fn minimum_image(d: Vector3<f64>, l: f64) -> Vector3<f64> {
+    let inv = 1.0 / l;
+    Vector3::new(
+        d.x - l * (d.x * inv).round(),
+        d.y - l * (d.y * inv).round(),
+        d.z - l * (d.z * inv).round(),
+    )
+}
+
+/// Wraps one coordinate into `[0, l)`.
+///
+/// ```
+/// use fbpack_kernel::periodic::wrap;
+/// assert_eq!(wrap(-0.25, 1.0), 0.75);
+/// assert!(wrap(7.5, 2.0) == 1.5);
+/// assert!(wrap(-1e-20, 1.0) < 1.0);
+/// ```
+#[inline]
+pub fn wrap(x: f64, l: f64) -> f64 {
+    let mut y = x - l * (x / l).floor();
+    // floor can leave y == l through rounding (x a tiny negative number).
+    if y >= l {
+        y -= l;
+    }
+    if y < 0.0 {
+        y = 0.0;
+    }
+    y
+}
+
+/// Wraps a centre into the box `[0, l)³`.
+#[inline]
+pub fn wrap_vec(v: Vector3<f64>, l: f64) -> Vector3<f64> {
+    Vector3::new(wrap(v.x, l), wrap(v.y, l), wrap(v.z, l))
+}

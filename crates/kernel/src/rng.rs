@@ -1,0 +1,107 @@
+//! The portable, seeded random numbers of the initial configuration.
+//!
+//! Everything random in a packing is drawn here, from ChaCha8 (whose output stream is
+//! fixed by its specification), and turned into numbers with integer arithmetic and
+//! correctly rounded IEEE operations only (no `ln`, `cos`: libm results differ between
+//! platforms). The same seed therefore gives the same bits on every machine.
+
+use nalgebra::Vector3;
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+
+/// A portable random stream.
+pub struct PortableRng(ChaCha8Rng);
+
+impl PortableRng {
+    /// The stream of one seed.
+    pub fn new(seed: u64) -> Self {
+        PortableRng(ChaCha8Rng::seed_from_u64(seed))
+    }
+
+    /// Uniform in `[0, 1)`, with 53 random bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A unit vector uniform on the sphere: a point uniform in the unit ball (by
+    /// rejection from the cube), normalised. Same distribution as a normalised Gaussian
+    /// triple, without transcendental functions.
+    pub fn unit_vector(&mut self) -> Vector3<f64> {
+        loop {
+            let v = Vector3::new(
+                2.0 * self.uniform() - 1.0,
+                2.0 * self.uniform() - 1.0,
+                2.0 * self.uniform() - 1.0,
+            );
+            let n2 = v.norm_squared();
+            if n2 <= 1.0 && n2 > 1e-6 {
+                return v / n2.sqrt();
+            }
+        }
+    }
+}
+
+/// A deterministic unit vector for the pair `(i, j)`, used as the push direction when
+/// the direction is undefined (coincident centres of parallel or zero-length shafts).
+/// Splitmix64 of the pair, mapped into the ball by rejection.
+pub fn pair_direction(i: usize, j: usize) -> Vector3<f64> {
+    let mut state = (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (j as u64).rotate_left(32);
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        2.0 * ((z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)) - 1.0
+    };
+    loop {
+        let v = Vector3::new(next(), next(), next());
+        let n2 = v.norm_squared();
+        if n2 <= 1.0 && n2 > 1e-6 {
+            return v / n2.sqrt();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_same_stream_and_units_are_unit() {
+        let mut a = PortableRng::new(7);
+        let mut b = PortableRng::new(7);
+        for _ in 0..1000 {
+            let (u, v) = (a.unit_vector(), b.unit_vector());
+            assert_eq!(u, v);
+            assert!((u.norm() - 1.0).abs() < 1e-15);
+        }
+        let mut c = PortableRng::new(8);
+        assert_ne!(PortableRng::new(7).uniform(), c.uniform());
+    }
+
+    #[test]
+    fn unit_vectors_cover_the_sphere_not_an_octant() {
+        let mut r = PortableRng::new(1);
+        let mut mean = Vector3::zeros();
+        let mut neg = 0;
+        for _ in 0..20000 {
+            let u = r.unit_vector();
+            mean += u;
+            if u.x < 0.0 && u.y < 0.0 && u.z < 0.0 {
+                neg += 1;
+            }
+        }
+        mean /= 20000.0;
+        assert!(mean.norm() < 0.03, "mean {mean:?}");
+        // one octant in eight
+        assert!((2000..3000).contains(&neg), "{neg}");
+    }
+
+    #[test]
+    fn pair_direction_is_deterministic_unit() {
+        assert_eq!(pair_direction(3, 9), pair_direction(3, 9));
+        assert_ne!(pair_direction(3, 9), pair_direction(4, 9));
+        assert!((pair_direction(0, 0).norm() - 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,443 @@
+//! Scene parameters, their validation, and the validated [`Scene`].
+//!
+//! Lengths are in the units of the species' reference diameters: a particle of species
+//! `k` has diameter `diameter_k` and shaft length `gamma_k * diameter_k` at the initial
+//! (nominal) scale `ρ_out = 1`, and the box edge follows from the nominal density `eta0`
+//! (eq. 15): `L³ = Σ v_i / η0`.
+
+use std::f64::consts::PI;
+
+use thiserror::Error;
+
+/// Most particles a scene may hold (indices are stored as `u32`).
+pub const MAX_PARTICLES: usize = 50_000_000;
+
+/// One species of a mixture.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Species {
+    /// Number of particles of this species (at least 1).
+    pub count: usize,
+    /// Aspect ratio `γ = l / d` (0 for spheres).
+    pub gamma: f64,
+    /// Reference diameter at the nominal scale `ρ_out = 1`.
+    pub diameter: f64,
+}
+
+impl Species {
+    /// Volume of one particle at the reference scale (eq. 14): `π d³/6 · (1 + 1.5 γ)`.
+    pub fn volume(&self) -> f64 {
+        PI * self.diameter.powi(3) / 6.0 * (1.0 + 1.5 * self.gamma)
+    }
+    /// Full length `d (1 + γ)` of one particle at the reference scale.
+    pub fn extent(&self) -> f64 {
+        self.diameter * (1.0 + self.gamma)
+    }
+}
+
+/// The growth phase run after the contraction has converged (spherocylinders only; see
+/// `fb-algorithm.md`): try `ρ_out = ρ_in (1 + g)`, eliminate overlaps for at most
+/// `max_iter` iterations; accept on success, otherwise restore and halve `g`; stop when
+/// `g < tol`.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Growth {
+    /// First growth factor `g_0` (0 disables the growth phase).
+    pub g0: f64,
+    /// Iterations allowed to one growth attempt (`K`).
+    pub max_iter: u64,
+    /// The phase stops when `g` falls below this.
+    pub tol: f64,
+}
+
+impl Growth {
+    /// No growth phase.
+    pub const OFF: Growth = Growth { g0: 0.0, max_iter: 200, tol: 1e-4 };
+}
+
+impl Default for Growth {
+    fn default() -> Self {
+        Growth { g0: 0.0, max_iter: 200, tol: 1e-4 }
+    }
+}
+
+/// Everything that defines one packing, before validation.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Params {
+    /// The species, in the order their particles are numbered.
+    pub species: Vec<Species>,
+    /// Nominal (initial) packing density `η_0`, in `(0, 1]`.
+    pub eta0: f64,
+    /// Translation factor `ε > 0` (eq. 1).
+    pub eps: f64,
+    /// Rotation factor `ε_r ≥ 0` (eq. 11); 0 disables rotation.
+    pub eps_r: f64,
+    /// Contraction parameter `N_τ ≥ 1`: the first contraction step is `1 / (2 N_τ)`.
+    pub n_tau: f64,
+    /// Iteration limit; a run that reaches it has not converged.
+    pub max_iter: u64,
+    /// The growth phase (used only when the scene holds rods).
+    pub growth: Growth,
+    /// A history point `(iteration, η_nom, η_act)` is kept every this many iterations.
+    pub history_stride: u64,
+}
+
+/// Default nominal density `η_0` where eq. (17) allows it.
+pub const DEFAULT_ETA0: f64 = 0.8;
+
+impl Params {
+    /// Defaults of everything but the particles: `η_0 = 0.8`, `ε = 0.1`, `ε_r = 0.02`,
+    /// `N_τ = 10⁴`, no growth phase.
+    pub fn with_species(species: Vec<Species>) -> Params {
+        Params {
+            species,
+            eta0: DEFAULT_ETA0,
+            eps: 0.1,
+            eps_r: 0.02,
+            n_tau: 1e4,
+            max_iter: 0,
+            growth: Growth::default(),
+            history_stride: 50,
+        }
+        .with_default_max_iter()
+    }
+
+    /// `n` equal particles of aspect ratio `gamma` and diameter 1.
+    pub fn monodisperse(n: usize, gamma: f64) -> Params {
+        Params::with_species(vec![Species { count: n, gamma, diameter: 1.0 }])
+    }
+
+    /// A bidisperse mixture of `n` particles with equal particle volumes: a number
+    /// fraction `x1` of species 1 (aspect ratio `gamma1`, diameter 1) and the rest of
+    /// species 2 (aspect ratio `gamma2`, the diameter that gives the same volume).
+    /// The count of species 1 is `round(x1 n)`; an empty species is left out.
+    pub fn bidisperse_equal_volume(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Params {
+        Params::with_species(equal_volume_species(n, gamma1, gamma2, x1))
+    }
+
+    /// Sets `max_iter` to the default for the current `n_tau`: `64 N_τ + 10⁴`
+    /// (the first step alone would shrink the particles to nothing in `2 N_τ`).
+    pub fn with_default_max_iter(mut self) -> Params {
+        self.max_iter = default_max_iter(self.n_tau);
+        self
+    }
+
+    /// Total number of particles.
+    pub fn n(&self) -> usize {
+        self.species.iter().map(|s| s.count).sum()
+    }
+
+    /// Checks every parameter and returns the validated scene.
+    pub fn validate(&self) -> Result<Scene, ParamError> {
+        if self.species.is_empty() {
+            return Err(ParamError::NoSpecies);
+        }
+        finite("eta0", self.eta0)?;
+        finite("eps", self.eps)?;
+        finite("eps_r", self.eps_r)?;
+        finite("n_tau", self.n_tau)?;
+        finite("growth.g0", self.growth.g0)?;
+        finite("growth.tol", self.growth.tol)?;
+        if !(self.eta0 > 0.0 && self.eta0 <= 1.0) {
+            return Err(range("eta0", self.eta0, "in (0, 1]"));
+        }
+        if self.eps <= 0.0 {
+            return Err(range("eps", self.eps, "> 0"));
+        }
+        if self.eps_r < 0.0 {
+            return Err(range("eps_r", self.eps_r, ">= 0"));
+        }
+        if self.n_tau < 1.0 {
+            return Err(range("n_tau", self.n_tau, ">= 1"));
+        }
+        if self.max_iter == 0 {
+            return Err(range("max_iter", 0.0, ">= 1"));
+        }
+        if self.history_stride == 0 {
+            return Err(range("history_stride", 0.0, ">= 1"));
+        }
+        if self.growth.g0 < 0.0 {
+            return Err(range("growth.g0", self.growth.g0, ">= 0"));
+        }
+        if self.growth.g0 > 0.0 {
+            if self.growth.tol <= 0.0 {
+                return Err(range("growth.tol", self.growth.tol, "> 0"));
+            }
+            if self.growth.max_iter == 0 {
+                return Err(range("growth.max_iter", 0.0, ">= 1"));
+            }
+        }
+        for (k, s) in self.species.iter().enumerate() {
+            let name = |p: &str| format!("species[{k}].{p}");
+            if !s.gamma.is_finite() {
+                return Err(ParamError::NonFinite { param: name("gamma"), value: s.gamma });
+            }
+            if !s.diameter.is_finite() {
+                return Err(ParamError::NonFinite { param: name("diameter"), value: s.diameter });
+            }
+            if s.gamma < 0.0 {
+                return Err(ParamError::OutOfRange { param: name("gamma"), value: s.gamma, expected: ">= 0" });
+            }
+            if s.diameter <= 0.0 {
+                return Err(ParamError::OutOfRange {
+                    param: name("diameter"),
+                    value: s.diameter,
+                    expected: "> 0",
+                });
+            }
+            if s.count == 0 {
+                return Err(ParamError::OutOfRange { param: name("count"), value: 0.0, expected: ">= 1" });
+            }
+        }
+        let n = self.n();
+        if n < 2 {
+            return Err(ParamError::TooFew { n });
+        }
+        if n > MAX_PARTICLES {
+            return Err(ParamError::TooMany { n, max: MAX_PARTICLES });
+        }
+        let volume: f64 = self.species.iter().map(|s| s.count as f64 * s.volume()).sum();
+        let box_len = (volume / self.eta0).cbrt();
+        let longest = self.species.iter().map(Species::extent).fold(0.0, f64::max);
+        if !(longest < box_len / 2.0) || !box_len.is_finite() {
+            let (gamma, min_n) = min_n_eq17(&self.species, self.eta0);
+            return Err(ParamError::BoxTooSmall { n, gamma, eta0: self.eta0, longest, box_len, min_n });
+        }
+        let d_min = self.species.iter().map(|s| s.diameter).fold(f64::INFINITY, f64::min);
+        let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
+        Ok(Scene {
+            params: self.clone(),
+            box_len,
+            n,
+            has_rods: self.species.iter().any(|s| s.gamma > 0.0),
+            polydisperse: d_min != d_max,
+            d_min,
+            d_max,
+        })
+    }
+}
+
+/// The default iteration limit for a contraction parameter: `64 N_τ + 10⁴`.
+pub fn default_max_iter(n_tau: f64) -> u64 {
+    if n_tau.is_finite() && n_tau > 0.0 {
+        (64.0 * n_tau).min(1e15) as u64 + 10_000
+    } else {
+        10_000
+    }
+}
+
+/// The species of a bidisperse equal-volume mixture (see [`Params::bidisperse_equal_volume`]).
+pub fn equal_volume_species(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Vec<Species> {
+    let n1 = ((x1 * n as f64).round().max(0.0) as usize).min(n);
+    let d2 = ((1.0 + 1.5 * gamma1) / (1.0 + 1.5 * gamma2)).cbrt();
+    let mut out = Vec::new();
+    if n1 > 0 {
+        out.push(Species { count: n1, gamma: gamma1, diameter: 1.0 });
+    }
+    if n - n1 > 0 {
+        out.push(Species { count: n - n1, gamma: gamma2, diameter: d2 });
+    }
+    out
+}
+
+/// The smallest `N` that eq. (17) allows for these species (their number fractions kept)
+/// at nominal density `eta0`, and the aspect ratio of the longest species. For one species
+/// this is the first integer above `48 (γ+1)³ η0 / (π (1.5γ + 1))`.
+pub fn min_n_eq17(species: &[Species], eta0: f64) -> (f64, usize) {
+    let total: f64 = species.iter().map(|s| s.count as f64).sum::<f64>().max(1.0);
+    let mean_v: f64 = species.iter().map(|s| s.count as f64 / total * s.volume()).sum();
+    let (gamma, longest) = species
+        .iter()
+        .map(|s| (s.gamma, s.extent()))
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    // L³ = N mean_v / η0 > 8 longest³
+    let bound = 8.0 * longest.powi(3) * eta0 / mean_v;
+    let min_n = if bound.is_finite() { bound.floor() as usize + 1 } else { usize::MAX };
+    (gamma, min_n.max(2))
+}
+
+/// The largest nominal density eq. (17) allows for these species (strict upper bound).
+pub fn max_eta0(species: &[Species]) -> f64 {
+    let volume: f64 = species.iter().map(|s| s.count as f64 * s.volume()).sum();
+    let longest = species.iter().map(Species::extent).fold(0.0, f64::max);
+    volume / (8.0 * longest.powi(3))
+}
+
+fn finite(param: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ParamError::NonFinite { param: param.to_string(), value })
+    }
+}
+
+fn range(param: &str, value: f64, expected: &'static str) -> ParamError {
+    ParamError::OutOfRange { param: param.to_string(), value, expected }
+}
+
+/// Why a parameter set is refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParamError {
+    /// The scene has no species at all.
+    #[error("the scene has no particles: give at least one species")]
+    NoSpecies,
+    /// A parameter is NaN or infinite.
+    #[error("{param} = {value} is not a finite number")]
+    NonFinite {
+        /// Parameter name.
+        param: String,
+        /// Its value.
+        value: f64,
+    },
+    /// A parameter lies outside its range.
+    #[error("{param} = {value} is out of range: it must be {expected}")]
+    OutOfRange {
+        /// Parameter name.
+        param: String,
+        /// Its value.
+        value: f64,
+        /// The valid range, in words.
+        expected: &'static str,
+    },
+    /// Fewer than two particles.
+    #[error("n = {n} is too small: a packing needs at least 2 particles")]
+    TooFew {
+        /// The number of particles asked for.
+        n: usize,
+    },
+    /// More particles than indices can address.
+    #[error("n = {n} is too large: at most {max} particles")]
+    TooMany {
+        /// The number of particles asked for.
+        n: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// Eq. (17): the longest particle must be shorter than half the box.
+    #[error(
+        "n = {n} breaks eq. (17) for gamma = {gamma} at eta0 = {eta0}: the longest particle \
+         ({longest:.4}) must be shorter than half the box (L/2 = {half:.4}); the smallest valid n \
+         is {min_n} (or lower eta0)",
+        half = box_len / 2.0
+    )]
+    BoxTooSmall {
+        /// The number of particles asked for.
+        n: usize,
+        /// Aspect ratio of the longest species.
+        gamma: f64,
+        /// The nominal density.
+        eta0: f64,
+        /// Length `d (1 + γ)` of the longest particle.
+        longest: f64,
+        /// The box edge these parameters give.
+        box_len: f64,
+        /// The smallest `n` eq. (17) allows.
+        min_n: usize,
+    },
+}
+
+/// A validated scene: parameters plus what follows from them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub(crate) params: Params,
+    pub(crate) box_len: f64,
+    pub(crate) n: usize,
+    pub(crate) has_rods: bool,
+    pub(crate) polydisperse: bool,
+    pub(crate) d_min: f64,
+    pub(crate) d_max: f64,
+}
+
+impl Scene {
+    /// The parameters it was made from.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// Number of particles.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+    /// Box edge `L`.
+    pub fn box_len(&self) -> f64 {
+        self.box_len
+    }
+    /// Whether any species has `γ > 0`.
+    pub fn has_rods(&self) -> bool {
+        self.has_rods
+    }
+    /// Whether the diameters differ (eq. 6 instead of eq. 4).
+    pub fn polydisperse(&self) -> bool {
+        self.polydisperse
+    }
+    /// Whether rotations run (`ε_r > 0` and some rods).
+    pub fn rotates(&self) -> bool {
+        self.has_rods && self.params.eps_r > 0.0
+    }
+    /// Whether the growth phase runs (rods and `g_0 > 0`).
+    pub fn grows(&self) -> bool {
+        self.has_rods && self.params.growth.g0 > 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq17_matches_the_paper_formula() {
+        for &(gamma, eta0) in &[(0.0, 0.8), (0.4, 0.8), (20.0, 0.4), (80.0, 0.2)] {
+            let (_, min_n) = min_n_eq17(&[Species { count: 1, gamma, diameter: 1.0 }], eta0);
+            let formula = 48.0 * (gamma + 1.0_f64).powi(3) * eta0 / (PI * (1.5 * gamma + 1.0));
+            assert_eq!(min_n, (formula.floor() as usize + 1).max(2), "gamma {gamma}");
+            // min_n validates, min_n - 1 does not (when above 2)
+            let mut p = Params::monodisperse(min_n, gamma);
+            p.eta0 = eta0;
+            assert!(p.validate().is_ok(), "gamma {gamma} n {min_n}");
+            if min_n > 2 {
+                p.species[0].count = min_n - 1;
+                assert!(matches!(p.validate(), Err(ParamError::BoxTooSmall { .. })));
+            }
+        }
+    }
+
+    #[test]
+    fn box_too_small_names_n_and_min_n() {
+        let mut p = Params::monodisperse(2000, 20.0);
+        p.eta0 = 0.8;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("n = 2000") && e.contains("smallest valid n is 3652"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let cases: Vec<(Box<dyn Fn(&mut Params)>, &str)> = vec![
+            (Box::new(|p| p.eps = 0.0), "eps = 0"),
+            (Box::new(|p| p.eps = f64::NAN), "eps = NaN"),
+            (Box::new(|p| p.eps_r = -1.0), "eps_r = -1"),
+            (Box::new(|p| p.eta0 = 1.5), "eta0 = 1.5"),
+            (Box::new(|p| p.eta0 = f64::INFINITY), "eta0 = inf"),
+            (Box::new(|p| p.species[0].gamma = -0.5), "species[0].gamma = -0.5"),
+            (Box::new(|p| p.species[0].diameter = -1.0), "species[0].diameter = -1"),
+            (Box::new(|p| p.species[0].count = 0), "species[0].count"),
+            (Box::new(|p| p.species[0].count = 1), "n = 1"),
+            (Box::new(|p| p.n_tau = 0.5), "n_tau = 0.5"),
+        ];
+        for (f, want) in cases {
+            let mut p = Params::monodisperse(100, 0.4);
+            f(&mut p);
+            let e = p.validate().unwrap_err().to_string();
+            assert!(e.contains(want), "{e} lacks {want}");
+        }
+    }
+
+    #[test]
+    fn equal_volume_mixture() {
+        let s = equal_volume_species(100, 0.4, 2.0, 0.3);
+        assert_eq!(s.len(), 2);
+        assert_eq!(s[0].count + s[1].count, 100);
+        assert_eq!(s[0].count, 30);
+        assert!((s[0].volume() - s[1].volume()).abs() < 1e-12);
+        assert_eq!(equal_volume_species(10, 0.4, 2.0, 1.0).len(), 1);
+    }
+}

@@ -1,0 +1,1 @@
+//! Placeholder: the scheduler crate is being written (issue 3).
