@@ -73,20 +73,10 @@ pub fn params(a: &PackArgs) -> Params {
     p.growth = Growth { g0: a.growth_g0, max_iter: a.growth_iter, tol: a.growth_tol };
     p.eta0 = match a.eta0 {
         Some(e) => e,
-        None => default_eta0(&p),
+        None => fbpack_kernel::scene::auto_eta0(&p.species),
     };
     p.max_iter = a.max_iter.unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(a.n_tau));
     p
-}
-
-/// 0.8, or 95 % of the largest value eq. (17) allows when that is lower.
-pub fn default_eta0(p: &Params) -> f64 {
-    let max = fbpack_kernel::max_eta0(&p.species);
-    if max.is_finite() && max > 0.0 {
-        fbpack_kernel::scene::DEFAULT_ETA0.min(0.95 * max)
-    } else {
-        fbpack_kernel::scene::DEFAULT_ETA0
-    }
 }
 
 /// Runs `fbpack pack`.

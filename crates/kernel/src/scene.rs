@@ -257,6 +257,17 @@ pub fn min_n_eq17(species: &[Species], eta0: f64) -> (f64, usize) {
     (gamma, min_n.max(2))
 }
 
+/// The default nominal density: [`DEFAULT_ETA0`], or 95 % of the largest value eq. (17)
+/// allows for these species when that is lower (long rods at a fixed N).
+pub fn auto_eta0(species: &[Species]) -> f64 {
+    let max = max_eta0(species);
+    if max.is_finite() && max > 0.0 {
+        DEFAULT_ETA0.min(0.95 * max)
+    } else {
+        DEFAULT_ETA0
+    }
+}
+
 /// The largest nominal density eq. (17) allows for these species (strict upper bound).
 pub fn max_eta0(species: &[Species]) -> f64 {
     let volume: f64 = species.iter().map(|s| s.count as f64 * s.volume()).sum();
