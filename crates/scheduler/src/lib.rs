@@ -1,1 +1,18 @@
-//! Placeholder: the scheduler crate is being written (issue 3).
+//! # fbpack-scheduler
+//!
+//! Parameter studies of force-biased packings: sweep files ([`sweep`]), their expansion
+//! into jobs ([`grid`], [`job`]), a SQLite store of jobs, checkpoints and results
+//! ([`store`]), a bounded worker pool that runs them ([`pool`]) and per-grid-point
+//! aggregates ([`query`]).
+//!
+//! **Architecture invariant:** this is the only crate that knows about SQLite; it never
+//! touches the terminal (the CLI renders what [`pool::Event`]s and rows it gets).
+
+#![warn(missing_docs)]
+
+pub mod grid;
+pub mod job;
+pub mod sweep;
+
+pub use job::{JobParams, JobSpec};
+pub use sweep::{Param, Study, SweepError};

@@ -1,0 +1,235 @@
+//! Jobs: one fully resolved parameter set plus a seed, its canonical text and its id.
+//!
+//! The id is the SHA-256 of the canonical serialisation ([`JobParams::canonical`]), so
+//! the same parameters always give the same job, whichever study or grid produced them.
+
+use fbpack_kernel::{Growth, Params};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// Version of the canonical serialisation. Bumping it changes every job id: never do it
+/// for a change that keeps results the same.
+pub const CANONICAL_FORMAT: u32 = 1;
+
+/// History stride every job uses (a point every this many iterations).
+pub const HISTORY_STRIDE: u64 = 50;
+
+/// Every parameter of one packing, resolved to numbers (no "auto" left).
+///
+/// The field order is the canonical order; `gamma2` and `x1` are present only for a
+/// two-species mixture.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JobParams {
+    /// Canonical format version ([`CANONICAL_FORMAT`]).
+    pub format: u32,
+    /// Number of particles.
+    pub n: u64,
+    /// Aspect ratio of species 1.
+    pub gamma1: f64,
+    /// Aspect ratio of species 2 (equal particle volume), if a mixture.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma2: Option<f64>,
+    /// Number fraction of species 1, if a mixture.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x1: Option<f64>,
+    /// Translation factor ε.
+    pub eps: f64,
+    /// Rotation factor ε_r.
+    pub eps_r: f64,
+    /// Contraction parameter N_τ.
+    pub n_tau: f64,
+    /// Nominal initial density η_0.
+    pub eta0: f64,
+    /// Iteration limit.
+    pub max_iter: u64,
+    /// Growth phase: first growth factor (0 = off).
+    pub growth_g0: f64,
+    /// Growth phase: iterations per attempt.
+    pub growth_iter: u64,
+    /// Growth phase: stop below this factor.
+    pub growth_tol: f64,
+    /// History stride ([`HISTORY_STRIDE`]).
+    pub history_stride: u64,
+    /// Seed of the initial configuration.
+    pub seed: u64,
+}
+
+impl JobParams {
+    /// The kernel parameters of this job.
+    pub fn to_kernel(&self) -> Params {
+        let n = self.n as usize;
+        let mut p = match self.gamma2 {
+            Some(g2) => Params::bidisperse_equal_volume(n, self.gamma1, g2, self.x1.unwrap_or(0.5)),
+            None => Params::monodisperse(n, self.gamma1),
+        };
+        p.eps = self.eps;
+        p.eps_r = self.eps_r;
+        p.n_tau = self.n_tau;
+        p.eta0 = self.eta0;
+        p.max_iter = self.max_iter;
+        p.growth = Growth { g0: self.growth_g0, max_iter: self.growth_iter, tol: self.growth_tol };
+        p.history_stride = self.history_stride;
+        p
+    }
+
+    /// The canonical serialisation: compact JSON, fields in declaration order, every
+    /// float written as the shortest text that reads back to the same bits, `-0.0`
+    /// written as `0.0`.
+    pub fn canonical(&self) -> String {
+        let mut c = self.clone();
+        for x in [&mut c.gamma1, &mut c.eps, &mut c.eps_r, &mut c.n_tau, &mut c.eta0, &mut c.growth_g0, &mut c.growth_tol] {
+            *x = positive_zero(*x);
+        }
+        c.gamma2 = c.gamma2.map(positive_zero);
+        c.x1 = c.x1.map(positive_zero);
+        serde_json::to_string(&c).expect("JobParams serialises (finite floats)")
+    }
+
+    /// Reads a canonical serialisation back.
+    pub fn from_canonical(text: &str) -> Result<JobParams, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+
+    /// Largest aspect ratio of the job's species.
+    pub fn max_gamma(&self) -> f64 {
+        self.gamma2.map_or(self.gamma1, |g| g.max(self.gamma1))
+    }
+
+    /// A relative cost estimate used to run the longest jobs first: `N · N_τ · (1 + γ_max)`
+    /// (iterations grow with `N_τ`, work per iteration with `N` and the number of neighbours
+    /// of a rod, which grows with its length). See [`COST_SECONDS_PER_UNIT`].
+    pub fn cost(&self) -> f64 {
+        self.n as f64 * self.n_tau * (1.0 + self.max_gamma())
+    }
+}
+
+/// CPU seconds per cost unit of [`JobParams::cost`], measured on the development machine
+/// (spheres, N = 500, N_τ = 1000, about 0.6 s of CPU each); used by `--dry-run` when the
+/// database holds no finished job to calibrate from.
+pub const COST_SECONDS_PER_UNIT: f64 = 1.2e-6;
+
+fn positive_zero(x: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else {
+        x
+    }
+}
+
+/// A job's id: lowercase hex SHA-256 of its canonical serialisation.
+pub fn job_id(canonical: &str) -> String {
+    let digest = Sha256::digest(canonical.as_bytes());
+    let mut s = String::with_capacity(64);
+    for b in digest.iter() {
+        s.push_str(&format!("{b:02x}"));
+    }
+    s
+}
+
+/// One job of a study: its parameters, canonical text, id and cost estimate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobSpec {
+    /// [`job_id`] of `canonical`.
+    pub id: String,
+    /// [`JobParams::canonical`].
+    pub canonical: String,
+    /// The parameters.
+    pub params: JobParams,
+}
+
+impl JobSpec {
+    /// The job of these parameters.
+    pub fn new(params: JobParams) -> JobSpec {
+        let canonical = params.canonical();
+        JobSpec { id: job_id(&canonical), canonical, params }
+    }
+
+    /// The first 12 hex digits of the id, as shown to people.
+    pub fn short_id(&self) -> &str {
+        &self.id[..12]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> JobParams {
+        JobParams {
+            format: CANONICAL_FORMAT,
+            n: 500,
+            gamma1: 0.4,
+            gamma2: None,
+            x1: None,
+            eps: 0.1,
+            eps_r: 0.02,
+            n_tau: 1000.0,
+            eta0: 0.8,
+            max_iter: 74_000,
+            growth_g0: 0.0,
+            growth_iter: 200,
+            growth_tol: 1e-4,
+            history_stride: HISTORY_STRIDE,
+            seed: 3,
+        }
+    }
+
+    /// Guards the id of a job against accidental changes of the canonical form: a changed
+    /// id would make every existing database rerun every job.
+    #[test]
+    fn canonical_text_and_id_are_stable() {
+        let j = JobSpec::new(sample());
+        assert_eq!(
+            j.canonical,
+            r#"{"format":1,"n":500,"gamma1":0.4,"eps":0.1,"eps_r":0.02,"n_tau":1000.0,"eta0":0.8,"max_iter":74000,"growth_g0":0.0,"growth_iter":200,"growth_tol":0.0001,"history_stride":50,"seed":3}"#
+        );
+        // the id is the SHA-256 of exactly that text (checked against sha256sum)
+        assert_eq!(j.id, "537d3aae4f10e003aea189706d599e3f3e6b7c966870687248cdcf559f18a701");
+        assert_eq!(JobSpec::new(sample()).id, j.id);
+    }
+
+    #[test]
+    fn every_parameter_changes_the_id() {
+        let base = JobSpec::new(sample()).id;
+        let edits: Vec<Box<dyn Fn(&mut JobParams)>> = vec![
+            Box::new(|p| p.n += 1),
+            Box::new(|p| p.gamma1 = f64::from_bits(p.gamma1.to_bits() + 1)),
+            Box::new(|p| p.gamma2 = Some(0.4)),
+            Box::new(|p| p.eps = 0.2),
+            Box::new(|p| p.eps_r = 0.0),
+            Box::new(|p| p.n_tau = 1001.0),
+            Box::new(|p| p.eta0 = 0.7),
+            Box::new(|p| p.max_iter = 1),
+            Box::new(|p| p.growth_g0 = 0.1),
+            Box::new(|p| p.growth_iter = 201),
+            Box::new(|p| p.growth_tol = 1e-5),
+            Box::new(|p| p.seed = 4),
+        ];
+        for (k, edit) in edits.iter().enumerate() {
+            let mut p = sample();
+            edit(&mut p);
+            assert_ne!(JobSpec::new(p).id, base, "edit {k}");
+        }
+    }
+
+    #[test]
+    fn negative_zero_is_the_same_job() {
+        let mut p = sample();
+        p.gamma1 = -0.0;
+        let mut q = sample();
+        q.gamma1 = 0.0;
+        assert_eq!(JobSpec::new(p).id, JobSpec::new(q).id);
+    }
+
+    #[test]
+    fn canonical_round_trips_bit_for_bit() {
+        let mut p = sample();
+        p.eps = 0.1 + 0.2; // 0.30000000000000004
+        p.gamma2 = Some(1.0 / 3.0);
+        p.x1 = Some(0.3);
+        let back = JobParams::from_canonical(&p.canonical()).unwrap();
+        assert_eq!(back.eps.to_bits(), p.eps.to_bits());
+        assert_eq!(back.gamma2.unwrap().to_bits(), (1.0f64 / 3.0).to_bits());
+        assert_eq!(back, p);
+    }
+}

@@ -1,0 +1,703 @@
+//! Sweep files: a study as TOML, parsed and checked without touching any database.
+//!
+//! ```toml
+//! name = "fig3"
+//! description = "Packing density vs aspect ratio"
+//! replicas = 10            # seeds 0..9 for every grid point (or: seeds = [..])
+//! eps = 0.1                # a scalar is fixed for every job
+//! n = "auto"               # an integer, or the smallest N eq. (17) allows, at least 2000
+//! [grid]                   # every combination of these lists is a grid point
+//! gamma1 = [0.0, 0.4, 1.0]
+//! ```
+//!
+//! Instead of one `[grid]` table a file may give an array of tables `[[grid]]`: each is
+//! expanded on its own and the union is taken (duplicates removed). A value under a grid
+//! table overrides the top-level scalar of the same name; a scalar under a grid table is
+//! a list of one.
+//!
+//! [`Study::parse`] is pure (no I/O); [`Study::load`] reads a file; [`Study::expand`]
+//! (in `grid.rs`) turns a study into jobs.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::Path;
+
+use thiserror::Error;
+
+/// A parameter a sweep file may set, at top level or in a grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Param {
+    /// Number of particles (an integer or `"auto"`).
+    N,
+    /// Aspect ratio of species 1.
+    Gamma1,
+    /// Aspect ratio of species 2 (equal particle volume).
+    Gamma2,
+    /// Number fraction of species 1 (with `gamma2`).
+    X1,
+    /// Translation factor ε.
+    Eps,
+    /// Rotation factor ε_r.
+    EpsR,
+    /// Contraction parameter N_τ.
+    NTau,
+    /// Nominal initial density (a number or `"auto"`).
+    Eta0,
+    /// Seed of the initial configuration.
+    Seed,
+    /// Iteration limit (an integer or `"auto"`).
+    MaxIter,
+    /// Growth phase: first growth factor.
+    GrowthG0,
+    /// Growth phase: iterations per attempt.
+    GrowthIter,
+    /// Growth phase: stop below this factor.
+    GrowthTol,
+}
+
+/// What kind of value a parameter takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// A number (an integer is read as a float).
+    Float,
+    /// A number or the string "auto".
+    FloatOrAuto,
+    /// A non-negative integer.
+    Int,
+    /// A non-negative integer or the string "auto".
+    IntOrAuto,
+}
+
+impl Param {
+    /// Every parameter, in canonical order.
+    pub const ALL: [Param; 13] = [
+        Param::N,
+        Param::Gamma1,
+        Param::Gamma2,
+        Param::X1,
+        Param::Eps,
+        Param::EpsR,
+        Param::NTau,
+        Param::Eta0,
+        Param::Seed,
+        Param::MaxIter,
+        Param::GrowthG0,
+        Param::GrowthIter,
+        Param::GrowthTol,
+    ];
+
+    /// The key of the parameter in a sweep file (and its column in the database).
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::N => "n",
+            Param::Gamma1 => "gamma1",
+            Param::Gamma2 => "gamma2",
+            Param::X1 => "x1",
+            Param::Eps => "eps",
+            Param::EpsR => "eps_r",
+            Param::NTau => "n_tau",
+            Param::Eta0 => "eta0",
+            Param::Seed => "seed",
+            Param::MaxIter => "max_iter",
+            Param::GrowthG0 => "growth_g0",
+            Param::GrowthIter => "growth_iter",
+            Param::GrowthTol => "growth_tol",
+        }
+    }
+
+    /// The parameter of a key.
+    pub fn from_name(name: &str) -> Option<Param> {
+        Param::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Whether the parameter is an integer (as opposed to a float).
+    pub fn is_integer(self) -> bool {
+        matches!(self.kind(), Kind::Int | Kind::IntOrAuto)
+    }
+
+    fn kind(self) -> Kind {
+        match self {
+            Param::N | Param::MaxIter => Kind::IntOrAuto,
+            Param::Eta0 => Kind::FloatOrAuto,
+            Param::Seed | Param::GrowthIter => Kind::Int,
+            _ => Kind::Float,
+        }
+    }
+
+    fn expected_type(self) -> &'static str {
+        match self.kind() {
+            Kind::Float => "a number",
+            Kind::FloatOrAuto => "a number or \"auto\"",
+            Kind::Int => "a non-negative integer",
+            Kind::IntOrAuto => "a non-negative integer or \"auto\"",
+        }
+    }
+
+    /// Checks the range of a value; `Err` holds the valid range in words.
+    fn check(self, v: Value) -> Result<(), &'static str> {
+        const MAX_N: u64 = fbpack_kernel::scene::MAX_PARTICLES as u64;
+        let (ok, expected) = match (self, v) {
+            (_, Value::Auto) => (true, ""),
+            (Param::N, Value::Int(n)) => ((2..=MAX_N).contains(&n), "in 2..=50000000"),
+            (Param::Gamma1 | Param::Gamma2 | Param::EpsR | Param::GrowthG0, Value::Float(x)) => {
+                (x.is_finite() && x >= 0.0, "a finite number >= 0")
+            }
+            (Param::X1, Value::Float(x)) => ((0.0..=1.0).contains(&x), "in [0, 1]"),
+            (Param::Eps | Param::GrowthTol, Value::Float(x)) => (x.is_finite() && x > 0.0, "a finite number > 0"),
+            (Param::NTau, Value::Float(x)) => (x.is_finite() && x >= 1.0, "a finite number >= 1"),
+            (Param::Eta0, Value::Float(x)) => (x > 0.0 && x <= 1.0, "in (0, 1]"),
+            (Param::Seed, Value::Int(n)) => (n <= i64::MAX as u64, "<= 9223372036854775807"),
+            (Param::MaxIter | Param::GrowthIter, Value::Int(n)) => ((1..=i64::MAX as u64).contains(&n), ">= 1"),
+            _ => (false, "of the right type"),
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(expected)
+        }
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One value of a parameter in a sweep file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    /// `"auto"`: resolved per job (n, eta0, max_iter).
+    Auto,
+    /// An integer parameter's value.
+    Int(u64),
+    /// A float parameter's value.
+    Float(f64),
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Auto => f.write_str("\"auto\""),
+            Value::Int(n) => write!(f, "{n}"),
+            Value::Float(x) => write!(f, "{x:?}"),
+        }
+    }
+}
+
+/// A value together with the key it came from (`eps`, `grid.gamma1`, `grid[2].n`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sourced {
+    /// The value.
+    pub value: Value,
+    /// The key it was given under, for error messages.
+    pub key: String,
+}
+
+/// One grid table: every combination of its lists is a grid point.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Grid {
+    /// The key prefix of the table (`grid` or `grid[k]`).
+    pub key: String,
+    /// Each parameter with its list of values, in canonical parameter order.
+    pub axes: Vec<(Param, Vec<Value>)>,
+}
+
+/// A parsed, checked sweep file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Study {
+    /// The study's name (`name = ...`), unique in a database.
+    pub name: String,
+    /// Free text (`description = ...`).
+    pub description: String,
+    /// Where the text came from (a path), for error messages.
+    pub origin: String,
+    /// The file's text, stored beside the study.
+    pub source: String,
+    /// The seeds of every grid point (from `replicas` or `seeds`), or `None` when `seed`
+    /// is given as a parameter.
+    pub seeds: Option<Vec<u64>>,
+    /// Top-level scalars.
+    pub fixed: BTreeMap<Param, Value>,
+    /// The grid tables (none: one grid point).
+    pub grids: Vec<Grid>,
+}
+
+/// Most jobs one study may expand to.
+pub const MAX_JOBS: u64 = 2_000_000;
+
+/// Why a sweep file is refused. Every variant names the file (`origin`) and, where
+/// there is one, the key and the value.
+#[derive(Debug, Error)]
+pub enum SweepError {
+    /// The file could not be read.
+    #[error("{origin}: cannot read the sweep file: {source}")]
+    Io {
+        /// The path.
+        origin: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The text is not TOML.
+    #[error("{origin}: not a valid TOML file: {message}")]
+    Toml {
+        /// The path.
+        origin: String,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// A key the format does not know.
+    #[error("{origin}: unknown key `{key}`{hint}")]
+    UnknownKey {
+        /// The path.
+        origin: String,
+        /// The key.
+        key: String,
+        /// A suggestion, or the list of valid keys (starting with ": ").
+        hint: String,
+    },
+    /// A required key is missing.
+    #[error("{origin}: missing key `{key}` ({what})")]
+    Missing {
+        /// The path.
+        origin: String,
+        /// The key.
+        key: String,
+        /// What it is for.
+        what: &'static str,
+    },
+    /// A value of the wrong type.
+    #[error("{origin}: key `{key}`: {value} is not {expected}")]
+    WrongType {
+        /// The path.
+        origin: String,
+        /// The key.
+        key: String,
+        /// The value as written in TOML.
+        value: String,
+        /// The type it should have, in words.
+        expected: String,
+    },
+    /// A value out of its range.
+    #[error("{origin}: key `{key}`: {value} is out of range: it must be {expected}")]
+    OutOfRange {
+        /// The path.
+        origin: String,
+        /// The key.
+        key: String,
+        /// The value.
+        value: String,
+        /// The valid range, in words.
+        expected: String,
+    },
+    /// A grid table or list without values.
+    #[error("{origin}: key `{key}`: empty grid: {why}")]
+    EmptyGrid {
+        /// The path.
+        origin: String,
+        /// The key (`grid`, `grid.gamma1`).
+        key: String,
+        /// What is empty.
+        why: &'static str,
+    },
+    /// Two keys that exclude each other.
+    #[error("{origin}: key `{key}` conflicts with `{other}`: {why}")]
+    Conflict {
+        /// The path.
+        origin: String,
+        /// The key.
+        key: String,
+        /// The other key.
+        other: String,
+        /// Why, in words.
+        why: &'static str,
+    },
+    /// The grid expands to too many jobs.
+    #[error("{origin}: key `grid`: the study expands to {count} jobs, more than the limit of {max}")]
+    TooManyJobs {
+        /// The path.
+        origin: String,
+        /// The number of jobs (saturated at `u64::MAX`).
+        count: u64,
+        /// [`MAX_JOBS`].
+        max: u64,
+    },
+    /// A grid point the kernel refuses (e.g. an `n` that breaks eq. 17).
+    #[error("{origin}: key `{key}` = {value}: {source} (at grid point {point})")]
+    Invalid {
+        /// The path.
+        origin: String,
+        /// The key responsible.
+        key: String,
+        /// Its value.
+        value: String,
+        /// The grid point, as `name = value` pairs.
+        point: String,
+        /// The kernel's message.
+        source: fbpack_kernel::ParamError,
+    },
+}
+
+impl SweepError {
+    /// The key the error is about, if any.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            SweepError::Io { .. } | SweepError::Toml { .. } => None,
+            SweepError::TooManyJobs { .. } => Some("grid"),
+            SweepError::UnknownKey { key, .. }
+            | SweepError::Missing { key, .. }
+            | SweepError::WrongType { key, .. }
+            | SweepError::OutOfRange { key, .. }
+            | SweepError::EmptyGrid { key, .. }
+            | SweepError::Conflict { key, .. }
+            | SweepError::Invalid { key, .. } => Some(key),
+        }
+    }
+}
+
+const TOP_KEYS: [&str; 5] = ["name", "description", "replicas", "seeds", "grid"];
+
+fn unknown(origin: &str, key: &str, prefix: &str) -> SweepError {
+    let bare = key.rsplit('.').next().unwrap_or(key);
+    let mut valid: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
+    if prefix.is_empty() {
+        valid.extend(TOP_KEYS);
+    }
+    let best = valid.iter().map(|v| edit_distance(v, bare)).min().unwrap_or(usize::MAX);
+    let close: Vec<String> = valid.iter().filter(|v| best <= 2 && edit_distance(v, bare) == best).map(|c| format!("`{prefix}{c}`")).collect();
+    let hint = if close.is_empty() {
+        format!(": the keys are {}", valid.join(", "))
+    } else {
+        format!(" (did you mean {}?)", close.join(" or "))
+    };
+    SweepError::UnknownKey { origin: origin.to_string(), key: key.to_string(), hint }
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur.push((prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1));
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+fn show(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => format!("{s:?}"),
+        toml::Value::Array(a) if a.len() > 8 => format!("[{}, ...] ({} values)", a.iter().take(3).map(show).collect::<Vec<_>>().join(", "), a.len()),
+        other => other.to_string(),
+    }
+}
+
+/// Reads one scalar value of a parameter.
+fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, SweepError> {
+    let wrong = |expected: String| SweepError::WrongType { origin: origin.into(), key: key.into(), value: show(v), expected };
+    let value = match (p.kind(), v) {
+        (Kind::FloatOrAuto | Kind::IntOrAuto, toml::Value::String(s)) if s == "auto" => Value::Auto,
+        (Kind::Float | Kind::FloatOrAuto, toml::Value::Float(x)) => Value::Float(*x),
+        (Kind::Float | Kind::FloatOrAuto, toml::Value::Integer(i)) => Value::Float(*i as f64),
+        (Kind::Int | Kind::IntOrAuto, toml::Value::Integer(i)) => {
+            if *i < 0 {
+                return Err(SweepError::OutOfRange {
+                    origin: origin.into(),
+                    key: key.into(),
+                    value: i.to_string(),
+                    expected: ">= 0".into(),
+                });
+            }
+            Value::Int(*i as u64)
+        }
+        (_, toml::Value::Array(_)) => {
+            return Err(wrong(format!("{} (a list of values belongs under [grid])", p.expected_type())));
+        }
+        _ => return Err(wrong(p.expected_type().to_string())),
+    };
+    p.check(value).map_err(|expected| SweepError::OutOfRange {
+        origin: origin.into(),
+        key: key.into(),
+        value: value.to_string(),
+        expected: expected.into(),
+    })?;
+    Ok(value)
+}
+
+fn string(origin: &str, key: &str, v: &toml::Value) -> Result<String, SweepError> {
+    match v {
+        toml::Value::String(s) => Ok(s.clone()),
+        other => Err(SweepError::WrongType { origin: origin.into(), key: key.into(), value: show(other), expected: "a string".into() }),
+    }
+}
+
+fn grid_table(origin: &str, prefix: &str, t: &toml::Table) -> Result<Grid, SweepError> {
+    if t.is_empty() {
+        return Err(SweepError::EmptyGrid { origin: origin.into(), key: prefix.into(), why: "the table lists no parameter" });
+    }
+    let mut axes = Vec::new();
+    for (k, v) in t {
+        let key = format!("{prefix}.{k}");
+        let p = Param::from_name(k).ok_or_else(|| unknown(origin, &key, &format!("{prefix}.")))?;
+        let values = match v {
+            toml::Value::Array(items) => {
+                if items.is_empty() {
+                    return Err(SweepError::EmptyGrid { origin: origin.into(), key, why: "the list has no values" });
+                }
+                let mut out: Vec<Value> = Vec::with_capacity(items.len());
+                for (i, item) in items.iter().enumerate() {
+                    let x = scalar(origin, &format!("{key}[{i}]"), p, item)?;
+                    if !out.contains(&x) {
+                        out.push(x);
+                    }
+                }
+                out
+            }
+            other => vec![scalar(origin, &key, p, other)?],
+        };
+        axes.push((p, values));
+    }
+    axes.sort_by_key(|(p, _)| *p);
+    Ok(Grid { key: prefix.to_string(), axes })
+}
+
+impl Study {
+    /// Parses and checks the text of a sweep file. `origin` names it in errors. Pure: no
+    /// I/O. Does not resolve grid points: [`Study::expand`] does, and reports the points
+    /// the kernel refuses.
+    pub fn parse(text: &str, origin: &str) -> Result<Study, SweepError> {
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| SweepError::Toml { origin: origin.into(), message: e.to_string().trim_end().to_string() })?;
+        let mut name = None;
+        let mut description = String::new();
+        let mut replicas: Option<u64> = None;
+        let mut seeds: Option<Vec<u64>> = None;
+        let mut fixed = BTreeMap::new();
+        let mut grids = Vec::new();
+        for (k, v) in &table {
+            match k.as_str() {
+                "name" => {
+                    let s = string(origin, k, v)?;
+                    if s.trim().is_empty() {
+                        return Err(SweepError::OutOfRange {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            value: show(v),
+                            expected: "a non-empty string".into(),
+                        });
+                    }
+                    name = Some(s);
+                }
+                "description" => description = string(origin, k, v)?,
+                "replicas" => match v {
+                    toml::Value::Integer(r) if (1..=MAX_JOBS as i64).contains(r) => replicas = Some(*r as u64),
+                    toml::Value::Integer(r) => {
+                        return Err(SweepError::OutOfRange {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            value: r.to_string(),
+                            expected: format!("in 1..={MAX_JOBS}"),
+                        })
+                    }
+                    other => {
+                        return Err(SweepError::WrongType {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            value: show(other),
+                            expected: "a positive integer".into(),
+                        })
+                    }
+                },
+                "seeds" => {
+                    let toml::Value::Array(items) = v else {
+                        return Err(SweepError::WrongType {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            value: show(v),
+                            expected: "a list of non-negative integers".into(),
+                        });
+                    };
+                    if items.is_empty() {
+                        return Err(SweepError::EmptyGrid { origin: origin.into(), key: k.clone(), why: "the list of seeds is empty" });
+                    }
+                    let mut out = Vec::new();
+                    for (i, item) in items.iter().enumerate() {
+                        let Value::Int(s) = scalar(origin, &format!("seeds[{i}]"), Param::Seed, item)? else {
+                            unreachable!("seed is an integer parameter")
+                        };
+                        if !out.contains(&s) {
+                            out.push(s);
+                        }
+                    }
+                    seeds = Some(out);
+                }
+                "grid" => match v {
+                    toml::Value::Table(t) => grids.push(grid_table(origin, "grid", t)?),
+                    toml::Value::Array(tables) => {
+                        if tables.is_empty() {
+                            return Err(SweepError::EmptyGrid { origin: origin.into(), key: k.clone(), why: "no [[grid]] table" });
+                        }
+                        for (i, t) in tables.iter().enumerate() {
+                            let key = format!("grid[{i}]");
+                            let toml::Value::Table(t) = t else {
+                                return Err(SweepError::WrongType {
+                                    origin: origin.into(),
+                                    key,
+                                    value: show(t),
+                                    expected: "a table".into(),
+                                });
+                            };
+                            grids.push(grid_table(origin, &key, t)?);
+                        }
+                    }
+                    other => {
+                        return Err(SweepError::WrongType {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            value: show(other),
+                            expected: "a table [grid] or tables [[grid]]".into(),
+                        })
+                    }
+                },
+                _ => {
+                    let p = Param::from_name(k).ok_or_else(|| unknown(origin, k, ""))?;
+                    fixed.insert(p, scalar(origin, k, p, v)?);
+                }
+            }
+        }
+        let name = name.ok_or_else(|| SweepError::Missing { origin: origin.into(), key: "name".into(), what: "the study's name" })?;
+        if replicas.is_some() && seeds.is_some() {
+            return Err(SweepError::Conflict {
+                origin: origin.into(),
+                key: "seeds".into(),
+                other: "replicas".into(),
+                why: "give one of them",
+            });
+        }
+        let seed_key = fixed
+            .contains_key(&Param::Seed)
+            .then(|| "seed".to_string())
+            .or_else(|| grids.iter().find(|g| g.axes.iter().any(|(p, _)| *p == Param::Seed)).map(|g| format!("{}.seed", g.key)));
+        let seeds = match (seed_key, replicas, seeds) {
+            (Some(key), Some(_), _) => {
+                return Err(SweepError::Conflict {
+                    origin: origin.into(),
+                    key,
+                    other: "replicas".into(),
+                    why: "seeds come either from `replicas`/`seeds` or from the parameter `seed`",
+                })
+            }
+            (Some(key), _, Some(_)) => {
+                return Err(SweepError::Conflict {
+                    origin: origin.into(),
+                    key,
+                    other: "seeds".into(),
+                    why: "seeds come either from `replicas`/`seeds` or from the parameter `seed`",
+                })
+            }
+            (Some(_), None, None) => None,
+            (None, Some(r), _) => Some((0..r).collect()),
+            (None, None, Some(s)) => Some(s),
+            (None, None, None) => Some(vec![0]),
+        };
+        let study = Study { name, description, origin: origin.to_string(), source: text.to_string(), seeds, fixed, grids };
+        let count = study.job_count_bound();
+        if count > MAX_JOBS {
+            return Err(SweepError::TooManyJobs { origin: origin.into(), count, max: MAX_JOBS });
+        }
+        Ok(study)
+    }
+
+    /// Reads and parses a sweep file.
+    pub fn load(path: &Path) -> Result<Study, SweepError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Io { origin: origin.clone(), source })?;
+        Study::parse(&text, &origin)
+    }
+
+    /// An upper bound of the number of jobs (before duplicates are removed), saturating.
+    pub fn job_count_bound(&self) -> u64 {
+        let seeds = self.seeds.as_ref().map_or(1, |s| s.len() as u64);
+        let points = if self.grids.is_empty() {
+            1
+        } else {
+            self.grids
+                .iter()
+                .map(|g| g.axes.iter().fold(1u64, |a, (_, v)| a.saturating_mul(v.len() as u64)))
+                .fold(0u64, u64::saturating_add)
+        };
+        points.saturating_mul(seeds)
+    }
+
+    /// The parameters some grid table varies (more than one value over all grid points),
+    /// in canonical order; `seed` is never among them.
+    pub fn grid_keys(&self) -> Vec<Param> {
+        let mut values: BTreeMap<Param, Vec<Value>> = BTreeMap::new();
+        for g in &self.grids {
+            for (p, vs) in &g.axes {
+                let e = values.entry(*p).or_default();
+                for v in vs {
+                    if !e.contains(v) {
+                        e.push(*v);
+                    }
+                }
+            }
+        }
+        for g in &self.grids {
+            // a parameter some table leaves out takes the top-level value (or default) there
+            for p in values.clone().keys() {
+                if !g.axes.iter().any(|(q, _)| q == p) {
+                    let v = self.fixed.get(p).copied().unwrap_or(Value::Auto);
+                    let e = values.get_mut(p).expect("present");
+                    if !e.contains(&v) {
+                        e.push(v);
+                    }
+                }
+            }
+        }
+        values.into_iter().filter(|(p, v)| *p != Param::Seed && v.len() > 1).map(|(p, _)| p).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_for_misspelt_keys() {
+        let e = Study::parse("name = \"x\"\ngama1 = 0.4\n", "t.toml").unwrap_err().to_string();
+        assert!(e.contains("unknown key `gama1`") && e.contains("did you mean `gamma1`"), "{e}");
+        let e = Study::parse("name = \"x\"\n[grid]\nepsr = [0.1]\n", "t.toml").unwrap_err().to_string();
+        assert!(e.contains("`grid.epsr`") && e.contains("`grid.eps_r`"), "{e}");
+        let e = Study::parse("name = \"x\"\ntemperature = 3\n", "t.toml").unwrap_err().to_string();
+        assert!(e.contains("the keys are n, gamma1"), "{e}");
+    }
+
+    #[test]
+    fn edit_distance_counts_edits() {
+        assert_eq!(edit_distance("gamma1", "gamma1"), 0);
+        assert_eq!(edit_distance("gama1", "gamma1"), 1);
+        assert_eq!(edit_distance("eps_r", "epsr"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn job_count_bound_saturates() {
+        let s = Study::parse("name = \"x\"\nreplicas = 3\n[[grid]]\ngamma1 = [0, 1]\neps = [0.1, 0.2]\n[[grid]]\ngamma1 = 5\n", "t")
+            .unwrap();
+        assert_eq!(s.job_count_bound(), (4 + 1) * 3);
+        let e = Study::parse("name = \"x\"\nreplicas = 2000000\n[grid]\ngamma1 = [0, 1]\n", "t").unwrap_err();
+        assert!(matches!(e, SweepError::TooManyJobs { count: 4_000_000, .. }), "{e}");
+    }
+
+    #[test]
+    fn grid_keys_are_the_varied_parameters() {
+        let s = Study::parse("name = \"x\"\nn = 500\n[[grid]]\ngamma1 = [0, 1]\n[[grid]]\ngamma1 = 40\nn = 6000\n", "t").unwrap();
+        assert_eq!(s.grid_keys(), vec![Param::N, Param::Gamma1]);
+        let s = Study::parse("name = \"x\"\n[grid]\ngamma1 = [0]\neps = [0.1, 0.2]\n", "t").unwrap();
+        assert_eq!(s.grid_keys(), vec![Param::Eps]);
+    }
+}
