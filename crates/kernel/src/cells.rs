@@ -49,7 +49,10 @@ pub struct PairList {
 impl PairList {
     /// An empty list that must be built before use.
     pub fn new() -> Self {
-        PairList { ref_scale: f64::NEG_INFINITY, ..Default::default() }
+        PairList {
+            ref_scale: f64::NEG_INFINITY,
+            ..Default::default()
+        }
     }
 
     /// Number of builds so far.
@@ -99,8 +102,18 @@ impl PairList {
         let l_max = g.len.iter().cloned().fold(0.0, f64::max);
         // Sample spacing: one diameter, or the whole shaft when that is shorter.
         let h = d_max.max(1e-300);
-        let pieces = |li: f64| if li <= h { 1usize } else { (li / h).ceil() as usize };
-        let e_max = if l_max <= h { 0.5 * l_max } else { 0.5 * l_max / pieces(l_max) as f64 };
+        let pieces = |li: f64| {
+            if li <= h {
+                1usize
+            } else {
+                (li / h).ceil() as usize
+            }
+        };
+        let e_max = if l_max <= h {
+            0.5 * l_max
+        } else {
+            0.5 * l_max / pieces(l_max) as f64
+        };
         let cutoff = d_max + skin + 2.0 * e_max;
         let ncell = (l / cutoff).floor() as usize;
 
@@ -181,7 +194,11 @@ impl PairList {
             cand.clear();
             for k in first[i]..first[i + 1] {
                 let c = cells[k];
-                let (cx, cy, cz) = ((c / (ncell * ncell)) as isize, ((c / ncell) % ncell) as isize, (c % ncell) as isize);
+                let (cx, cy, cz) = (
+                    (c / (ncell * ncell)) as isize,
+                    ((c / ncell) % ncell) as isize,
+                    (c % ncell) as isize,
+                );
                 for dx in -1..=1isize {
                     let x = (cx + dx).rem_euclid(nc);
                     for dy in -1..=1isize {

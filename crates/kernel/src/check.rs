@@ -37,11 +37,22 @@ impl std::fmt::Display for Overlap {
 fn pair_overlap(p: &Packing, i: usize, j: usize, rel_tol: f64) -> Option<Overlap> {
     let (a, b) = (&p.particles[i], &p.particles[j]);
     let r = minimum_image(Vector3::from(b.center) - Vector3::from(a.center), p.box_len);
-    let c = shaft_shaft(r, Vector3::from(a.axis), 0.5 * a.length, Vector3::from(b.axis), 0.5 * b.length);
+    let c = shaft_shaft(
+        r,
+        Vector3::from(a.axis),
+        0.5 * a.length,
+        Vector3::from(b.axis),
+        0.5 * b.length,
+    );
     let contact = 0.5 * (a.diameter + b.diameter);
     let distance = c.dist2.sqrt();
     if distance < contact * (1.0 - rel_tol) || !distance.is_finite() {
-        Some(Overlap { i, j, distance, contact })
+        Some(Overlap {
+            i,
+            j,
+            distance,
+            contact,
+        })
     } else {
         None
     }
@@ -56,16 +67,28 @@ pub fn find_overlap_brute_force(p: &Packing, rel_tol: f64) -> Option<Overlap> {
 
 /// The first overlapping pair among the pairs of a fresh neighbour list (O(N)), or `None`.
 pub fn find_overlap(p: &Packing, rel_tol: f64) -> Option<Overlap> {
-    let pos: Vec<Vector3<f64>> = p.particles.iter().map(|q| Vector3::from(q.center)).collect();
+    let pos: Vec<Vector3<f64>> = p
+        .particles
+        .iter()
+        .map(|q| Vector3::from(q.center))
+        .collect();
     let axis: Vec<Vector3<f64>> = p.particles.iter().map(|q| Vector3::from(q.axis)).collect();
     let diam: Vec<f64> = p.particles.iter().map(|q| q.diameter).collect();
     let len: Vec<f64> = p.particles.iter().map(|q| q.length).collect();
     let rods = len.iter().any(|&l| l > 0.0);
-    let g = Geometry { box_len: p.box_len, pos: &pos, axis: &axis, diam: &diam, len: &len };
+    let g = Geometry {
+        box_len: p.box_len,
+        pos: &pos,
+        axis: &axis,
+        diam: &diam,
+        len: &len,
+    };
     let mut list = PairList::new();
     let d_max = diam.iter().cloned().fold(0.0, f64::max);
     list.build(&g, 1.0, 0.01 * d_max, rods);
-    list.pairs.iter().find_map(|&(i, j)| pair_overlap(p, i as usize, j as usize, rel_tol))
+    list.pairs
+        .iter()
+        .find_map(|&(i, j)| pair_overlap(p, i as usize, j as usize, rel_tol))
 }
 
 /// Whether every number in the packing is finite.
@@ -74,6 +97,8 @@ pub fn all_finite(p: &Packing) -> bool {
         && p.box_len.is_finite()
         && p.nematic_s.is_none_or(f64::is_finite)
         && p.particles.iter().all(|q| {
-            q.center.iter().chain(q.axis.iter()).all(|x| x.is_finite()) && q.diameter.is_finite() && q.length.is_finite()
+            q.center.iter().chain(q.axis.iter()).all(|x| x.is_finite())
+                && q.diameter.is_finite()
+                && q.length.is_finite()
         })
 }

@@ -207,20 +207,34 @@ impl Packer {
     ) -> Result<Packer, ConfigError> {
         let n = scene.n;
         if centres.len() != n {
-            return Err(ConfigError::Count { what: "centres", found: centres.len(), expected: n });
+            return Err(ConfigError::Count {
+                what: "centres",
+                found: centres.len(),
+                expected: n,
+            });
         }
         if axes.len() != n {
-            return Err(ConfigError::Count { what: "axes", found: axes.len(), expected: n });
+            return Err(ConfigError::Count {
+                what: "axes",
+                found: axes.len(),
+                expected: n,
+            });
         }
         let l = scene.box_len;
         let mut pos = Vec::with_capacity(n);
         let mut axis = Vec::with_capacity(n);
         for (index, (c, a)) in centres.iter().zip(axes).enumerate() {
             if c.iter().any(|x| !x.is_finite()) {
-                return Err(ConfigError::NonFinite { index, what: "centre" });
+                return Err(ConfigError::NonFinite {
+                    index,
+                    what: "centre",
+                });
             }
             if a.iter().any(|x| !x.is_finite()) {
-                return Err(ConfigError::NonFinite { index, what: "axis" });
+                return Err(ConfigError::NonFinite {
+                    index,
+                    what: "axis",
+                });
             }
             let u = Vector3::from(*a);
             let norm = u.norm();
@@ -233,7 +247,12 @@ impl Packer {
         Ok(Packer::assemble(scene, 0, pos, axis))
     }
 
-    fn assemble(scene: Scene, seed: u64, pos: Vec<Vector3<f64>>, axis: Vec<Vector3<f64>>) -> Packer {
+    fn assemble(
+        scene: Scene,
+        seed: u64,
+        pos: Vec<Vector3<f64>>,
+        axis: Vec<Vector3<f64>>,
+    ) -> Packer {
         let n = scene.n;
         let mut d_ref = Vec::with_capacity(n);
         let mut l_ref = Vec::with_capacity(n);
@@ -295,10 +314,19 @@ impl Packer {
         let state = match &self.phase {
             Phase::Contract => RunState::Contracting,
             Phase::Grow { .. } => RunState::Growing,
-            Phase::Done { converged: true, .. } => RunState::Converged,
-            Phase::Done { converged: false, .. } => RunState::IterationLimit,
+            Phase::Done {
+                converged: true, ..
+            } => RunState::Converged,
+            Phase::Done {
+                converged: false, ..
+            } => RunState::IterationLimit,
         };
-        Progress { iteration: self.iteration, eta_nom: self.eta(self.rho_out), eta_act: self.eta(self.rho_in), state }
+        Progress {
+            iteration: self.iteration,
+            eta_nom: self.eta(self.rho_out),
+            eta_act: self.eta(self.rho_in),
+            state,
+        }
     }
 
     /// Number of neighbour-list builds so far (a diagnostic; not part of the state).
@@ -308,7 +336,10 @@ impl Packer {
 
     /// Current centres and axes (the contraction's state, overlapping at `ρ_out`).
     pub fn configuration(&self) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
-        (self.pos.iter().map(|p| [p.x, p.y, p.z]).collect(), self.axis.iter().map(|p| [p.x, p.y, p.z]).collect())
+        (
+            self.pos.iter().map(|p| [p.x, p.y, p.z]).collect(),
+            self.axis.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        )
     }
 
     /// Runs at most `max_iterations` iterations (fewer when it finishes) and returns the
@@ -351,7 +382,15 @@ impl Packer {
                 self.finish_at_limit();
                 return;
             }
-            let free = self.iterate::<RODS, POLY, ROT>();
+            // The contraction is done when no pair overlaps at ρ_out. A growth attempt
+            // approaches its target only geometrically (the push vanishes with the
+            // overlap), so it succeeds once the overlap-free scale has gained half the
+            // attempted growth, and the state is accepted at that scale.
+            let accept_at = match &self.phase {
+                Phase::Grow { g, rho_acc, .. } => *rho_acc * (1.0 + 0.5 * *g),
+                _ => self.rho_out,
+            };
+            let free = self.iterate::<RODS, POLY, ROT>(accept_at);
             if !free && self.iteration % stride == 0 {
                 self.push_history();
             }
@@ -373,15 +412,27 @@ impl Packer {
                             };
                             self.rho_out = rho * (1.0 + growth.g0);
                         } else {
-                            self.phase = Phase::Done { converged: true, rho, contraction_iterations: it, rho_contraction: rho };
+                            self.phase = Phase::Done {
+                                converged: true,
+                                rho,
+                                contraction_iterations: it,
+                                rho_contraction: rho,
+                            };
                         }
                     } else {
                         self.contract();
                     }
                 }
-                Phase::Grow { g, k, rho_acc, saved_pos, saved_axis, .. } => {
+                Phase::Grow {
+                    g,
+                    k,
+                    rho_acc,
+                    saved_pos,
+                    saved_axis,
+                    ..
+                } => {
                     if free {
-                        *rho_acc = self.rho_out;
+                        *rho_acc = self.rho_in;
                         *k = 0;
                         *saved_pos = to_arrays(&self.pos);
                         *saved_axis = to_arrays(&self.axis);
@@ -407,15 +458,26 @@ impl Packer {
     }
 
     fn end_growth(&mut self) {
-        if let Phase::Grow { rho_acc, contraction_iterations, rho_contraction, saved_pos, saved_axis, .. } =
-            std::mem::replace(&mut self.phase, Phase::Contract)
+        if let Phase::Grow {
+            rho_acc,
+            contraction_iterations,
+            rho_contraction,
+            saved_pos,
+            saved_axis,
+            ..
+        } = std::mem::replace(&mut self.phase, Phase::Contract)
         {
             self.pos = from_arrays(&saved_pos);
             self.axis = from_arrays(&saved_axis);
             self.rho_out = rho_acc;
             self.rho_in = rho_acc;
             self.push_history();
-            self.phase = Phase::Done { converged: true, rho: rho_acc, contraction_iterations, rho_contraction };
+            self.phase = Phase::Done {
+                converged: true,
+                rho: rho_acc,
+                contraction_iterations,
+                rho_contraction,
+            };
         }
     }
 
@@ -426,13 +488,22 @@ impl Packer {
             _ => {
                 self.push_history();
                 let rho = self.rho_in;
-                self.phase = Phase::Done { converged: false, rho, contraction_iterations: self.iteration, rho_contraction: rho };
+                self.phase = Phase::Done {
+                    converged: false,
+                    rho,
+                    contraction_iterations: self.iteration,
+                    rho_contraction: rho,
+                };
             }
         }
     }
 
     fn push_history(&mut self) {
-        let h = HistoryPoint { iteration: self.iteration, eta_nom: self.eta(self.rho_out), eta_act: self.eta(self.rho_in) };
+        let h = HistoryPoint {
+            iteration: self.iteration,
+            eta_nom: self.eta(self.rho_out),
+            eta_act: self.eta(self.rho_in),
+        };
         if self.history.last() != Some(&h) {
             self.history.push(h);
         }
@@ -441,7 +512,9 @@ impl Packer {
     /// Bargieł's ratchet: halve the step as the gap passes each power of ten, then shrink.
     fn contract(&mut self) {
         let gap = self.eta(self.rho_out) - self.eta(self.rho_in);
-        while (self.halvings as usize) < GAP_THRESHOLDS.len() && gap < GAP_THRESHOLDS[self.halvings as usize] {
+        while (self.halvings as usize) < GAP_THRESHOLDS.len()
+            && gap < GAP_THRESHOLDS[self.halvings as usize]
+        {
             self.step *= 0.5;
             self.halvings += 1;
         }
@@ -461,13 +534,22 @@ impl Packer {
     }
 
     /// One overlap-elimination iteration at `ρ_out`. Updates `ρ_in` of the current
-    /// configuration; returns whether it was already overlap-free (then nothing moves).
-    fn iterate<const RODS: bool, const POLY: bool, const ROT: bool>(&mut self) -> bool {
+    /// configuration; returns whether `ρ_in ≥ accept_at` (then nothing moves).
+    fn iterate<const RODS: bool, const POLY: bool, const ROT: bool>(
+        &mut self,
+        accept_at: f64,
+    ) -> bool {
         self.update_sizes();
         let l = self.scene.box_len;
         let rho = self.rho_out;
         {
-            let g = Geometry { box_len: l, pos: &self.pos, axis: &self.axis, diam: &self.diam, len: &self.len };
+            let g = Geometry {
+                box_len: l,
+                pos: &self.pos,
+                axis: &self.axis,
+                diam: &self.diam,
+                len: &self.len,
+            };
             let d_max = rho * self.scene.d_max;
             if !self.list.is_valid(&g, rho, RODS) {
                 self.list.build(&g, rho, SKIN * d_max, RODS);
@@ -506,7 +588,13 @@ impl Packer {
                 if r.norm_squared() >= ext * ext {
                     continue;
                 }
-                let c = shaft_shaft(r, self.axis[i], 0.5 * self.len[i], self.axis[j], 0.5 * self.len[j]);
+                let c = shaft_shaft(
+                    r,
+                    self.axis[i],
+                    0.5 * self.len[i],
+                    self.axis[j],
+                    0.5 * self.len[j],
+                );
                 if c.dist2 >= sigma2 {
                     continue;
                 }
@@ -535,7 +623,11 @@ impl Packer {
                 if dist2 >= sigma2 {
                     continue;
                 }
-                dir = if dist2 > 1e-24 * sigma2 { r / dist2.sqrt() } else { pair_direction(i, j) };
+                dir = if dist2 > 1e-24 * sigma2 {
+                    r / dist2.sqrt()
+                } else {
+                    pair_direction(i, j)
+                };
                 rho_min = rho_min.min(rho * dist2.sqrt() / sigma);
             }
             any = true;
@@ -555,7 +647,8 @@ impl Packer {
                     let nr = dir - ui * dir.dot(&ui);
                     let nr2 = nr.norm_squared();
                     if nr2 > 1e-24 {
-                        self.du[i] -= nr * (eps_r * self.diam[i] * overlap * (s / self.len[i]) / nr2.sqrt());
+                        self.du[i] -=
+                            nr * (eps_r * self.diam[i] * overlap * (s / self.len[i]) / nr2.sqrt());
                     }
                 }
                 if self.len[j] > 0.0 {
@@ -564,13 +657,14 @@ impl Packer {
                     let nr = back - uj * back.dot(&uj);
                     let nr2 = nr.norm_squared();
                     if nr2 > 1e-24 {
-                        self.du[j] -= nr * (eps_r * self.diam[j] * overlap * (t / self.len[j]) / nr2.sqrt());
+                        self.du[j] -=
+                            nr * (eps_r * self.diam[j] * overlap * (t / self.len[j]) / nr2.sqrt());
                     }
                 }
             }
         }
         self.rho_in = rho_min;
-        if !any {
+        if !any || rho_min >= accept_at {
             return true;
         }
         for (p, d) in self.pos.iter_mut().zip(&self.dr) {
@@ -597,9 +691,24 @@ impl Packer {
     /// non-overlapping end of the final bracket. Depends on the pair only, never on the
     /// order pairs are visited.
     #[allow(clippy::too_many_arguments)]
-    fn contact_scale(&self, r: Vector3<f64>, i: usize, j: usize, sref: f64, lo: f64, hi: f64, h_hi: f64) -> f64 {
+    fn contact_scale(
+        &self,
+        r: Vector3<f64>,
+        i: usize,
+        j: usize,
+        sref: f64,
+        lo: f64,
+        hi: f64,
+        h_hi: f64,
+    ) -> f64 {
         let h = |s: f64| -> f64 {
-            let c = shaft_shaft(r, self.axis[i], 0.5 * s * self.l_ref[i], self.axis[j], 0.5 * s * self.l_ref[j]);
+            let c = shaft_shaft(
+                r,
+                self.axis[i],
+                0.5 * s * self.l_ref[i],
+                self.axis[j],
+                0.5 * s * self.l_ref[j],
+            );
             c.dist2.sqrt() - s * sref
         };
         let (mut a, mut b) = (lo, hi);
@@ -641,7 +750,13 @@ impl Packer {
 
     /// The finished packing (`None` until the packer has converged).
     pub fn packing(&self) -> Option<Packing> {
-        let Phase::Done { converged: true, rho, contraction_iterations, rho_contraction } = self.phase else {
+        let Phase::Done {
+            converged: true,
+            rho,
+            contraction_iterations,
+            rho_contraction,
+        } = self.phase
+        else {
             return None;
         };
         let l = self.scene.box_len;
@@ -658,14 +773,26 @@ impl Packer {
             })
             .collect();
         let phi = packing_fraction(&particles, l);
-        let rods: Vec<[f64; 3]> = particles.iter().filter(|p| p.length > 0.0).map(|p| p.axis).collect();
+        let rods: Vec<[f64; 3]> = particles
+            .iter()
+            .filter(|p| p.length > 0.0)
+            .map(|p| p.axis)
+            .collect();
         Some(Packing {
             box_len: l,
             phi,
-            nematic_s: if rods.is_empty() { None } else { Some(nematic_order(&rods)) },
+            nematic_s: if rods.is_empty() {
+                None
+            } else {
+                Some(nematic_order(&rods))
+            },
             iterations: self.iteration,
             contraction_iterations,
-            phi_contraction: self.eta(rho_contraction),
+            phi_contraction: if rho_contraction == rho {
+                phi
+            } else {
+                self.eta(rho_contraction)
+            },
             particles,
             history: self.history.clone(),
         })
@@ -691,25 +818,45 @@ impl Packer {
     /// A packer that continues exactly where the snapshot was taken.
     pub fn from_snapshot(scene: Scene, snap: &Snapshot) -> Result<Packer, SnapshotError> {
         if snap.version != SNAPSHOT_VERSION {
-            return Err(SnapshotError::Version { found: snap.version, expected: SNAPSHOT_VERSION });
+            return Err(SnapshotError::Version {
+                found: snap.version,
+                expected: SNAPSHOT_VERSION,
+            });
         }
         let n = scene.n;
         if snap.positions.len() != n || snap.axes.len() != n {
-            return Err(SnapshotError::Count { found: snap.positions.len(), expected: n });
+            return Err(SnapshotError::Count {
+                found: snap.positions.len(),
+                expected: n,
+            });
         }
         let finite = |x: &[[f64; 3]]| x.iter().all(|p| p.iter().all(|c| c.is_finite()));
         if !finite(&snap.positions) || !finite(&snap.axes) {
             return Err(SnapshotError::Corrupt("positions/axes"));
         }
-        if !(snap.rho_out.is_finite() && snap.rho_out > 0.0 && snap.rho_in.is_finite() && snap.step.is_finite()) {
+        if !(snap.rho_out.is_finite()
+            && snap.rho_out > 0.0
+            && snap.rho_in.is_finite()
+            && snap.step.is_finite())
+        {
             return Err(SnapshotError::Corrupt("rho_out/rho_in/step"));
         }
-        if let Phase::Grow { saved_pos, saved_axis, .. } = &snap.phase {
+        if let Phase::Grow {
+            saved_pos,
+            saved_axis,
+            ..
+        } = &snap.phase
+        {
             if saved_pos.len() != n || saved_axis.len() != n {
                 return Err(SnapshotError::Corrupt("phase.saved"));
             }
         }
-        let mut p = Packer::assemble(scene, snap.seed, from_arrays(&snap.positions), from_arrays(&snap.axes));
+        let mut p = Packer::assemble(
+            scene,
+            snap.seed,
+            from_arrays(&snap.positions),
+            from_arrays(&snap.axes),
+        );
         p.iteration = snap.iteration;
         p.rho_out = snap.rho_out;
         p.rho_in = snap.rho_in;
@@ -725,7 +872,9 @@ impl Packer {
 pub fn packing_fraction(particles: &[Particle], box_len: f64) -> f64 {
     let v: f64 = particles
         .iter()
-        .map(|p| std::f64::consts::PI * p.diameter * p.diameter * (p.diameter / 6.0 + p.length / 4.0))
+        .map(|p| {
+            std::f64::consts::PI * p.diameter * p.diameter * (p.diameter / 6.0 + p.length / 4.0)
+        })
         .sum();
     v / (box_len * box_len * box_len)
 }

@@ -21,7 +21,10 @@ pub fn nematic_order(axes: &[[f64; 3]]) -> f64 {
     q /= axes.len() as f64;
     q -= Matrix3::identity() * 0.5;
     let eig = SymmetricEigen::new(q);
-    eig.eigenvalues.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+    eig.eigenvalues
+        .iter()
+        .cloned()
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[cfg(test)]
@@ -36,7 +39,15 @@ mod tests {
         let s = nematic_order(&axes);
         // finite-N baseline: of order 1/sqrt(N)
         assert!(s > 0.0 && s < 0.06, "{s}");
-        let mixed: Vec<[f64; 3]> = (0..100).map(|k| if k % 2 == 0 { [1.0, 0.0, 0.0] } else { [-1.0, 0.0, 0.0] }).collect();
+        let mixed: Vec<[f64; 3]> = (0..100)
+            .map(|k| {
+                if k % 2 == 0 {
+                    [1.0, 0.0, 0.0]
+                } else {
+                    [-1.0, 0.0, 0.0]
+                }
+            })
+            .collect();
         assert!((nematic_order(&mixed) - 1.0).abs() < 1e-12);
     }
 }

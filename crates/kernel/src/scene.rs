@@ -52,12 +52,20 @@ pub struct Growth {
 
 impl Growth {
     /// No growth phase.
-    pub const OFF: Growth = Growth { g0: 0.0, max_iter: 200, tol: 1e-4 };
+    pub const OFF: Growth = Growth {
+        g0: 0.0,
+        max_iter: 200,
+        tol: 1e-4,
+    };
 }
 
 impl Default for Growth {
     fn default() -> Self {
-        Growth { g0: 0.0, max_iter: 200, tol: 1e-4 }
+        Growth {
+            g0: 0.0,
+            max_iter: 200,
+            tol: 1e-4,
+        }
     }
 }
 
@@ -105,7 +113,11 @@ impl Params {
 
     /// `n` equal particles of aspect ratio `gamma` and diameter 1.
     pub fn monodisperse(n: usize, gamma: f64) -> Params {
-        Params::with_species(vec![Species { count: n, gamma, diameter: 1.0 }])
+        Params::with_species(vec![Species {
+            count: n,
+            gamma,
+            diameter: 1.0,
+        }])
     }
 
     /// A bidisperse mixture of `n` particles with equal particle volumes: a number
@@ -171,13 +183,23 @@ impl Params {
         for (k, s) in self.species.iter().enumerate() {
             let name = |p: &str| format!("species[{k}].{p}");
             if !s.gamma.is_finite() {
-                return Err(ParamError::NonFinite { param: name("gamma"), value: s.gamma });
+                return Err(ParamError::NonFinite {
+                    param: name("gamma"),
+                    value: s.gamma,
+                });
             }
             if !s.diameter.is_finite() {
-                return Err(ParamError::NonFinite { param: name("diameter"), value: s.diameter });
+                return Err(ParamError::NonFinite {
+                    param: name("diameter"),
+                    value: s.diameter,
+                });
             }
             if s.gamma < 0.0 {
-                return Err(ParamError::OutOfRange { param: name("gamma"), value: s.gamma, expected: ">= 0" });
+                return Err(ParamError::OutOfRange {
+                    param: name("gamma"),
+                    value: s.gamma,
+                    expected: ">= 0",
+                });
             }
             if s.diameter <= 0.0 {
                 return Err(ParamError::OutOfRange {
@@ -187,7 +209,11 @@ impl Params {
                 });
             }
             if s.count == 0 {
-                return Err(ParamError::OutOfRange { param: name("count"), value: 0.0, expected: ">= 1" });
+                return Err(ParamError::OutOfRange {
+                    param: name("count"),
+                    value: 0.0,
+                    expected: ">= 1",
+                });
             }
         }
         let n = self.n();
@@ -195,16 +221,34 @@ impl Params {
             return Err(ParamError::TooFew { n });
         }
         if n > MAX_PARTICLES {
-            return Err(ParamError::TooMany { n, max: MAX_PARTICLES });
+            return Err(ParamError::TooMany {
+                n,
+                max: MAX_PARTICLES,
+            });
         }
-        let volume: f64 = self.species.iter().map(|s| s.count as f64 * s.volume()).sum();
+        let volume: f64 = self
+            .species
+            .iter()
+            .map(|s| s.count as f64 * s.volume())
+            .sum();
         let box_len = (volume / self.eta0).cbrt();
         let longest = self.species.iter().map(Species::extent).fold(0.0, f64::max);
         if !(longest < box_len / 2.0) || !box_len.is_finite() {
             let (gamma, min_n) = min_n_eq17(&self.species, self.eta0);
-            return Err(ParamError::BoxTooSmall { n, gamma, eta0: self.eta0, longest, box_len, min_n });
+            return Err(ParamError::BoxTooSmall {
+                n,
+                gamma,
+                eta0: self.eta0,
+                longest,
+                box_len,
+                min_n,
+            });
         }
-        let d_min = self.species.iter().map(|s| s.diameter).fold(f64::INFINITY, f64::min);
+        let d_min = self
+            .species
+            .iter()
+            .map(|s| s.diameter)
+            .fold(f64::INFINITY, f64::min);
         let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
         Ok(Scene {
             params: self.clone(),
@@ -233,10 +277,18 @@ pub fn equal_volume_species(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Vec<
     let d2 = ((1.0 + 1.5 * gamma1) / (1.0 + 1.5 * gamma2)).cbrt();
     let mut out = Vec::new();
     if n1 > 0 {
-        out.push(Species { count: n1, gamma: gamma1, diameter: 1.0 });
+        out.push(Species {
+            count: n1,
+            gamma: gamma1,
+            diameter: 1.0,
+        });
     }
     if n - n1 > 0 {
-        out.push(Species { count: n - n1, gamma: gamma2, diameter: d2 });
+        out.push(Species {
+            count: n - n1,
+            gamma: gamma2,
+            diameter: d2,
+        });
     }
     out
 }
@@ -246,14 +298,21 @@ pub fn equal_volume_species(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Vec<
 /// this is the first integer above `48 (γ+1)³ η0 / (π (1.5γ + 1))`.
 pub fn min_n_eq17(species: &[Species], eta0: f64) -> (f64, usize) {
     let total: f64 = species.iter().map(|s| s.count as f64).sum::<f64>().max(1.0);
-    let mean_v: f64 = species.iter().map(|s| s.count as f64 / total * s.volume()).sum();
+    let mean_v: f64 = species
+        .iter()
+        .map(|s| s.count as f64 / total * s.volume())
+        .sum();
     let (gamma, longest) = species
         .iter()
         .map(|s| (s.gamma, s.extent()))
         .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
     // L³ = N mean_v / η0 > 8 longest³
     let bound = 8.0 * longest.powi(3) * eta0 / mean_v;
-    let min_n = if bound.is_finite() { bound.floor() as usize + 1 } else { usize::MAX };
+    let min_n = if bound.is_finite() {
+        bound.floor() as usize + 1
+    } else {
+        usize::MAX
+    };
     (gamma, min_n.max(2))
 }
 
@@ -279,12 +338,19 @@ fn finite(param: &str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ParamError::NonFinite { param: param.to_string(), value })
+        Err(ParamError::NonFinite {
+            param: param.to_string(),
+            value,
+        })
     }
 }
 
 fn range(param: &str, value: f64, expected: &'static str) -> ParamError {
-    ParamError::OutOfRange { param: param.to_string(), value, expected }
+    ParamError::OutOfRange {
+        param: param.to_string(),
+        value,
+        expected,
+    }
 }
 
 /// Why a parameter set is refused.
@@ -398,9 +464,20 @@ mod tests {
     #[test]
     fn eq17_matches_the_paper_formula() {
         for &(gamma, eta0) in &[(0.0, 0.8), (0.4, 0.8), (20.0, 0.4), (80.0, 0.2)] {
-            let (_, min_n) = min_n_eq17(&[Species { count: 1, gamma, diameter: 1.0 }], eta0);
+            let (_, min_n) = min_n_eq17(
+                &[Species {
+                    count: 1,
+                    gamma,
+                    diameter: 1.0,
+                }],
+                eta0,
+            );
             let formula = 48.0 * (gamma + 1.0_f64).powi(3) * eta0 / (PI * (1.5 * gamma + 1.0));
-            assert_eq!(min_n, (formula.floor() as usize + 1).max(2), "gamma {gamma}");
+            assert_eq!(
+                min_n,
+                (formula.floor() as usize + 1).max(2),
+                "gamma {gamma}"
+            );
             // min_n validates, min_n - 1 does not (when above 2)
             let mut p = Params::monodisperse(min_n, gamma);
             p.eta0 = eta0;
@@ -417,7 +494,10 @@ mod tests {
         let mut p = Params::monodisperse(2000, 20.0);
         p.eta0 = 0.8;
         let e = p.validate().unwrap_err().to_string();
-        assert!(e.contains("n = 2000") && e.contains("smallest valid n is 3652"), "{e}");
+        assert!(
+            e.contains("n = 2000") && e.contains("smallest valid n is 3652"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -428,8 +508,14 @@ mod tests {
             (Box::new(|p| p.eps_r = -1.0), "eps_r = -1"),
             (Box::new(|p| p.eta0 = 1.5), "eta0 = 1.5"),
             (Box::new(|p| p.eta0 = f64::INFINITY), "eta0 = inf"),
-            (Box::new(|p| p.species[0].gamma = -0.5), "species[0].gamma = -0.5"),
-            (Box::new(|p| p.species[0].diameter = -1.0), "species[0].diameter = -1"),
+            (
+                Box::new(|p| p.species[0].gamma = -0.5),
+                "species[0].gamma = -0.5",
+            ),
+            (
+                Box::new(|p| p.species[0].diameter = -1.0),
+                "species[0].diameter = -1",
+            ),
             (Box::new(|p| p.species[0].count = 0), "species[0].count"),
             (Box::new(|p| p.species[0].count = 1), "n = 1"),
             (Box::new(|p| p.n_tau = 0.5), "n_tau = 0.5"),

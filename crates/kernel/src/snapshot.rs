@@ -80,7 +80,9 @@ impl Snapshot {
     /// and NaN unequal to itself).
     pub fn bit_identical(&self, other: &Snapshot) -> bool {
         fn bits(v: &[[f64; 3]]) -> Vec<u64> {
-            v.iter().flat_map(|p| p.iter().map(|x| x.to_bits())).collect()
+            v.iter()
+                .flat_map(|p| p.iter().map(|x| x.to_bits()))
+                .collect()
         }
         self.version == other.version
             && self.seed == other.seed

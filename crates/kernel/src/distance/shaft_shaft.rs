@@ -47,17 +47,32 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
 #[inline]
 pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, b: f64) -> Contact {
     if a == 0.0 && b == 0.0 {
-        return Contact { dist2: r.norm_squared(), s: 0.0, t: 0.0, delta: r };
+        return Contact {
+            dist2: r.norm_squared(),
+            s: 0.0,
+            t: 0.0,
+            delta: r,
+        };
     }
     if a == 0.0 {
         let t = clamp(-uj.dot(&r), -b, b);
         let delta = r + uj * t;
-        return Contact { dist2: delta.norm_squared(), s: 0.0, t, delta };
+        return Contact {
+            dist2: delta.norm_squared(),
+            s: 0.0,
+            t,
+            delta,
+        };
     }
     if b == 0.0 {
         let s = clamp(ui.dot(&r), -a, a);
         let delta = r - ui * s;
-        return Contact { dist2: delta.norm_squared(), s, t: 0.0, delta };
+        return Contact {
+            dist2: delta.norm_squared(),
+            s,
+            t: 0.0,
+            delta,
+        };
     }
     let w = ui.cross(&uj);
     let w2 = w.norm_squared();
@@ -69,7 +84,12 @@ pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, 
     if w2 <= sin_sw2 {
         let (s, t) = parallel_midpoint(a, b, c, e, f);
         let delta = r + uj * t - ui * s;
-        return Contact { dist2: delta.norm_squared(), s, t, delta };
+        return Contact {
+            dist2: delta.norm_squared(),
+            s,
+            t,
+            delta,
+        };
     }
     // Exact closest points (Ericson's clamping order, with robust line parameters).
     let s0 = r.dot(&uj.cross(&w)) / w2;
@@ -85,16 +105,27 @@ pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, 
     let exact = r + uj * t - ui * s;
     let dist2 = exact.norm_squared();
     if w2 >= BLEND_SIN * BLEND_SIN {
-        return Contact { dist2, s, t, delta: exact };
+        return Contact {
+            dist2,
+            s,
+            t,
+            delta: exact,
+        };
     }
     // Blend band: contact points move smoothly to the parallel midpoint.
     let sin_sw = sin_sw2.sqrt();
     let x = ((w2.sqrt() - sin_sw) / (BLEND_SIN - sin_sw)).clamp(0.0, 1.0);
     let weight = x * x * (3.0 - 2.0 * x);
     let (sm, tm) = parallel_midpoint(a, b, c, e, f);
-    let sb = weight * s + (1.0 - weight) * sm;
-    let tb = weight * t + (1.0 - weight) * tm;
-    Contact { dist2, s: sb, t: tb, delta: r + uj * tb - ui * sb }
+    // The convex combination can round one ulp past an end: clamp back onto the shafts.
+    let sb = clamp(weight * s + (1.0 - weight) * sm, -a, a);
+    let tb = clamp(weight * t + (1.0 - weight) * tm, -b, b);
+    Contact {
+        dist2,
+        s: sb,
+        t: tb,
+        delta: r + uj * tb - ui * sb,
+    }
 }
 
 /// Contact of (nearly) parallel shafts: the midpoint of the interval of shaft `i` onto
@@ -165,7 +196,11 @@ mod tests {
         for _ in 0..2000 {
             let ui = rng.unit_vector();
             let uj = rng.unit_vector();
-            let r = Vector3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5) * 4.0;
+            let r = Vector3::new(
+                rng.uniform() - 0.5,
+                rng.uniform() - 0.5,
+                rng.uniform() - 0.5,
+            ) * 4.0;
             let (a, b) = (rng.uniform() * 2.0, rng.uniform() * 2.0);
             let c = shaft_shaft(r, ui, a, uj, b);
             let bf = brute(r, ui, a, uj, b);

@@ -1,0 +1,246 @@
+//! Packings end to end through the kernel API: overlap-free results, determinism,
+//! snapshot/resume, and the physics checks of issue 2.
+
+use fbpack_kernel::check::{find_overlap, find_overlap_brute_force};
+use fbpack_kernel::fb::packing_fraction;
+use fbpack_kernel::{Packer, Packing, Params, RunState, Snapshot};
+
+fn pack(p: &Params, seed: u64) -> Packing {
+    let mut packer = Packer::new(p.validate().expect("valid"), seed);
+    let pr = packer.run_to_end();
+    assert_eq!(pr.state, RunState::Converged, "{pr:?}");
+    packer.packing().expect("converged")
+}
+
+/// No pair closer than the sum of radii beyond 1e-9 relative (O(N²), independent of
+/// the neighbour search), and φ recomputed from the particles equals the reported φ.
+fn assert_valid(p: &Packing) {
+    if let Some(o) = find_overlap_brute_force(p, 1e-9) {
+        panic!("{o}");
+    }
+    assert!(find_overlap(p, 1e-9).is_none());
+    let phi = packing_fraction(&p.particles, p.box_len);
+    assert!((phi - p.phi).abs() <= 1e-12 * phi, "{phi} vs {}", p.phi);
+    // and independently of packing_fraction: φ = Σ v / L³ by eq. (14)
+    let v: f64 = p
+        .particles
+        .iter()
+        .map(|q| {
+            std::f64::consts::PI * q.diameter.powi(3) / 6.0 * (1.0 + 1.5 * q.length / q.diameter)
+        })
+        .sum();
+    assert!(
+        (v / p.box_len.powi(3) - p.phi).abs() <= 1e-12,
+        "eq. 14 volume"
+    );
+}
+
+fn quick(n: usize, gamma: f64) -> Params {
+    let mut p = Params::monodisperse(n, gamma);
+    p.n_tau = 1000.0;
+    p.eta0 = fbpack_kernel::auto_eta0(&p.species);
+    p.max_iter = fbpack_kernel::scene::default_max_iter(p.n_tau);
+    p
+}
+
+#[test]
+fn final_spheres_have_no_overlap() {
+    assert_valid(&pack(&quick(500, 0.0), 1));
+}
+
+#[test]
+fn final_rods_gamma_0_4_have_no_overlap() {
+    assert_valid(&pack(&quick(500, 0.4), 2));
+}
+
+#[test]
+fn final_rods_gamma_10_have_no_overlap() {
+    let p = pack(&quick(300, 10.0), 3);
+    assert!(p.phi > 0.1, "{}", p.phi);
+    assert_valid(&p);
+}
+
+#[test]
+fn final_sphere_rod_mixture_has_no_overlap() {
+    let mut p = Params::bidisperse_equal_volume(400, 0.0, 2.0, 0.5);
+    p.n_tau = 1000.0;
+    p.eta0 = fbpack_kernel::auto_eta0(&p.species);
+    let packing = pack(&p, 4);
+    assert!(packing.particles.iter().any(|q| q.length == 0.0));
+    assert!(packing.particles.iter().any(|q| q.length > 0.0));
+    assert_valid(&packing);
+}
+
+#[test]
+fn growth_phase_keeps_packings_valid_and_never_lowers_density() {
+    let mut p = quick(300, 1.0);
+    p.growth = fbpack_kernel::Growth {
+        g0: 0.01,
+        max_iter: 100,
+        tol: 1e-3,
+    };
+    let packing = pack(&p, 5);
+    assert_valid(&packing);
+    assert!(
+        packing.phi >= packing.phi_contraction,
+        "{} < {}",
+        packing.phi,
+        packing.phi_contraction
+    );
+    assert!(packing.iterations > packing.contraction_iterations);
+}
+
+fn bits(p: &Packing) -> Vec<u64> {
+    let mut v = vec![
+        p.phi.to_bits(),
+        p.iterations,
+        p.nematic_s.unwrap_or(-1.0).to_bits(),
+    ];
+    for q in &p.particles {
+        v.extend(q.center.iter().chain(&q.axis).map(|x| x.to_bits()));
+        v.push(q.diameter.to_bits());
+    }
+    v
+}
+
+#[test]
+fn same_seed_twice_is_bit_identical_and_other_seed_differs() {
+    let p = quick(300, 0.4);
+    let a = pack(&p, 11);
+    let b = pack(&p, 11);
+    assert_eq!(bits(&a), bits(&b));
+    let c = pack(&p, 12);
+    assert_ne!(bits(&a), bits(&c));
+}
+
+/// Snapshot at iteration k, resume in a fresh packer, finish: the result is the
+/// uninterrupted run's, bit for bit; with rotation and with the growth phase.
+#[test]
+fn resume_from_snapshot_is_bit_identical() {
+    let mut rods = quick(300, 1.0);
+    rods.growth = fbpack_kernel::Growth {
+        g0: 0.01,
+        max_iter: 50,
+        tol: 1e-3,
+    };
+    for (p, seed) in [(quick(300, 0.0), 1u64), (quick(300, 0.4), 2), (rods, 3)] {
+        let full = pack(&p, seed);
+        for k in [
+            1u64,
+            37,
+            full.contraction_iterations - 1,
+            full.contraction_iterations + 3,
+        ] {
+            if k >= full.iterations {
+                continue;
+            }
+            let scene = p.validate().unwrap();
+            let mut first = Packer::new(scene.clone(), seed);
+            first.step(k);
+            let snap: Snapshot = first.snapshot();
+            let copy = snap.clone();
+            assert!(copy.bit_identical(&snap));
+            let mut second = Packer::from_snapshot(scene, &copy).expect("restore");
+            assert!(second.snapshot().bit_identical(&snap), "restore is exact");
+            second.run_to_end();
+            let resumed = second.packing().expect("converged");
+            assert_eq!(bits(&resumed), bits(&full), "seed {seed}, snapshot at {k}");
+            assert_eq!(resumed.history, full.history);
+        }
+    }
+}
+
+#[test]
+fn stepping_in_chunks_equals_one_run() {
+    let p = quick(300, 0.4);
+    let full = pack(&p, 9);
+    let mut packer = Packer::new(p.validate().unwrap(), 9);
+    while !packer.step(7).state.is_finished() {}
+    assert_eq!(bits(&packer.packing().unwrap()), bits(&full));
+}
+
+/// Issue 2: N = 2000 monodisperse spheres with the default schedule end in
+/// 0.63 ≤ φ ≤ 0.66 (random close packing; fb-algorithm.md measured 0.634).
+#[test]
+fn spheres_n2000_default_schedule_reach_rcp() {
+    let p = Params::monodisperse(2000, 0.0);
+    let packing = pack(&p, 1);
+    assert!(
+        (0.63..=0.66).contains(&packing.phi),
+        "phi = {}",
+        packing.phi
+    );
+    assert!(packing.nematic_s.is_none());
+}
+
+/// Issue 2: γ = 0.4 rods pack denser than spheres with the same parameters (the
+/// paper's central result; margins are large: 0.66 vs 0.63 measured).
+#[test]
+fn rods_gamma_0_4_pack_denser_than_spheres() {
+    let spheres = pack(&Params::monodisperse(1000, 0.0), 1);
+    let rods = pack(&Params::monodisperse(1000, 0.4), 1);
+    assert!(
+        rods.phi > spheres.phi + 0.01,
+        "rods {} spheres {}",
+        rods.phi,
+        spheres.phi
+    );
+}
+
+#[test]
+fn eps_r_zero_changes_no_axis() {
+    let mut p = quick(300, 2.0);
+    p.eps_r = 0.0;
+    let scene = p.validate().unwrap();
+    let packer = Packer::new(scene.clone(), 5);
+    let (_, axes0) = packer.configuration();
+    let packing = pack(&p, 5);
+    for (q, a) in packing.particles.iter().zip(&axes0) {
+        assert_eq!(q.axis, *a);
+    }
+    // and with rotation on, axes do change
+    let mut p2 = p.clone();
+    p2.eps_r = 0.02;
+    let turned = pack(&p2, 5);
+    assert!(turned
+        .particles
+        .iter()
+        .zip(&axes0)
+        .any(|(q, a)| q.axis != *a));
+}
+
+#[test]
+fn slower_contraction_packs_denser_spheres() {
+    let mut fast = Params::monodisperse(500, 0.0);
+    fast.n_tau = 300.0;
+    let mut slow = fast.clone();
+    slow.n_tau = 30000.0;
+    slow.max_iter = fbpack_kernel::scene::default_max_iter(slow.n_tau);
+    let (a, b) = (pack(&fast, 1), pack(&slow, 1));
+    assert!(b.phi > a.phi, "slow {} fast {}", b.phi, a.phi);
+    assert!(b.iterations > a.iterations);
+}
+
+#[test]
+fn iteration_limit_gives_no_packing() {
+    let mut p = quick(300, 0.0);
+    p.max_iter = 10;
+    let mut packer = Packer::new(p.validate().unwrap(), 1);
+    let pr = packer.run_to_end();
+    assert_eq!(pr.state, RunState::IterationLimit);
+    assert_eq!(pr.iteration, 10);
+    assert!(packer.packing().is_none());
+}
+
+#[test]
+fn history_is_coarse_and_monotone_in_iteration() {
+    let p = pack(&quick(300, 0.0), 1);
+    assert!(p.history.len() >= 3);
+    assert!(p
+        .history
+        .windows(2)
+        .all(|w| w[0].iteration < w[1].iteration));
+    let last = p.history.last().unwrap();
+    assert_eq!(last.iteration, p.iterations);
+    assert!(p.history.iter().all(|h| h.eta_act <= h.eta_nom));
+}
