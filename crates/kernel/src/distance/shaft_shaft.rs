@@ -205,7 +205,8 @@ mod tests {
             let c = shaft_shaft(r, ui, a, uj, b);
             let bf = brute(r, ui, a, uj, b);
             assert!(c.dist2 <= bf + 1e-12, "{c:?} vs {bf}");
-            assert!(c.dist2.sqrt() >= bf.sqrt() - 2e-2 * (a + b) / 400.0 - 1e-9);
+            // brute samples s every 2a/400 and the distance is 1-Lipschitz in s
+            assert!(c.dist2.sqrt() >= bf.sqrt() - a / 400.0 - 1e-9, "{c:?} vs {bf}");
         }
     }
 }
