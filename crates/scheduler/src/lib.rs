@@ -12,7 +12,11 @@
 
 pub mod grid;
 pub mod job;
+pub mod pool;
+pub mod query;
+pub mod store;
 pub mod sweep;
 
 pub use job::{JobParams, JobSpec};
+pub use store::{Store, StoreError};
 pub use sweep::{Param, Study, SweepError};
