@@ -156,13 +156,21 @@ fn shaft_exactly_parallel_takes_distance_and_overlap_midpoint() {
     }
 }
 
-/// Shafts parallel within sin θ = 1e-15 … 1e-6, in several arrangements (side by side,
-/// crossing in projection, offset end to end, long and short): never NaN, contact on the
-/// shafts, and the distance within 1e-9 × (1 + a + b) of the brute-force minimum.
-/// Why 1e-9: below the kernel's parallel switch (sin θ (1 + a + b) < 1e-6) it takes the
-/// overlap midpoint, whose distance exceeds the minimum by at most
-/// (sin θ · 2a)² / (2 h) for an offset h, or sin θ · 2a < 2e-6 when the shafts cross
-/// (h = 0); the crossing arrangements are checked separately with that bound.
+/// Shafts parallel within sin θ = 1e-15 … 1e-4 (the parallel switch at
+/// sin θ (1 + a + b) < 1e-6 and the blend band up to 1e-4), in several arrangements (offset
+/// in the plane of the tilt, so that the distance varies linearly along the shafts; offset
+/// across it; end to end; crossing in projection; long and short): never NaN, contact on
+/// the shafts, and the distance within 1e-12 × (1 + a + b) of the brute-force minimum
+/// (rounding only: the kernel's distance is the true minimum there too).
+///
+/// Regressions, both found by this test:
+/// - the parallel switch took the midpoint's distance alone: θ = 1e-7, a = b = 0.5,
+///   r = 0.3 u + 1.0 n (n in the plane of the tilt) gave 1.0000000150 against a true
+///   0.9999999800 — a hidden overlap of relative depth 3.5e-8 that check.rs (same
+///   function) cannot see; up to sin θ · 2a ≈ 1e-6 in general;
+/// - shafts whose projections cross inside the switch: distance up to sin θ · 2(a + b)
+///   above the minimum (1.7e-9 here), until `u_i × u_j` was computed without
+///   cancellation and the exact closest points were tried there too.
 #[test]
 fn shaft_nearly_parallel_from_1e15_to_1e6() {
     let u = V::new(0.3, -0.4, 0.8).normalize();
@@ -170,7 +178,7 @@ fn shaft_nearly_parallel_from_1e15_to_1e6() {
     let n2 = u.cross(&n1);
     let mut worst_offset: f64 = 0.0;
     let mut worst_cross: f64 = 0.0;
-    for exp in 6..=15 {
+    for exp in 4..=15 {
         for &mant in &[1.0, 3.0, 7.0] {
             let theta = mant * 10f64.powi(-exp);
             for &(a, b) in &[(0.5, 0.5), (1.0, 0.2), (40.0, 40.0), (500.0, 1.0)] {
@@ -181,6 +189,7 @@ fn shaft_nearly_parallel_from_1e15_to_1e6() {
                         (0.0, 0.5, 0.2),
                         (a + b + 0.5, 0.2, 0.0),
                         (0.7 * a, 1.0, 0.0),
+                        (0.3, 0.6, 0.8),
                     ] {
                         let r = u * shift + n1 * y + n2 * h;
                         assert_contact_finite(r, u, a, uj, b);
@@ -188,7 +197,7 @@ fn shaft_nearly_parallel_from_1e15_to_1e6() {
                         let bf = brute_distance(r, u, a, uj, b, 4000);
                         worst_offset = worst_offset.max((d - bf) / (1.0 + a + b));
                         assert!(
-                            (d - bf).abs() <= 1e-9 * (1.0 + a + b),
+                            (d - bf).abs() <= 1e-11 * (1.0 + a + b),
                             "θ {theta:e} a {a} b {b} shift {shift} h {h}: {d} vs brute {bf}"
                         );
                     }
@@ -203,7 +212,7 @@ fn shaft_nearly_parallel_from_1e15_to_1e6() {
                         "kernel below the true minimum: {d} < {bf}"
                     );
                     assert!(
-                        d - bf <= 2.0 * theta * (a + b) + 1e-12 * (1.0 + a + b),
+                        d - bf <= 1e-12 * (1.0 + a + b),
                         "θ {theta:e} a {a}: {d} vs {bf}"
                     );
                 }
@@ -431,25 +440,26 @@ fn parry_contact_s(r: V, ui: V, a: f64, uj: V, b: f64) -> f64 {
 // The oracle: 10⁶ random cases
 // ---------------------------------------------------------------------------------------
 
-/// 10⁶ random cases, a third of them degenerate (parallel within 1e-15 … 1e-3, antiparallel,
-/// zero lengths, crossing, coincident centres, collinear), lengths 1e-9 … 1e3, compared
-/// with parry; where parry's distance exceeds the kernel's by more than the tolerance
-/// (parry's near-parallel weakness), with the brute-force minimum instead.
+/// 10⁶ random cases, more than half of them degenerate (parallel within 1e-15 … 1e-3,
+/// antiparallel, exactly parallel, zero lengths, crossing, coincident centres, collinear),
+/// lengths 0 and 1e-9 … 1e3, compared with parry. Where the kernel and parry disagree by
+/// more than 1e-13 × (1 + |r| + a + b), both are compared with the brute-force minimum
+/// (parry's near-parallel weakness makes it wrong in a few per cent of these cases).
 ///
-/// Tolerance: |d − reference| ≤ 1e-9 × (1 + |r| + a + b). The kernel may exceed the true
-/// minimum by up to sin θ · 2a (< 2e-6 / (1 + a + b) · 2a) only for shafts inside its
-/// parallel switch whose projections cross (see `shaft_nearly_parallel_from_1e15_to_1e6`);
-/// such cases are measured separately and bounded by that formula. Prints the maximum
-/// errors.
+/// Tolerance: |d − reference| ≤ 1e-12 × (1 + |r| + a + b) — rounding in forming the
+/// shafts' points and in the two evaluations, with margin. Prints the maximum errors of the
+/// kernel and of parry.
 #[test]
 fn shaft_distance_matches_parry_oracle_on_1e6_cases() {
     let mut rng = PortableRng::new(2024);
     let n_cases = 1_000_000;
-    let mut max_err: f64 = 0.0; // against the chosen reference, relative to the scale
+    let mut max_err: f64 = 0.0; // against the reference, relative to the scale
     let mut max_err_abs: f64 = 0.0;
+    let mut disagreements = 0usize;
     let mut parry_wrong = 0usize;
-    let mut parry_max_excess: f64 = 0.0;
-    let mut switch_excess: f64 = 0.0;
+    let mut parry_max_err: f64 = 0.0;
+    let mut parry_wrong_kind = [0usize; 9];
+    let mut max_err_brute: f64 = 0.0; // kernel against brute force where it and parry disagree
     let lengths = [0.0, 1e-9, 1e-6, 1e-3, 0.1, 0.5, 1.0, 3.0, 10.0, 80.0, 1e3];
     for case in 0..n_cases {
         let kind = case % 9;
@@ -501,39 +511,35 @@ fn shaft_distance_matches_parry_oracle_on_1e6_cases() {
             "case {case}: {c:?}"
         );
         let scale = 1.0 + r.norm() + a + b;
-        let tol = 1e-9 * scale;
         let dp = parry_distance(r, ui, a, uj, b);
-        let reference = if dp > d + tol {
-            parry_wrong += 1;
-            parry_max_excess = parry_max_excess.max((dp - d) / scale);
-            brute_distance(r, ui, a, uj, b, 2000)
-        } else {
+        let reference = if (d - dp).abs() <= 1e-13 * scale {
             dp
+        } else {
+            disagreements += 1;
+            let bf = brute_distance(r, ui, a, uj, b, 2000);
+            let perr = (dp - bf).abs() / scale;
+            if perr > 1e-12 {
+                parry_wrong += 1;
+                parry_wrong_kind[kind] += 1;
+            }
+            max_err_brute = max_err_brute.max((d - bf).abs() / scale);
+            parry_max_err = parry_max_err.max(perr);
+            bf
         };
         let err = d - reference;
-        // Kernel inside its parallel switch with crossing projections: bounded separately.
-        let w = ui.cross(&uj).norm();
-        if w * (1.0 + a + b) < 1e-6 && err > tol {
-            let bound = 2.0 * w * (a + b) + tol;
-            switch_excess = switch_excess.max(err);
-            assert!(
-                err <= bound,
-                "case {case}: parallel-switch excess {err:e} > {bound:e}"
-            );
-            continue;
-        }
         max_err = max_err.max(err.abs() / scale);
         max_err_abs = max_err_abs.max(err.abs());
         assert!(
-            err.abs() <= tol,
+            err.abs() <= 1e-12 * scale,
             "case {case} (kind {kind}, θ {theta:e}): kernel {d:e}, reference {reference:e} (parry {dp:e}); \
              r {r:?} ui {ui:?} a {a:e} uj {uj:?} b {b:e}"
         );
     }
     println!(
-        "oracle, {n_cases} cases: max |d − ref|/(1+|r|+a+b) = {max_err:.3e}, max |d − ref| = {max_err_abs:.3e}; \
-         parry wrong in {parry_wrong} cases (worst excess {parry_max_excess:.3e} relative); \
-         kernel parallel-switch excess {switch_excess:.3e}"
+        "oracle, {n_cases} cases: kernel max |d − ref|/(1+|r|+a+b) = {max_err:.3e}, max |d − ref| = {max_err_abs:.3e}; kernel and parry disagree (> 1e-13) in {disagreements} cases, \
+         parry off the brute-force minimum (> 1e-12) in {parry_wrong}, parry's max error {parry_max_err:.3e} (relative); \
+         kernel max error against brute force in those cases {max_err_brute:.3e}; parry wrong by case kind \
+         (0-2 random, 3 near-parallel, 4 parallel, 5 crossing, 6 coincident, 7 collinear, 8 zero length) {parry_wrong_kind:?}"
     );
 }
 
@@ -869,7 +875,7 @@ fn centres_displaced_by_many_box_lengths() {
 fn rotation_updates_keep_unit_axes_1e6() {
     let mut p = params(
         vec![Species {
-            count: 400,
+            count: 1000,
             gamma: 1.0,
             diameter: 1.0,
         }],
@@ -877,7 +883,7 @@ fn rotation_updates_keep_unit_axes_1e6() {
         1e4,
     );
     p.eps_r = 0.05;
-    p.max_iter = 100_000;
+    p.max_iter = 1_000_000;
     let scene = p.validate().unwrap();
     let mut packer = Packer::new(scene, 4);
     let (_, mut prev) = packer.configuration();

@@ -8,11 +8,15 @@
 //! - `1 − (u_i·u_j)²` is computed as `|u_i × u_j|²` and the unconstrained line parameter
 //!   as `r·(u_j × (u_i × u_j)) / |u_i × u_j|²`: both keep their relative accuracy as the
 //!   shafts turn parallel, where `1 − c²` would cancel catastrophically.
+//! - For `sin θ < 10⁻⁴`, `u_i × u_j` is computed as `u_i × (u_j ∓ u_i)`, which does not
+//!   cancel, so the exact closest points keep their accuracy down to `sin θ ~ 10⁻¹⁵⁰`.
 //! - The squared distance is evaluated explicitly at the chosen points (never by a
 //!   closed formula), so it is the distance of two real points on the shafts.
 //! - Below a parallel tolerance scaled to the lengths, `sin θ (1 + a + b) < 10⁻⁶`, the
 //!   shafts are treated as parallel (eq. 10) and the contact is the midpoint of the
-//!   interval where their projections overlap.
+//!   interval where their projections overlap; the distance is still the true minimum
+//!   (the smallest of the midpoint's, the four end–shaft distances and the exact closest
+//!   points'; tested against parry and a brute-force minimum in `tests/hard_cases.rs`).
 //! - Between that tolerance and `sin θ = 10⁻⁴` the *contact points* (used for the force
 //!   direction and the torque arm) are blended smoothly from the exact closest points to
 //!   the parallel midpoint, so they are continuous as the angle passes through zero; the
@@ -33,7 +37,8 @@ pub struct Contact {
     /// Contact parameter `λ_j ∈ [−b, b]` on shaft `j`.
     pub t: f64,
     /// `q_j − q_i` at the contact points (eq. 8). Its length equals `dist2.sqrt()` except
-    /// in the near-parallel blend band, where it may exceed it by at most `2·10⁻⁴ (a+b)`.
+    /// for nearly parallel shafts (`sin θ < 10⁻⁴`: the blend band and the parallel switch),
+    /// where it may exceed it by at most `2·10⁻⁴ (a+b)`.
     pub delta: Vector3<f64>,
 }
 
@@ -74,9 +79,17 @@ pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, 
             delta,
         };
     }
-    let w = ui.cross(&uj);
-    let w2 = w.norm_squared();
     let c = ui.dot(&uj);
+    let mut w = ui.cross(&uj);
+    let mut w2 = w.norm_squared();
+    if w2 < BLEND_SIN * BLEND_SIN {
+        // Nearly (anti)parallel: each component of u_i × u_j cancels, leaving an absolute
+        // error ~10⁻¹⁶ (relative 10⁻¹⁶ / sin θ). u_i × (u_j ∓ u_i) is the same vector, and
+        // u_j ∓ u_i is formed without error (Sterbenz), so it keeps its relative accuracy.
+        let d = if c >= 0.0 { uj - ui } else { uj + ui };
+        w = ui.cross(&d);
+        w2 = w.norm_squared();
+    }
     let e = ui.dot(&r);
     let f = uj.dot(&r);
     let scale = 1.0 + a + b;
@@ -84,26 +97,22 @@ pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, 
     if w2 <= sin_sw2 {
         let (s, t) = parallel_midpoint(a, b, c, e, f);
         let delta = r + uj * t - ui * s;
-        return Contact {
-            dist2: delta.norm_squared(),
-            s,
-            t,
-            delta,
-        };
+        // The contact is the midpoint (continuous through θ = 0); the distance is the true
+        // minimum: the smallest of the midpoint's, the four end–shaft distances (the
+        // minimum when the lines cross outside the shafts, where the distance varies
+        // linearly along them: the midpoint alone overestimates it by up to sin θ · 2a) and,
+        // unless the axes are exactly parallel, the exact closest points (the minimum when
+        // it is interior to both shafts).
+        let mut dist2 = delta
+            .norm_squared()
+            .min(parallel_ends_dist2(r, ui, a, uj, b, c, e, f));
+        if w2 >= f64::MIN_POSITIVE {
+            dist2 = dist2.min(exact_closest(r, ui, a, uj, b, w, w2, c, e, f).2);
+        }
+        return Contact { dist2, s, t, delta };
     }
-    // Exact closest points (Ericson's clamping order, with robust line parameters).
-    let s0 = r.dot(&uj.cross(&w)) / w2;
-    let mut s = clamp(s0, -a, a);
-    let mut t = s * c - f;
-    if t < -b {
-        t = -b;
-        s = clamp(e - b * c, -a, a);
-    } else if t > b {
-        t = b;
-        s = clamp(e + b * c, -a, a);
-    }
+    let (s, t, dist2) = exact_closest(r, ui, a, uj, b, w, w2, c, e, f);
     let exact = r + uj * t - ui * s;
-    let dist2 = exact.norm_squared();
     if w2 >= BLEND_SIN * BLEND_SIN {
         return Contact {
             dist2,
@@ -126,6 +135,62 @@ pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, 
         t: tb,
         delta: r + uj * tb - ui * sb,
     }
+}
+
+/// Exact closest points `(s, t, dist²)` of non-parallel shafts (`w = u_i × u_j`,
+/// `w2 = |w|² > 0`), in Ericson's clamping order with the unconstrained line parameter
+/// `r·(u_j × w) / |w|²`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn exact_closest(
+    r: Vector3<f64>,
+    ui: Vector3<f64>,
+    a: f64,
+    uj: Vector3<f64>,
+    b: f64,
+    w: Vector3<f64>,
+    w2: f64,
+    c: f64,
+    e: f64,
+    f: f64,
+) -> (f64, f64, f64) {
+    let s0 = r.dot(&uj.cross(&w)) / w2;
+    let mut s = clamp(s0, -a, a);
+    let mut t = s * c - f;
+    if t < -b {
+        t = -b;
+        s = clamp(e - b * c, -a, a);
+    } else if t > b {
+        t = b;
+        s = clamp(e + b * c, -a, a);
+    }
+    (s, t, (r + uj * t - ui * s).norm_squared())
+}
+
+/// The smallest of the four distances from an end of one shaft to the other shaft
+/// (squared; each a clamped projection, exact up to rounding).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn parallel_ends_dist2(
+    r: Vector3<f64>,
+    ui: Vector3<f64>,
+    a: f64,
+    uj: Vector3<f64>,
+    b: f64,
+    c: f64,
+    e: f64,
+    f: f64,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    for sign in [-1.0, 1.0] {
+        // end s = ±a of shaft i against shaft j
+        let t = clamp(sign * a * c - f, -b, b);
+        best = best.min((r + uj * t - ui * (sign * a)).norm_squared());
+        // end t = ±b of shaft j against shaft i
+        let s = clamp(e + sign * b * c, -a, a);
+        best = best.min((r + uj * (sign * b) - ui * s).norm_squared());
+    }
+    best
 }
 
 /// Contact of (nearly) parallel shafts: the midpoint of the interval of shaft `i` onto
@@ -206,7 +271,10 @@ mod tests {
             let bf = brute(r, ui, a, uj, b);
             assert!(c.dist2 <= bf + 1e-12, "{c:?} vs {bf}");
             // brute samples s every 2a/400 and the distance is 1-Lipschitz in s
-            assert!(c.dist2.sqrt() >= bf.sqrt() - a / 400.0 - 1e-9, "{c:?} vs {bf}");
+            assert!(
+                c.dist2.sqrt() >= bf.sqrt() - a / 400.0 - 1e-9,
+                "{c:?} vs {bf}"
+            );
         }
     }
 }
