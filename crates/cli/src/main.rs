@@ -5,7 +5,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod export;
 mod pack;
+mod query;
+mod run;
+mod status;
 
 /// Dense random packings of spheres and spherocylinders (force-biased algorithm), and
 /// whole parameter studies of them.
@@ -20,12 +24,28 @@ struct Cli {
 enum Command {
     /// Make one packing from flags and print phi, S, iterations and CPU time.
     Pack(pack::PackArgs),
+    /// Run a study: expand its sweep file into jobs, store them, run those not done yet
+    /// (running it again resumes), then print phi and S per grid point.
+    Run(run::RunArgs),
+    /// Per study, jobs by state; the running jobs with their iteration and eta_act.
+    Status(status::StatusArgs),
+    /// Per grid point (seeds folded): count, mean, std and standard error of phi and S.
+    Query(query::QueryArgs),
+    /// Results as CSV or JSON, and final packings in the `pack --out` format.
+    Export(export::ExportArgs),
+    /// Requeue failed jobs (then `fbpack run` the sweep file again).
+    Retry(status::RetryArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Pack(args) => pack::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Status(args) => status::run(args),
+        Command::Query(args) => query::run(args),
+        Command::Export(args) => export::run(args),
+        Command::Retry(args) => status::retry(args),
     };
     match result {
         Ok(code) => code,

@@ -104,9 +104,9 @@ impl JobParams {
 }
 
 /// CPU seconds per cost unit of [`JobParams::cost`], measured on the development machine
-/// (spheres, N = 500, N_τ = 1000, about 0.6 s of CPU each); used by `--dry-run` when the
-/// database holds no finished job to calibrate from.
-pub const COST_SECONDS_PER_UNIT: f64 = 1.2e-6;
+/// with `fbpack pack --n 1000 --n-tau 100000` (γ = 0: 2.4 s, γ = 2: 7.6 s); used by
+/// `--dry-run` when the database holds no finished job to calibrate from.
+pub const COST_SECONDS_PER_UNIT: f64 = 2.5e-8;
 
 fn positive_zero(x: f64) -> f64 {
     if x == 0.0 {

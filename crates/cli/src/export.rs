@@ -1,0 +1,159 @@
+//! `fbpack export`: results as CSV or JSON, and final packings in the `fbpack pack --out`
+//! JSON format.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fbpack_scheduler::store::ResultRow;
+use fbpack_scheduler::Store;
+
+use crate::pack::{packing_json, write_atomic};
+use crate::query::Format;
+
+/// Flags of `fbpack export`.
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// Database file.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+    /// Only the jobs of this study.
+    #[arg(long)]
+    pub study: Option<String>,
+    /// Conditions on parameters, as for `fbpack query` (e.g. 'gamma1=0.4').
+    #[arg(long = "where", value_name = "COND")]
+    pub conditions: Vec<String>,
+    /// Format of the results (csv or json; one row per finished job).
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+    /// Write to this file instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Export the final packing of this one job instead (a unique prefix of its id), in
+    /// the `fbpack pack --out` JSON format.
+    #[arg(long, value_name = "ID")]
+    pub job: Option<String>,
+    /// Also write the final packing of every selected job to DIR/<job id>.json.
+    #[arg(long, value_name = "DIR")]
+    pub packings: Option<PathBuf>,
+}
+
+/// Runs `fbpack export`.
+pub fn run(a: ExportArgs) -> Result<ExitCode> {
+    let sel = crate::query::selection(&a.study, &a.conditions)?;
+    let store = Store::open_existing(&a.db)?;
+    if let Some(prefix) = &a.job {
+        let id = store.find_job(prefix)?;
+        let packing = store.packing(&id)?;
+        let bytes = packing_json(&packing)?;
+        emit(&a.out, &bytes)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let rows = store.results(&sel)?;
+    let bytes = match a.format {
+        Format::Csv => csv(&rows).into_bytes(),
+        Format::Json => {
+            let mut v = serde_json::to_vec_pretty(&rows.iter().map(json).collect::<Vec<_>>())?;
+            v.push(b'\n');
+            v
+        }
+        Format::Table => bail!("--format table is not an export format: use csv or json"),
+    };
+    emit(&a.out, &bytes)?;
+    if let Some(dir) = &a.packings {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for r in &rows {
+            let path = dir.join(format!("{}.json", r.id));
+            let packing = store.packing(&r.id)?;
+            write_atomic(&path, &packing_json(&packing)?).with_context(|| format!("writing {}", path.display()))?;
+        }
+        eprintln!("wrote {} packings to {}", rows.len(), dir.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn emit(out: &Option<PathBuf>, bytes: &[u8]) -> Result<()> {
+    match out {
+        Some(path) => write_atomic(path, bytes).with_context(|| format!("writing {}", path.display())),
+        None => {
+            let mut o = std::io::stdout().lock();
+            o.write_all(bytes).context("writing to standard output")?;
+            o.flush().context("writing to standard output")
+        }
+    }
+}
+
+const COLUMNS: &str = "job,n,gamma1,gamma2,x1,eps,eps_r,n_tau,eta0,seed,max_iter,growth_g0,growth_iter,growth_tol,\
+phi,nematic_s,iterations,contraction_iterations,phi_contraction,converged,cpu_seconds,wall_seconds,attempts,\
+fbpack_version,host,started_at,finished_at";
+
+fn csv(rows: &[ResultRow]) -> String {
+    let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    let mut s = String::from(COLUMNS);
+    s.push('\n');
+    for r in rows {
+        let p = &r.params;
+        let cells = [
+            r.id.clone(),
+            p.n.to_string(),
+            p.gamma1.to_string(),
+            o(p.gamma2),
+            o(p.x1),
+            p.eps.to_string(),
+            p.eps_r.to_string(),
+            p.n_tau.to_string(),
+            p.eta0.to_string(),
+            p.seed.to_string(),
+            p.max_iter.to_string(),
+            p.growth_g0.to_string(),
+            p.growth_iter.to_string(),
+            p.growth_tol.to_string(),
+            r.phi.to_string(),
+            o(r.nematic_s),
+            r.iterations.to_string(),
+            r.contraction_iterations.to_string(),
+            r.phi_contraction.to_string(),
+            r.converged.to_string(),
+            r.cpu_seconds.to_string(),
+            r.wall_seconds.to_string(),
+            r.attempts.to_string(),
+            r.fbpack_version.clone(),
+            csv_text(&r.host),
+            r.started_at.to_string(),
+            r.finished_at.to_string(),
+        ];
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+fn csv_text(t: &str) -> String {
+    if t.contains([',', '"', '\n']) {
+        format!("\"{}\"", t.replace('"', "\"\""))
+    } else {
+        t.to_string()
+    }
+}
+
+fn json(r: &ResultRow) -> serde_json::Value {
+    serde_json::json!({
+        "job": r.id,
+        "params": r.params,
+        "phi": r.phi,
+        "nematic_s": r.nematic_s,
+        "iterations": r.iterations,
+        "contraction_iterations": r.contraction_iterations,
+        "phi_contraction": r.phi_contraction,
+        "converged": r.converged,
+        "cpu_seconds": r.cpu_seconds,
+        "wall_seconds": r.wall_seconds,
+        "attempts": r.attempts,
+        "fbpack_version": r.fbpack_version,
+        "host": r.host,
+        "started_at": r.started_at,
+        "finished_at": r.finished_at,
+    })
+}

@@ -1,0 +1,188 @@
+//! `fbpack query`: per-grid-point aggregates of finished jobs, as a table, CSV or JSON.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use fbpack_scheduler::query::{self, Filter, QueryTable, Selection, Stats};
+use fbpack_scheduler::{Param, Store};
+
+/// Output formats of `query` and `export`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Aligned columns for people.
+    Table,
+    /// Comma-separated values with a header line.
+    Csv,
+    /// A JSON array of objects.
+    Json,
+}
+
+/// Flags of `fbpack query`.
+#[derive(Args, Debug)]
+pub struct QueryArgs {
+    /// Database file.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+    /// Only the jobs of this study (default: every finished job in the database).
+    #[arg(long)]
+    pub study: Option<String>,
+    /// Conditions on parameters, e.g. 'eps_r=0.02' or 'gamma1>=1,n=2000' (operators
+    /// = != < <= > >=; 'gamma2=null' for one species); repeat or separate with commas.
+    #[arg(long = "where", value_name = "COND")]
+    pub conditions: Vec<String>,
+    /// Parameters to group by, e.g. 'gamma1,eps_r' (default: the study's grid
+    /// parameters, or every parameter but the seed; the table then hides the columns
+    /// that are the same in every row).
+    #[arg(long, value_name = "PARAMS")]
+    pub by: Option<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+/// The selection from `--study` and `--where`.
+pub fn selection(study: &Option<String>, conditions: &[String]) -> Result<Selection> {
+    let mut filters = Vec::new();
+    for c in conditions {
+        for part in c.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            filters.push(part.parse::<Filter>().context("in --where")?);
+        }
+    }
+    Ok(Selection { study: study.clone(), filters })
+}
+
+/// The parameters of `--by`.
+pub fn parse_by(by: &str) -> Result<Vec<Param>> {
+    by.split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|name| {
+            Param::from_name(name).with_context(|| {
+                format!(
+                    "in --by: unknown parameter `{name}`: the parameters are {}",
+                    Param::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
+                )
+            })
+        })
+        .collect()
+}
+
+/// Runs `fbpack query`.
+pub fn run(a: QueryArgs) -> Result<ExitCode> {
+    let sel = selection(&a.study, &a.conditions)?;
+    let by = a.by.as_deref().map(parse_by).transpose()?;
+    let store = Store::open_existing(&a.db)?;
+    let table = query::query(&store, &sel, by.as_deref())?;
+    print!("{}", render(&table, a.format, by.is_none()));
+    Ok(ExitCode::SUCCESS)
+}
+
+fn key_text(p: Param, v: Option<f64>) -> String {
+    match v {
+        None => "-".into(),
+        Some(x) if p.is_integer() => format!("{}", x as i64),
+        Some(x) => format!("{x}"),
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| format!("{x}"))
+}
+
+/// Renders a query table. With `hide_constant`, the table format leaves out the
+/// grouping columns that hold one value in every row.
+pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
+    match format {
+        Format::Table => render_table(t, hide_constant),
+        Format::Csv => {
+            let mut s = String::new();
+            let mut head: Vec<String> = t.by.iter().map(|p| p.name().to_string()).collect();
+            head.extend(
+                ["count", "phi_mean", "phi_std", "phi_sem", "s_mean", "s_std", "s_sem", "iterations_mean", "cpu_seconds_mean"].map(String::from),
+            );
+            s.push_str(&head.join(","));
+            s.push('\n');
+            for r in &t.rows {
+                let mut cells: Vec<String> = t.by.iter().zip(&r.key).map(|(p, v)| if v.is_none() { String::new() } else { key_text(*p, *v) }).collect();
+                cells.push(r.count.to_string());
+                cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
+                let s3 = r.nematic_s.map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
+                cells.extend(s3.map(opt));
+                cells.push(format!("{}", r.iterations_mean));
+                cells.push(format!("{}", r.cpu_seconds_mean));
+                s.push_str(&cells.join(","));
+                s.push('\n');
+            }
+            s
+        }
+        Format::Json => {
+            let stats = |st: Option<Stats>| {
+                st.map_or(serde_json::Value::Null, |st| serde_json::json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}))
+            };
+            let rows: Vec<serde_json::Value> = t
+                .rows
+                .iter()
+                .map(|r| {
+                    let mut o = serde_json::Map::new();
+                    for (p, v) in t.by.iter().zip(&r.key) {
+                        let val = match v {
+                            None => serde_json::Value::Null,
+                            Some(x) if p.is_integer() => serde_json::json!(*x as i64),
+                            Some(x) => serde_json::json!(x),
+                        };
+                        o.insert(p.name().to_string(), val);
+                    }
+                    o.insert("count".into(), serde_json::json!(r.count));
+                    o.insert("phi".into(), stats(Some(r.phi)));
+                    o.insert("s".into(), stats(r.nematic_s));
+                    o.insert("iterations_mean".into(), serde_json::json!(r.iterations_mean));
+                    o.insert("cpu_seconds_mean".into(), serde_json::json!(r.cpu_seconds_mean));
+                    serde_json::Value::Object(o)
+                })
+                .collect();
+            let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
+            s.push('\n');
+            s
+        }
+    }
+}
+
+fn render_table(t: &QueryTable, hide_constant: bool) -> String {
+    if t.rows.is_empty() {
+        return "no finished jobs match\n".into();
+    }
+    let shown: Vec<usize> = (0..t.by.len())
+        .filter(|&i| !hide_constant || t.rows.iter().any(|r| r.key[i].map(f64::to_bits) != t.rows[0].key[i].map(f64::to_bits)))
+        .collect();
+    let pm = |st: Option<Stats>, digits: usize| match st {
+        None => "-".to_string(),
+        Some(st) => match st.sem {
+            Some(e) => format!("{:.digits$} ± {:.digits$}", st.mean, e),
+            None => format!("{:.digits$}", st.mean),
+        },
+    };
+    let mut head: Vec<String> = shown.iter().map(|&i| t.by[i].name().to_string()).collect();
+    head.extend(["count", "phi (mean ± sem)", "phi std", "S (mean ± sem)", "S std", "iterations", "cpu s"].map(String::from));
+    let mut rows = vec![head];
+    for r in &t.rows {
+        let mut cells: Vec<String> = shown.iter().map(|&i| key_text(t.by[i], r.key[i])).collect();
+        cells.push(r.count.to_string());
+        cells.push(pm(Some(r.phi), 5));
+        cells.push(r.phi.std.map_or("-".into(), |x| format!("{x:.5}")));
+        cells.push(pm(r.nematic_s, 4));
+        cells.push(r.nematic_s.and_then(|s| s.std).map_or("-".into(), |x| format!("{x:.4}")));
+        cells.push(format!("{:.0}", r.iterations_mean));
+        cells.push(format!("{:.3}", r.cpu_seconds_mean));
+        rows.push(cells);
+    }
+    let widths: Vec<usize> = (0..rows[0].len()).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0)).collect();
+    let mut s = String::new();
+    for r in &rows {
+        let line: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
+        s.push_str(line.join("  ").trim_end());
+        s.push('\n');
+    }
+    s
+}

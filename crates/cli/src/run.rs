@@ -1,0 +1,214 @@
+//! `fbpack run`: expand a sweep file, store its jobs, run what is not done yet.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fbpack_scheduler::job::{JobSpec, COST_SECONDS_PER_UNIT};
+use fbpack_scheduler::pool::{self, Event, PoolOptions};
+use fbpack_scheduler::query::{self as q, Selection};
+use fbpack_scheduler::store::JobStatus;
+use fbpack_scheduler::{Store, Study};
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Flags of `fbpack run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The study's sweep file (TOML; see sweeps/quick.toml).
+    pub sweep: PathBuf,
+    /// Database file; created if missing. Running a study again resumes it: finished
+    /// jobs are kept, interrupted ones resume from their last checkpoint.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+    /// Number of worker threads (default: the available cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Seconds between checkpoints of each running job (fractions allowed). A kill -9
+    /// loses at most this much work per running job.
+    #[arg(long, value_name = "SECONDS", default_value_t = 30.0)]
+    pub checkpoint_every: f64,
+    /// List the jobs, their state in the database and an estimate of their CPU time;
+    /// run nothing and write nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// No progress bar and no final table (errors and failures are still printed).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+static STOP: AtomicBool = AtomicBool::new(false);
+static SIGNALS: AtomicUsize = AtomicUsize::new(0);
+
+/// Exit code after a stop on Ctrl-C / SIGTERM (as shells report SIGINT).
+const EXIT_STOPPED: u8 = 130;
+
+/// A one-line description of a job's parameters.
+pub fn describe(j: &JobSpec) -> String {
+    let p = &j.params;
+    let mut s = format!("n={} gamma1={}", p.n, p.gamma1);
+    if let Some(g2) = p.gamma2 {
+        s.push_str(&format!(" gamma2={g2} x1={}", p.x1.unwrap_or(0.5)));
+    }
+    s.push_str(&format!(" eps={} eps_r={} n_tau={} eta0={:.4} seed={}", p.eps, p.eps_r, p.n_tau, p.eta0, p.seed));
+    s
+}
+
+/// Runs `fbpack run`.
+pub fn run(a: RunArgs) -> Result<ExitCode> {
+    if a.jobs == Some(0) {
+        bail!("--jobs must be at least 1");
+    }
+    if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
+        bail!("--checkpoint-every must be a positive number of seconds, not {}", a.checkpoint_every);
+    }
+    // everything about the file is checked before the database is touched
+    let study = Study::load(&a.sweep)?;
+    let jobs = study.expand()?;
+    let workers = a.jobs.unwrap_or_else(pool::default_workers);
+    if a.dry_run {
+        return dry_run(&a, &study, &jobs, workers);
+    }
+    let mut store = Store::open(&a.db)?;
+    let study_id = store.sync_study(&study, &jobs)?;
+    ctrlc::set_handler(|| {
+        if SIGNALS.fetch_add(1, Ordering::SeqCst) > 0 {
+            eprintln!("\nsecond interrupt: exiting now (running jobs resume from their last checkpoint)");
+            std::process::exit(i32::from(EXIT_STOPPED));
+        }
+        STOP.store(true, Ordering::SeqCst);
+    })
+    .context("installing the Ctrl-C / SIGTERM handler")?;
+
+    let before = study_status(&store, &study.name)?;
+    let total = before.total();
+    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} done  {msg}  elapsed {elapsed}  ETA {eta}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(study.name.clone());
+    bar.set_position(before.done);
+    bar.reset_eta();
+    bar.enable_steady_tick(Duration::from_millis(250));
+    let mut failed = before.failed;
+    let mut running = 0usize;
+    let message = |failed: u64, running: usize| format!("{running} running, {failed} failed");
+    bar.set_message(message(failed, running));
+    let say = |bar: &ProgressBar, line: String| {
+        if bar.is_hidden() {
+            eprintln!("{line}");
+        } else {
+            bar.println(line);
+        }
+    };
+    if before.pending + before.running == 0 {
+        say(&bar, format!("{}: all {} jobs are finished or failed; nothing to run", study.name, total));
+    }
+    let opts = PoolOptions { workers, checkpoint_every: Duration::from_secs_f64(a.checkpoint_every), ..PoolOptions::default() };
+    let t0 = Instant::now();
+    let summary = pool::run(&mut store, study_id, &opts, &STOP, &mut |e| match e {
+        Event::Started { .. } => {
+            running += 1;
+            bar.set_message(message(failed, running));
+        }
+        Event::Finished { .. } => {
+            running -= 1;
+            bar.inc(1);
+            bar.set_message(message(failed, running));
+        }
+        Event::Failed { job, error } => {
+            running -= 1;
+            failed += 1;
+            bar.set_message(message(failed, running));
+            say(&bar, format!("job {} failed ({}): {error}", job.short_id(), describe(&job)));
+        }
+        Event::Released { .. } | Event::Lost { .. } => {
+            running -= 1;
+            bar.set_message(message(failed, running));
+        }
+    })?;
+    bar.finish_and_clear();
+    let after = study_status(&store, &study.name)?;
+    let secs = t0.elapsed().as_secs_f64();
+    eprintln!(
+        "{}: {}/{} done, {} failed, {} pending, {} running elsewhere (this run: {} finished, {} failed, {workers} workers, {secs:.1} s)",
+        study.name, after.done, after.total(), after.failed, after.pending, after.running, summary.finished, summary.failed
+    );
+    if summary.stopped {
+        eprintln!("stopped: {} running jobs were checkpointed; run the same command again to resume", summary.released);
+        return Ok(ExitCode::from(EXIT_STOPPED));
+    }
+    if !a.quiet {
+        let sel = Selection { study: Some(study.name.clone()), filters: vec![] };
+        let table = q::query(&store, &sel, None)?;
+        print!("{}", crate::query::render(&table, crate::query::Format::Table, false));
+    }
+    if after.failed > 0 {
+        eprintln!("{} jobs failed: `fbpack status` shows why, `fbpack retry --study {}` requeues them", after.failed, study.name);
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn study_status(store: &Store, name: &str) -> Result<fbpack_scheduler::store::StudyStatus> {
+    store.status()?.into_iter().find(|s| s.name == name).with_context(|| format!("study `{name}` vanished from the database"))
+}
+
+fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Result<ExitCode> {
+    let store = Store::open_read_only(&a.db)?;
+    let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
+    let states = match &store {
+        Some(s) => s.job_states(&ids)?,
+        None => Default::default(),
+    };
+    let calibrated = match &store {
+        Some(s) => s.seconds_per_cost()?,
+        None => None,
+    };
+    let per_unit = calibrated.unwrap_or(COST_SECONDS_PER_UNIT);
+    let mut sorted: Vec<&JobSpec> = jobs.iter().collect();
+    sorted.sort_by(|x, y| y.params.cost().total_cmp(&x.params.cost()).then_with(|| x.id.cmp(&y.id)));
+    println!("{:<12}  {:<8}  {:>10}  parameters", "job", "state", "est. cpu s");
+    let mut todo = 0.0;
+    let mut counts = [0usize; 5];
+    for j in &sorted {
+        let state = states.get(&j.id).copied();
+        let est = j.params.cost() * per_unit;
+        let label = match state {
+            None => "new",
+            Some(s) => s.as_str(),
+        };
+        counts[match state {
+            None => 0,
+            Some(JobStatus::Pending) => 1,
+            Some(JobStatus::Running) => 2,
+            Some(JobStatus::Done) => 3,
+            Some(JobStatus::Failed) => 4,
+        }] += 1;
+        if matches!(state, None | Some(JobStatus::Pending | JobStatus::Running)) {
+            todo += est;
+        }
+        println!("{:<12}  {:<8}  {:>10.1}  {}", j.short_id(), label, est, describe(j));
+    }
+    println!(
+        "{}: {} jobs ({} new, {} pending, {} running, {} done, {} failed)",
+        study.name,
+        jobs.len(),
+        counts[0],
+        counts[1],
+        counts[2],
+        counts[3],
+        counts[4]
+    );
+    let source = if calibrated.is_some() { "calibrated on the finished jobs in the database" } else { "built-in estimate" };
+    println!(
+        "estimated CPU time to run: {:.0} s, about {:.0} s of wall time on {workers} workers ({source}); nothing was run or written",
+        todo,
+        todo / workers as f64
+    );
+    Ok(ExitCode::SUCCESS)
+}
