@@ -188,12 +188,16 @@ impl PairList {
             first[i + 1] += first[i];
         }
 
+        // Each cell and each partner is visited once per particle: stamps instead of a
+        // sort of duplicates (a long rod's samples share most of their neighbour cells).
         let mut cand: Vec<u32> = Vec::new();
+        let mut cell_stamp = vec![u32::MAX; ncells];
+        let mut partner_stamp = vec![u32::MAX; n];
         let nc = ncell as isize;
         for i in 0..n {
             cand.clear();
-            for k in first[i]..first[i + 1] {
-                let c = cells[k];
+            let stamp = i as u32;
+            for &c in &cells[first[i]..first[i + 1]] {
                 let (cx, cy, cz) = (
                     (c / (ncell * ncell)) as isize,
                     ((c / ncell) % ncell) as isize,
@@ -206,9 +210,14 @@ impl PairList {
                         for dz in -1..=1isize {
                             let z = (cz + dz).rem_euclid(nc);
                             let cc = ((x * nc + y) * nc + z) as usize;
+                            if cell_stamp[cc] == stamp {
+                                continue;
+                            }
+                            cell_stamp[cc] = stamp;
                             for &q in &items[start[cc] as usize..start[cc + 1] as usize] {
                                 let j = owner[q as usize];
-                                if j as usize > i {
+                                if j > stamp && partner_stamp[j as usize] != stamp {
+                                    partner_stamp[j as usize] = stamp;
                                     cand.push(j);
                                 }
                             }
@@ -217,7 +226,6 @@ impl PairList {
                 }
             }
             cand.sort_unstable();
-            cand.dedup();
             for &j in &cand {
                 if keep(i, j as usize) {
                     self.pairs.push((i as u32, j));

@@ -6,7 +6,7 @@ use thiserror::Error;
 use crate::cells::{Geometry, PairList};
 use crate::distance::shaft_shaft;
 use crate::order::nematic_order;
-use crate::periodic::{minimum_image, wrap_vec};
+use crate::periodic::{minimum_image_inside, wrap_vec};
 use crate::rng::{pair_direction, PortableRng};
 use crate::scene::Scene;
 use crate::snapshot::{Phase, Snapshot, SNAPSHOT_VERSION};
@@ -573,7 +573,7 @@ impl Packer {
         let mut any = false;
         for &(i, j) in &self.list.pairs {
             let (i, j) = (i as usize, j as usize);
-            let r = minimum_image(self.pos[j] - self.pos[i], l);
+            let r = minimum_image_inside(self.pos[j] - self.pos[i], l);
             let (sigma, sigma2) = if POLY {
                 let s = 0.5 * (self.diam[i] + self.diam[j]);
                 (s, s * s)
@@ -614,7 +614,10 @@ impl Packer {
                 arms = (c.s, c.t);
                 let sref = sigma / rho;
                 let lo = dist2.sqrt() / sref;
-                if lo < rho_min {
+                // Prune: s* ≥ lo always, and s* ≥ rho_min when the pair is apart there.
+                // The root itself is searched on the pair's own bracket [lo, ρ], so the
+                // minimum never depends on the order pairs are visited.
+                if lo < rho_min && (rho_min == rho || self.apart_at(r, i, j, sref, rho_min) < 0.0) {
                     let s = self.contact_scale(r, i, j, sref, lo, rho, dist2.sqrt() - sigma);
                     rho_min = rho_min.min(s);
                 }
@@ -683,6 +686,19 @@ impl Packer {
         }
         self.iteration += 1;
         false
+    }
+
+    /// `dist(shafts at s) − s σ_ref` for the pair: ≥ 0 when it does not overlap at `s`.
+    #[inline]
+    fn apart_at(&self, r: Vector3<f64>, i: usize, j: usize, sref: f64, s: f64) -> f64 {
+        let c = shaft_shaft(
+            r,
+            self.axis[i],
+            0.5 * s * self.l_ref[i],
+            self.axis[j],
+            0.5 * s * self.l_ref[j],
+        );
+        c.dist2.sqrt() - s * sref
     }
 
     /// The scale `s* ∈ [lo, hi]` at which the pair `(i, j)` just touches: the root of

@@ -24,6 +24,32 @@ pub fn minimum_image(d: Vector3<f64>, l: f64) -> Vector3<f64> {
     )
 }
 
+/// Minimum-image vector of the difference of two points inside the box `[0, l)³`:
+/// each component of `d` must lie in `(-l, l)`; the result lies in `[-l/2, l/2]`.
+/// Cheaper than [`minimum_image`] (no rounding call); the packer keeps its centres
+/// wrapped, so its pair loops use this one.
+///
+/// ```
+/// use fbpack_kernel::periodic::minimum_image_inside;
+/// use nalgebra::Vector3;
+/// let d = minimum_image_inside(Vector3::new(0.9, -0.6, 0.2), 1.0);
+/// assert!((d.x + 0.1).abs() < 1e-12 && (d.y - 0.4).abs() < 1e-12 && d.z == 0.2);
+/// ```
+#[inline(always)]
+pub fn minimum_image_inside(d: Vector3<f64>, l: f64) -> Vector3<f64> {
+    let h = 0.5 * l;
+    let f = |x: f64| {
+        if x > h {
+            x - l
+        } else if x < -h {
+            x + l
+        } else {
+            x
+        }
+    };
+    Vector3::new(f(d.x), f(d.y), f(d.z))
+}
+
 /// Wraps one coordinate into `[0, l)`.
 ///
 /// ```
