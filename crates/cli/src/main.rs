@@ -6,8 +6,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod export;
+mod figure;
 mod pack;
+mod plot;
 mod query;
+mod render;
 mod run;
 mod status;
 
@@ -35,6 +38,10 @@ enum Command {
     Export(export::ExportArgs),
     /// Requeue failed jobs (then `fbpack run` the sweep file again).
     Retry(status::RetryArgs),
+    /// Draw one of the paper's figures (fig2 … fig5) as SVG or PNG from aggregated rows.
+    Plot(plot::PlotArgs),
+    /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed.
+    Render(render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +53,8 @@ fn main() -> ExitCode {
         Command::Query(args) => query::run(args),
         Command::Export(args) => export::run(args),
         Command::Retry(args) => status::retry(args),
+        Command::Plot(args) => plot::run(args),
+        Command::Render(args) => render::run(args),
     };
     match result {
         Ok(code) => code,

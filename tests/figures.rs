@@ -1,0 +1,379 @@
+//! `fbpack plot` and `fbpack render` end to end: the files they write are checked as a
+//! reader would check them (SVG parsed as XML, PNG decoded, the POV-Ray scene parsed and
+//! rendered by povray where it is installed).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn fbpack(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fbpack"))
+        .args(args)
+        .output()
+        .expect("fbpack runs")
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "fbpack failed: {}\nstdout: {}\nstderr: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A fresh scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fbpack-figures-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Rows for Figs. 2/4 in the shape the scheduler's aggregation gives: three (ε, ε_r), a
+/// few γ, spheres without S.
+const ROWS_FIG2: &str = r#"[
+ {"gamma1": 0.0, "gamma2": null, "eps": 0.1, "eps_r": 0.0, "n": 2000, "phi_mean": 0.636, "phi_stderr": 0.001, "s_mean": null, "s_stderr": null, "count": 10},
+ {"gamma1": 0.4, "eps": 0.1, "eps_r": 0.0, "n": 2000, "phi_mean": 0.662, "phi_stderr": 0.001, "s_mean": 0.018, "s_stderr": 0.001, "count": 10},
+ {"gamma1": 2.0, "eps": 0.1, "eps_r": 0.0, "n": 2000, "phi_mean": 0.60, "phi_stderr": 0.002, "s_mean": 0.019, "s_stderr": 0.001, "count": 10},
+ {"gamma1": 0.0, "eps": 0.1, "eps_r": 0.02, "n": 2000, "phi_mean": 0.636, "phi_stderr": 0.001, "count": 10},
+ {"gamma1": 0.4, "eps": 0.1, "eps_r": 0.02, "n": 2000, "phi_mean": 0.69, "phi_stderr": 0.001, "s_mean": 0.021, "s_stderr": 0.001, "count": 10},
+ {"gamma1": 2.0, "eps": 0.1, "eps_r": 0.02, "n": 2000, "phi_mean": 0.63, "phi_stderr": 0.002, "s_mean": 0.024, "s_stderr": 0.002, "count": 9},
+ {"gamma1": 0.0, "eps": 0.4, "eps_r": 0.02, "n": 2000, "phi_mean": 0.64, "phi_stderr": 0.001, "count": 10},
+ {"gamma1": 0.4, "eps": 0.4, "eps_r": 0.02, "n": 2000, "phi_mean": 0.695, "phi_stderr": 0.001, "s_mean": 0.05, "s_stderr": 0.003, "count": 10},
+ {"gamma1": 2.0, "eps": 0.4, "eps_r": 0.02, "n": 2000, "phi_mean": 0.64, "phi_stderr": 0.002, "s_mean": 0.08, "s_stderr": 0.004, "count": 10}
+]"#;
+
+/// The text content of every `<text>` element of an SVG document.
+fn svg_texts(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg", "root element");
+    assert_eq!(
+        root.tag_name().namespace(),
+        Some("http://www.w3.org/2000/svg")
+    );
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect()
+}
+
+/// Filled `<circle>` elements (the point markers; error bars draw open ones).
+fn filled_circles(svg: &str) -> usize {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("fill").is_some_and(|f| f != "none"))
+        .count()
+}
+
+#[test]
+fn plot_fig2_writes_an_svg_with_every_series_label() {
+    let dir = scratch("fig2-svg");
+    let rows = dir.join("rows.json");
+    std::fs::write(&rows, ROWS_FIG2).unwrap();
+    let out = dir.join("fig2.svg");
+    ok(&fbpack(&[
+        "plot",
+        "fig2",
+        "--rows",
+        s(&rows),
+        "--out",
+        s(&out),
+    ]));
+    let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
+    for label in [
+        "ε = 0.1, ε_r = 0",
+        "ε = 0.1, ε_r = 0.02",
+        "ε = 0.4, ε_r = 0.02",
+        "aspect ratio γ",
+        "packing density φ",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "no text {label:?} in {texts:?}"
+        );
+    }
+    // filled markers: one per point plus one per legend entry (3 series × 3 γ + 3); the
+    // error bars add an open circle each
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(filled_circles(&svg), 12, "filled circles in the SVG");
+}
+
+#[test]
+fn plot_fig4_from_csv_leaves_out_spheres_and_draws_the_random_baseline() {
+    let dir = scratch("fig4-csv");
+    let rows = dir.join("rows.csv");
+    std::fs::write(
+        &rows,
+        "gamma1,gamma2,eps,eps_r,n,phi_mean,phi_stderr,s_mean,s_stderr,count\n\
+         0,,0.1,0.02,500,0.63,0.002,,,3\n\
+         0.4,,0.1,0.02,500,0.66,0.002,0.04,0.003,3\n\
+         1,,0.1,0.02,500,0.65,0.002,0.045,0.004,3\n",
+    )
+    .unwrap();
+    let out = dir.join("fig4.svg");
+    ok(&fbpack(&[
+        "plot",
+        "fig4",
+        "--rows",
+        s(&rows),
+        "--out",
+        s(&out),
+    ]));
+    let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
+    assert!(
+        texts.iter().any(|t| t == "ε = 0.1, ε_r = 0.02"),
+        "{texts:?}"
+    );
+    assert!(
+        texts.iter().any(|t| t.starts_with("random axes, N = 500")),
+        "{texts:?}"
+    );
+    assert!(
+        texts.iter().any(|t| t == "nematic order parameter S"),
+        "{texts:?}"
+    );
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(
+        filled_circles(&svg),
+        3,
+        "two rods and one legend marker, no sphere point"
+    );
+}
+
+#[test]
+fn plot_fig3_and_fig5_write_pngs_of_the_requested_size() {
+    let dir = scratch("png");
+    let rows = dir.join("rows.json");
+    let mut json = Vec::new();
+    for (g, n, phi) in [
+        (0.0, 2000, 0.636),
+        (0.4, 2000, 0.69),
+        (2.0, 2000, 0.63),
+        (10.0, 2000, 0.45),
+        (20.0, 2000, 0.225),
+        (40.0, 6000, 0.112),
+        (80.0, 15000, 0.056),
+    ] {
+        json.push(format!(r#"{{"gamma1": {g}, "eps": 0.1, "eps_r": 0.02, "n": {n}, "phi_mean": {phi}, "phi_stderr": 0.002, "count": 10}}"#));
+    }
+    for g2 in [0.0, 0.4, 2.0] {
+        for g1 in [0.0, 0.4, 1.0, 2.0] {
+            json.push(format!(r#"{{"gamma1": {g1}, "gamma2": {g2}, "x1": 0.5, "eps": 0.1, "eps_r": 0.02, "n": 2000, "phi_mean": 0.65, "phi_stderr": 0.002, "count": 10}}"#));
+        }
+    }
+    std::fs::write(&rows, format!("[{}]", json.join(",\n"))).unwrap();
+    for (fig, size, (w, h)) in [
+        ("fig3", "800x560", (800, 560)),
+        ("fig5", "640x480", (640, 480)),
+    ] {
+        let out = dir.join(format!("{fig}.png"));
+        ok(&fbpack(&[
+            "plot",
+            fig,
+            "--rows",
+            s(&rows),
+            "--out",
+            s(&out),
+            "--size",
+            size,
+        ]));
+        let bytes = std::fs::read(&out).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{fig}: PNG signature");
+        let decoder = png::Decoder::new(std::io::Cursor::new(&bytes));
+        let mut reader = decoder.read_info().expect("PNG header decodes");
+        assert_eq!(
+            (reader.info().width, reader.info().height),
+            (w, h),
+            "{fig}: size"
+        );
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let frame = reader.next_frame(&mut buf).expect("PNG data decodes");
+        let px = &buf[..frame.buffer_size()];
+        // drawn, not blank: a white background with a fair share of non-white pixels
+        let step = frame.line_size / w as usize;
+        let non_white = px
+            .chunks(step)
+            .filter(|c| c.iter().take(3).any(|&v| v < 200))
+            .count();
+        let share = non_white as f64 / (w * h) as f64;
+        assert!(
+            share > 0.01 && share < 0.5,
+            "{fig}: {share} of the pixels are drawn"
+        );
+    }
+}
+
+#[test]
+fn plot_refuses_missing_rows_bad_extensions_and_empty_selections() {
+    let dir = scratch("bad");
+    let rows = dir.join("rows.json");
+    std::fs::write(&rows, ROWS_FIG2).unwrap();
+    let out = fbpack(&["plot", "fig2", "--out", s(&dir.join("x.svg"))]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--rows"));
+    let out = fbpack(&[
+        "plot",
+        "fig2",
+        "--rows",
+        s(&rows),
+        "--out",
+        s(&dir.join("x.pdf")),
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains(".svg or .png"));
+    // Fig. 5 needs bidisperse rows; these are all monodisperse
+    let out = fbpack(&[
+        "plot",
+        "fig5",
+        "--rows",
+        s(&rows),
+        "--out",
+        s(&dir.join("x.svg")),
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("bidisperse"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!dir.join("x.svg").exists());
+    std::fs::write(&rows, "[{\"gamma1\": 1}]").unwrap();
+    let out = fbpack(&[
+        "plot",
+        "fig2",
+        "--rows",
+        s(&rows),
+        "--out",
+        s(&dir.join("x.svg")),
+    ]);
+    assert!(!out.status.success());
+}
+
+fn povray() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join("povray"))
+        .find(|p| p.is_file())
+}
+
+#[test]
+fn render_writes_a_scene_that_povray_parses_and_renders() {
+    let dir = scratch("render");
+    let packing = dir.join("p.json");
+    // a real packing: small rods and spheres mixture, so both shapes and the periodic
+    // images of particles that cross a face appear
+    ok(&fbpack(&[
+        "pack",
+        "--n",
+        "120",
+        "--gamma",
+        "1.0",
+        "--gamma2",
+        "0",
+        "--n-tau",
+        "300",
+        "--out",
+        s(&packing),
+    ]));
+    let scene = dir.join("p.pov");
+    let png = dir.join("p.png");
+    let have_povray = povray().is_some();
+    let mut args = vec![
+        "render",
+        s(&packing),
+        "--out",
+        s(&scene),
+        "--width",
+        "160",
+        "--height",
+        "120",
+    ];
+    if have_povray {
+        args.extend(["--png", s(&png)]);
+    } else {
+        args.push("--no-png");
+    }
+    ok(&fbpack(&args));
+    let pov = std::fs::read_to_string(&scene).unwrap();
+    assert!(pov.contains("camera {") && pov.contains("light_source {"));
+    assert!(
+        pov.contains("intersection {") && pov.contains("cutaway_textures"),
+        "boundary particles are cut to the box"
+    );
+    let calls = |m: &str| {
+        pov.lines()
+            .filter(|line| line.trim_start().starts_with(m))
+            .count()
+    };
+    let (rods, spheres) = (calls("SC("), calls("SP("));
+    assert!(
+        rods >= 60 && spheres >= 60 && rods + spheres > 120,
+        "{rods} rods, {spheres} spheres: images of boundary particles expected"
+    );
+    if !have_povray {
+        println!("note: povray is not installed; the scene was written but not parsed by povray");
+        return;
+    }
+    let bytes = std::fs::read(&png).expect("povray wrote the PNG");
+    let reader = png::Decoder::new(std::io::Cursor::new(&bytes))
+        .read_info()
+        .expect("PNG decodes");
+    assert_eq!((reader.info().width, reader.info().height), (160, 120));
+    // a scene with a syntax error must make `fbpack render` fail, not pass silently
+    let broken = dir.join("broken.pov");
+    std::fs::write(&broken, format!("{pov}\nsphere {{ <0,0,0> 1 \n")).unwrap();
+    let out = Command::new(povray().unwrap())
+        .args([
+            format!("+I{}", broken.display()),
+            format!("+O{}", dir.join("b.png").display()),
+        ])
+        .args(["+W16", "+H16", "-D", "-P"])
+        .output()
+        .unwrap();
+    assert!(
+        !out.status.success(),
+        "povray accepted a broken scene: the check above would prove nothing"
+    );
+}
+
+#[test]
+fn render_fails_when_povray_fails() {
+    let dir = scratch("render-fail");
+    let packing = dir.join("p.json");
+    std::fs::write(&packing, r#"{"box": 5.0, "phi": 0.1, "particles": [{"center": [1, 1, 1], "axis": [0, 0, 1], "diameter": 1, "length": 1, "species": 0}]}"#).unwrap();
+    let falsy = ["/bin/false", "/usr/bin/false"]
+        .into_iter()
+        .find(|p| Path::new(p).is_file())
+        .expect("a `false` program");
+    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
+        .args([
+            "render",
+            s(&packing),
+            "--out",
+            s(&dir.join("p.pov")),
+            "--png",
+            s(&dir.join("p.png")),
+        ])
+        .env("POVRAY", falsy)
+        .output()
+        .unwrap();
+    assert!(
+        !out.status.success(),
+        "a failing povray must fail the command"
+    );
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("povray failed"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        dir.join("p.pov").is_file(),
+        "the scene is written before povray runs"
+    );
+}
