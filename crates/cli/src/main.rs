@@ -17,7 +17,7 @@ mod status;
 /// Dense random packings of spheres and spherocylinders (force-biased algorithm), and
 /// whole parameter studies of them.
 #[derive(Parser)]
-#[command(name = "fbpack", version, about, long_about = None)]
+#[command(name = "fbpack", version)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

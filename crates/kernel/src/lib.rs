@@ -12,12 +12,12 @@
 //! ```
 //! use fbpack_kernel::{Packer, Params};
 //! let mut params = Params::monodisperse(200, 0.0);
-//! params.n_tau = 100.0;
+//! params.n_tau = 1000.0;
 //! let scene = params.validate().unwrap();
 //! let mut packer = Packer::new(scene, 1);
 //! packer.run_to_end();
 //! let packing = packer.packing().expect("converged");
-//! assert!(packing.phi > 0.5 && packing.phi < 0.7);
+//! assert!(packing.phi > 0.55 && packing.phi < 0.66, "{}", packing.phi);
 //! ```
 
 #![warn(missing_docs)]
