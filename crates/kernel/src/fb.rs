@@ -238,7 +238,7 @@ impl Packer {
             }
             let u = Vector3::from(*a);
             let norm = u.norm();
-            if !(norm > 0.0) || !norm.is_finite() {
+            if norm.is_nan() || norm <= 0.0 || !norm.is_finite() {
                 return Err(ConfigError::ZeroAxis { index });
             }
             pos.push(wrap_vec(Vector3::from(*c), l));
@@ -391,7 +391,7 @@ impl Packer {
                 _ => self.rho_out,
             };
             let free = self.iterate::<RODS, POLY, ROT>(accept_at);
-            if !free && self.iteration % stride == 0 {
+            if !free && self.iteration.is_multiple_of(stride) {
                 self.push_history();
             }
             match &mut self.phase {

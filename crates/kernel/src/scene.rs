@@ -233,7 +233,7 @@ impl Params {
             .sum();
         let box_len = (volume / self.eta0).cbrt();
         let longest = self.species.iter().map(Species::extent).fold(0.0, f64::max);
-        if !(longest < box_len / 2.0) || !box_len.is_finite() {
+        if longest.is_nan() || longest >= box_len / 2.0 || !box_len.is_finite() {
             let (gamma, min_n) = min_n_eq17(&self.species, self.eta0);
             return Err(ParamError::BoxTooSmall {
                 n,
@@ -502,7 +502,8 @@ mod tests {
 
     #[test]
     fn bad_values_are_named() {
-        let cases: Vec<(Box<dyn Fn(&mut Params)>, &str)> = vec![
+        type Edit = Box<dyn Fn(&mut Params)>;
+        let cases: Vec<(Edit, &str)> = vec![
             (Box::new(|p| p.eps = 0.0), "eps = 0"),
             (Box::new(|p| p.eps = f64::NAN), "eps = NaN"),
             (Box::new(|p| p.eps_r = -1.0), "eps_r = -1"),
