@@ -16,7 +16,8 @@ CREATE TABLE studies (
 
 -- A job: one full parameter set plus seed. Shared by every study that expands to it.
 CREATE TABLE jobs (
-    id                 TEXT PRIMARY KEY,   -- SHA-256 (hex) of canonical
+    key                INTEGER PRIMARY KEY,  -- internal: what the other tables reference
+    id                 TEXT NOT NULL UNIQUE, -- SHA-256 (hex) of canonical
     canonical          TEXT NOT NULL,      -- canonical JSON of every parameter
     n                  INTEGER NOT NULL,
     gamma1             REAL NOT NULL,
@@ -42,15 +43,18 @@ CREATE TABLE jobs (
     progress_eta_act   REAL,
     progress_at        REAL
 );
-CREATE INDEX jobs_by_status_cost ON jobs (status, cost DESC);
+-- claim: the costliest pending job first (ties by id), without a sort
+CREATE INDEX jobs_by_status_cost ON jobs (status, cost DESC, id);
+-- status: a job's state without reading its (wide) row
+CREATE INDEX jobs_key_status ON jobs (key, status);
 CREATE INDEX jobs_by_runner ON jobs (runner_id) WHERE runner_id IS NOT NULL;
 
 CREATE TABLE study_jobs (
     study_id INTEGER NOT NULL REFERENCES studies (id) ON DELETE CASCADE,
-    job_id   TEXT NOT NULL REFERENCES jobs (id),
-    PRIMARY KEY (study_id, job_id)
+    job_key  INTEGER NOT NULL REFERENCES jobs (key),
+    PRIMARY KEY (study_id, job_key)
 ) WITHOUT ROWID;
-CREATE INDEX study_jobs_by_job ON study_jobs (job_id);
+CREATE INDEX study_jobs_by_job ON study_jobs (job_key);
 
 -- A `fbpack run` process. Its jobs are requeued when it is gone (its pid is dead on
 -- this host, or its heartbeat is older than the stale limit).
@@ -64,7 +68,7 @@ CREATE TABLE runners (
 
 -- The result of a finished job (exactly one per done job).
 CREATE TABLE results (
-    job_id                 TEXT PRIMARY KEY REFERENCES jobs (id),
+    job_key                INTEGER PRIMARY KEY REFERENCES jobs (key),
     phi                    REAL NOT NULL,
     nematic_s              REAL,            -- NULL for spheres
     iterations             INTEGER NOT NULL,
@@ -77,13 +81,18 @@ CREATE TABLE results (
     fbpack_version         TEXT NOT NULL,
     host                   TEXT NOT NULL,
     started_at             REAL NOT NULL,   -- unix seconds, first attempt
-    finished_at            REAL NOT NULL,
-    packing                BLOB NOT NULL    -- postcard of fbpack_kernel::Packing, history left out
+    finished_at            REAL NOT NULL
+);
+
+-- The final packing of a finished job (kept apart so that scans of results stay small).
+CREATE TABLE packings (
+    job_key INTEGER PRIMARY KEY REFERENCES jobs (key),
+    packing BLOB NOT NULL                   -- postcard of fbpack_kernel::Packing, history left out
 );
 
 -- The latest snapshot of a job that has not finished.
 CREATE TABLE checkpoints (
-    job_id       TEXT PRIMARY KEY REFERENCES jobs (id),
+    job_key      INTEGER PRIMARY KEY REFERENCES jobs (key),
     iteration    INTEGER NOT NULL,
     snapshot     BLOB NOT NULL,             -- postcard of fbpack_kernel::Snapshot
     cpu_seconds  REAL NOT NULL,             -- spent up to this snapshot, all attempts
@@ -93,10 +102,10 @@ CREATE TABLE checkpoints (
 
 -- The convergence history of a finished job.
 CREATE TABLE histories (
-    job_id    TEXT NOT NULL REFERENCES jobs (id),
+    job_key   INTEGER NOT NULL REFERENCES jobs (key),
     idx       INTEGER NOT NULL,
     iteration INTEGER NOT NULL,
     eta_nom   REAL NOT NULL,
     eta_act   REAL NOT NULL,
-    PRIMARY KEY (job_id, idx)
+    PRIMARY KEY (job_key, idx)
 ) WITHOUT ROWID;

@@ -14,7 +14,12 @@ fn fbpack() -> Command {
 }
 
 fn run(args: &[&str], dir: &Path) -> Output {
-    fbpack().args(args).current_dir(dir).stdin(Stdio::null()).output().expect("fbpack runs")
+    fbpack()
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .output()
+        .expect("fbpack runs")
 }
 
 fn ok(args: &[&str], dir: &Path) -> Output {
@@ -36,20 +41,34 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn fixtures(kind: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/sweeps").join(kind);
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/fixtures/sweeps")
+        .join(kind);
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
     v.sort();
     v
 }
 
 /// The bytes of a database and its WAL companions (absent ones as None).
 fn db_bytes(db: &Path) -> Vec<Option<Vec<u8>>> {
-    fbpack_scheduler::store::database_files(db).iter().map(|p| std::fs::read(p).ok()).collect()
+    fbpack_scheduler::store::database_files(db)
+        .iter()
+        .map(|p| std::fs::read(p).ok())
+        .collect()
 }
 
 fn results(db: &Path, study: &str) -> Vec<ResultRow> {
     let store = Store::open_existing(db).unwrap();
-    store.results(&Selection { study: Some(study.into()), filters: vec![] }).unwrap()
+    store
+        .results(&Selection {
+            study: Some(study.into()),
+            filters: vec![],
+        })
+        .unwrap()
 }
 
 /// Every bit of a job's result that must not depend on interruptions or workers.
@@ -59,7 +78,13 @@ fn fingerprint(db: &Path, study: &str) -> Vec<(String, Vec<u64>)> {
         .into_iter()
         .map(|r| {
             let p = store.packing(&r.id).unwrap();
-            let mut bits = vec![r.phi.to_bits(), r.nematic_s.map_or(u64::MAX, f64::to_bits), r.iterations, r.contraction_iterations, r.phi_contraction.to_bits()];
+            let mut bits = vec![
+                r.phi.to_bits(),
+                r.nematic_s.map_or(u64::MAX, f64::to_bits),
+                r.iterations,
+                r.contraction_iterations,
+                r.phi_contraction.to_bits(),
+            ];
             bits.extend([p.phi.to_bits(), p.box_len.to_bits(), p.iterations]);
             for q in &p.particles {
                 bits.extend(q.center.iter().chain(&q.axis).map(|x| x.to_bits()));
@@ -73,7 +98,8 @@ fn fingerprint(db: &Path, study: &str) -> Vec<(String, Vec<u64>)> {
         .collect()
 }
 
-const SMALL: &str = "name = \"small\"\nn = 64\nn_tau = 200\nreplicas = 3\n[grid]\ngamma1 = [0.0, 0.4]\n";
+const SMALL: &str =
+    "name = \"small\"\nn = 64\nn_tau = 200\nreplicas = 3\n[grid]\ngamma1 = [0.0, 0.4]\n";
 
 /// Issue 3: a bad sweep file exits non-zero, names the key, and leaves the database
 /// exactly as it was (and creates none where there was none).
@@ -82,22 +108,45 @@ fn bad_sweep_files_are_refused_and_the_database_is_unchanged() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     write(dir, "small.toml", SMALL);
-    ok(&["run", "small.toml", "--db", "db.sqlite", "--quiet", "--jobs", "2"], dir);
+    ok(
+        &[
+            "run",
+            "small.toml",
+            "--db",
+            "db.sqlite",
+            "--quiet",
+            "--jobs",
+            "2",
+        ],
+        dir,
+    );
     let before = db_bytes(&dir.join("db.sqlite"));
     let bad = fixtures("bad");
     assert!(bad.len() >= 10);
     for path in bad {
         let text = std::fs::read_to_string(&path).unwrap();
-        let want = text.lines().next().unwrap().strip_prefix("# error: ").expect("first line `# error: ...`");
+        let want = text
+            .lines()
+            .next()
+            .unwrap()
+            .strip_prefix("# error: ")
+            .expect("first line `# error: ...`");
         let p = path.to_str().unwrap();
         for db in ["db.sqlite", "none.sqlite"] {
             let out = run(&["run", p, "--db", db], dir);
             let err = String::from_utf8_lossy(&out.stderr);
             assert!(!out.status.success(), "{p} was accepted");
             assert!(err.contains(want), "{p}: stderr lacks `{want}`:\n{err}");
-            assert!(err.contains(path.file_name().unwrap().to_str().unwrap()), "{p}: the message does not name the file:\n{err}");
+            assert!(
+                err.contains(path.file_name().unwrap().to_str().unwrap()),
+                "{p}: the message does not name the file:\n{err}"
+            );
         }
-        assert_eq!(db_bytes(&dir.join("db.sqlite")), before, "{p} changed the database");
+        assert_eq!(
+            db_bytes(&dir.join("db.sqlite")),
+            before,
+            "{p} changed the database"
+        );
         assert!(!dir.join("none.sqlite").exists(), "{p} created a database");
     }
 }
@@ -109,10 +158,22 @@ fn bad_sweep_files_are_refused_and_the_database_is_unchanged() {
 fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    let sweep = "name = \"kill\"\nn = 200\nn_tau = 30000\nreplicas = 3\n[grid]\ngamma1 = [0.0, 1.0]\n";
+    let sweep =
+        "name = \"kill\"\nn = 200\nn_tau = 30000\nreplicas = 3\n[grid]\ngamma1 = [0.0, 1.0]\n";
     write(dir, "kill.toml", sweep);
     let t0 = Instant::now();
-    ok(&["run", "kill.toml", "--db", "ref.sqlite", "--quiet", "--jobs", "1"], dir);
+    ok(
+        &[
+            "run",
+            "kill.toml",
+            "--db",
+            "ref.sqlite",
+            "--quiet",
+            "--jobs",
+            "1",
+        ],
+        dir,
+    );
     let reference = fingerprint(&dir.join("ref.sqlite"), "kill");
     let full = t0.elapsed();
     assert_eq!(reference.len(), 6);
@@ -121,14 +182,27 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
     let mut kills = 0;
     for k in 0..6 {
         let mut child = fbpack()
-            .args(["run", "kill.toml", "--db", "killed.sqlite", "--quiet", "--jobs", "2", "--checkpoint-every", "0.05"])
+            .args([
+                "run",
+                "kill.toml",
+                "--db",
+                "killed.sqlite",
+                "--quiet",
+                "--jobs",
+                "2",
+                "--checkpoint-every",
+                "0.05",
+            ])
             .current_dir(dir)
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(full.mul_f64(0.12 + 0.03 * k as f64).max(Duration::from_millis(150)));
+        std::thread::sleep(
+            full.mul_f64(0.12 + 0.03 * k as f64)
+                .max(Duration::from_millis(150)),
+        );
         if child.try_wait().unwrap().is_none() {
             child.kill().unwrap(); // SIGKILL
             kills += 1;
@@ -136,7 +210,18 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
         child.wait().unwrap();
     }
     assert!(kills >= 3, "only {kills} runs were still going when killed");
-    ok(&["run", "kill.toml", "--db", "killed.sqlite", "--quiet", "--jobs", "2"], dir);
+    ok(
+        &[
+            "run",
+            "kill.toml",
+            "--db",
+            "killed.sqlite",
+            "--quiet",
+            "--jobs",
+            "2",
+        ],
+        dir,
+    );
 
     let db = dir.join("killed.sqlite");
     let store = Store::open_existing(&db).unwrap();
@@ -145,7 +230,10 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
     assert_eq!((st[0].done, st[0].total()), (6, 6), "{st:?}");
     let rows = results(&db, "kill");
     assert_eq!(rows.len(), 6, "exactly one result per job");
-    assert!(rows.iter().any(|r| r.attempts > 1), "no job was interrupted: {rows:?}");
+    assert!(
+        rows.iter().any(|r| r.attempts > 1),
+        "no job was interrupted: {rows:?}"
+    );
     assert_eq!(fingerprint(&db, "kill"), reference);
 }
 
@@ -155,16 +243,31 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
 fn sigterm_checkpoints_and_requeues_running_jobs() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write(dir, "term.toml", "name = \"term\"\nn = 200\nn_tau = 200000\nreplicas = 2\ngamma1 = 1.0\n");
+    write(
+        dir,
+        "term.toml",
+        "name = \"term\"\nn = 200\nn_tau = 200000\nreplicas = 2\ngamma1 = 1.0\n",
+    );
     let child = fbpack()
-        .args(["run", "term.toml", "--db", "t.sqlite", "--quiet", "--jobs", "2"])
+        .args([
+            "run",
+            "term.toml",
+            "--db",
+            "t.sqlite",
+            "--quiet",
+            "--jobs",
+            "2",
+        ])
         .current_dir(dir)
         .stdin(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(700));
-    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(killed.success());
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
@@ -177,7 +280,18 @@ fn sigterm_checkpoints_and_requeues_running_jobs() {
     drop(store);
     let status = ok(&["status", "--db", "t.sqlite"], dir);
     assert!(String::from_utf8_lossy(&status.stdout).contains("term"));
-    ok(&["run", "term.toml", "--db", "t.sqlite", "--quiet", "--jobs", "2"], dir);
+    ok(
+        &[
+            "run",
+            "term.toml",
+            "--db",
+            "t.sqlite",
+            "--quiet",
+            "--jobs",
+            "2",
+        ],
+        dir,
+    );
     assert_eq!(results(&dir.join("t.sqlite"), "term").len(), 2);
 }
 
@@ -186,12 +300,24 @@ fn sigterm_checkpoints_and_requeues_running_jobs() {
 fn two_runners_on_one_database_share_the_jobs() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write(dir, "two.toml", "name = \"two\"\nn = 64\nn_tau = 2000\nreplicas = 8\n[grid]\ngamma1 = [0.0, 0.4]\n");
+    write(
+        dir,
+        "two.toml",
+        "name = \"two\"\nn = 64\nn_tau = 2000\nreplicas = 8\n[grid]\ngamma1 = [0.0, 0.4]\n",
+    );
     // create the database first so both start on an existing file
     ok(&["run", "two.toml", "--db", "two.sqlite", "--dry-run"], dir);
     let spawn = || {
         fbpack()
-            .args(["run", "two.toml", "--db", "two.sqlite", "--quiet", "--jobs", "1"])
+            .args([
+                "run",
+                "two.toml",
+                "--db",
+                "two.sqlite",
+                "--quiet",
+                "--jobs",
+                "1",
+            ])
             .current_dir(dir)
             .stdin(Stdio::null())
             .stdout(Stdio::null())
@@ -202,11 +328,18 @@ fn two_runners_on_one_database_share_the_jobs() {
     let (a, b) = (spawn(), spawn());
     for c in [a, b] {
         let out = c.wait_with_output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let rows = results(&dir.join("two.sqlite"), "two");
     assert_eq!(rows.len(), 16);
-    assert!(rows.iter().all(|r| r.attempts == 1), "a job was claimed twice: {rows:?}");
+    assert!(
+        rows.iter().all(|r| r.attempts == 1),
+        "a job was claimed twice: {rows:?}"
+    );
 }
 
 /// Issue 3: a job that reaches its iteration limit is recorded as failed with its
@@ -215,22 +348,38 @@ fn two_runners_on_one_database_share_the_jobs() {
 fn failures_are_recorded_and_retry_requeues_them() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write(dir, "f.toml", "name = \"f\"\nn = 64\nn_tau = 200\n[grid]\nmax_iter = [3, 100000]\n");
+    write(
+        dir,
+        "f.toml",
+        "name = \"f\"\nn = 64\nn_tau = 200\n[grid]\nmax_iter = [3, 100000]\n",
+    );
     let out = run(&["run", "f.toml", "--db", "f.sqlite", "--jobs", "2"], dir);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("reached the iteration limit (max_iter = 3)"), "{err}");
+    assert!(
+        err.contains("reached the iteration limit (max_iter = 3)"),
+        "{err}"
+    );
     let store = Store::open_existing(&dir.join("f.sqlite")).unwrap();
     let st = &store.status().unwrap()[0];
     assert_eq!((st.done, st.failed), (1, 1));
     let failed = store.failed_jobs(Some("f")).unwrap();
     assert!(failed[0].error.contains("iteration limit"), "{failed:?}");
     drop(store);
-    let status = String::from_utf8_lossy(&ok(&["status", "--db", "f.sqlite"], dir).stdout).to_string();
-    assert!(status.contains("failed jobs") && status.contains("iteration limit"), "{status}");
-    let retry = String::from_utf8_lossy(&ok(&["retry", "--db", "f.sqlite", "--study", "f"], dir).stdout).to_string();
+    let status =
+        String::from_utf8_lossy(&ok(&["status", "--db", "f.sqlite"], dir).stdout).to_string();
+    assert!(
+        status.contains("failed jobs") && status.contains("iteration limit"),
+        "{status}"
+    );
+    let retry =
+        String::from_utf8_lossy(&ok(&["retry", "--db", "f.sqlite", "--study", "f"], dir).stdout)
+            .to_string();
     assert!(retry.contains("requeued 1 failed jobs"), "{retry}");
-    let st = &Store::open_existing(&dir.join("f.sqlite")).unwrap().status().unwrap()[0];
+    let st = &Store::open_existing(&dir.join("f.sqlite"))
+        .unwrap()
+        .status()
+        .unwrap()[0];
     assert_eq!((st.pending, st.failed), (1, 0));
 }
 
@@ -249,27 +398,60 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
     let dir = tmp.path();
     write(dir, "q.toml", "name = \"q\"\nn = 64\nn_tau = 300\nreplicas = 4\n[grid]\ngamma1 = [0.0, 0.4]\neps_r = [0.0, 0.02]\n");
     ok(&["run", "q.toml", "--db", "q.sqlite", "--quiet"], dir);
-    let csv = String::from_utf8(ok(&["export", "--db", "q.sqlite", "--study", "q", "--format", "csv"], dir).stdout).unwrap();
+    let csv = String::from_utf8(
+        ok(
+            &[
+                "export", "--db", "q.sqlite", "--study", "q", "--format", "csv",
+            ],
+            dir,
+        )
+        .stdout,
+    )
+    .unwrap();
     let mut lines = csv.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
     let (cg, ce, cp, cs) = (col("gamma1"), col("eps_r"), col("phi"), col("nematic_s"));
-    let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
     assert_eq!(rows.len(), 16);
 
-    let json = ok(&["query", "--db", "q.sqlite", "--study", "q", "--where", "eps_r=0.02", "--by", "gamma1", "--format", "json"], dir).stdout;
+    let json = ok(
+        &[
+            "query",
+            "--db",
+            "q.sqlite",
+            "--study",
+            "q",
+            "--where",
+            "eps_r=0.02",
+            "--by",
+            "gamma1",
+            "--format",
+            "json",
+        ],
+        dir,
+    )
+    .stdout;
     let got: serde_json::Value = serde_json::from_slice(&json).unwrap();
     let got = got.as_array().unwrap();
     assert_eq!(got.len(), 2);
     for g in got {
         let gamma: f64 = g["gamma1"].as_f64().unwrap();
-        let sel: Vec<&Vec<String>> = rows.iter().filter(|r| r[cg].parse::<f64>().unwrap() == gamma && r[ce] == "0.02").collect();
+        let sel: Vec<&Vec<String>> = rows
+            .iter()
+            .filter(|r| r[cg].parse::<f64>().unwrap() == gamma && r[ce] == "0.02")
+            .collect();
         assert_eq!(g["count"].as_u64().unwrap() as usize, sel.len());
         let phi: Vec<f64> = sel.iter().map(|r| r[cp].parse().unwrap()).collect();
         let (m, s, e) = mean_std_sem(&phi);
         for (key, want) in [("mean", m), ("std", s), ("sem", e)] {
             let v = g["phi"][key].as_f64().unwrap();
-            assert!((v - want).abs() <= 1e-12 * want.abs().max(1e-3), "phi {key} at gamma {gamma}: {v} vs {want}");
+            assert!(
+                (v - want).abs() <= 1e-12 * want.abs().max(1e-3),
+                "phi {key} at gamma {gamma}: {v} vs {want}"
+            );
         }
         if gamma == 0.0 {
             assert!(g["s"].is_null(), "spheres have no S");
@@ -281,15 +463,25 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
         }
     }
     // the table format names the grid columns
-    let table = String::from_utf8(ok(&["query", "--db", "q.sqlite", "--study", "q"], dir).stdout).unwrap();
-    assert!(table.lines().next().unwrap().contains("gamma1") && table.lines().next().unwrap().contains("eps_r"), "{table}");
+    let table =
+        String::from_utf8(ok(&["query", "--db", "q.sqlite", "--study", "q"], dir).stdout).unwrap();
+    assert!(
+        table.lines().next().unwrap().contains("gamma1")
+            && table.lines().next().unwrap().contains("eps_r"),
+        "{table}"
+    );
     assert_eq!(table.lines().count(), 5, "{table}");
 
     // widen the grid: the 16 finished jobs are reused, only 8 new ones run
     let before = results(&dir.join("q.sqlite"), "q");
     write(dir, "q.toml", "name = \"q\"\nn = 64\nn_tau = 300\nreplicas = 4\n[grid]\ngamma1 = [0.0, 0.4, 1.0]\neps_r = [0.0, 0.02]\n");
-    let dry = String::from_utf8(ok(&["run", "q.toml", "--db", "q.sqlite", "--dry-run"], dir).stdout).unwrap();
-    assert!(dry.contains("24 jobs (8 new, 0 pending, 0 running, 16 done, 0 failed)"), "{dry}");
+    let dry =
+        String::from_utf8(ok(&["run", "q.toml", "--db", "q.sqlite", "--dry-run"], dir).stdout)
+            .unwrap();
+    assert!(
+        dry.contains("24 jobs (8 new, 0 pending, 0 running, 16 done, 0 failed)"),
+        "{dry}"
+    );
     ok(&["run", "q.toml", "--db", "q.sqlite", "--quiet"], dir);
     let after = results(&dir.join("q.sqlite"), "q");
     assert_eq!(after.len(), 24);
@@ -305,13 +497,32 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
 fn export_writes_a_packing_in_the_pack_format() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write(dir, "e.toml", "name = \"e\"\nn = 64\nn_tau = 200\ngamma1 = 0.4\n");
+    write(
+        dir,
+        "e.toml",
+        "name = \"e\"\nn = 64\nn_tau = 200\ngamma1 = 0.4\n",
+    );
     ok(&["run", "e.toml", "--db", "e.sqlite", "--dry-run"], dir);
-    assert!(!dir.join("e.sqlite").exists(), "--dry-run created the database");
+    assert!(
+        !dir.join("e.sqlite").exists(),
+        "--dry-run created the database"
+    );
     ok(&["run", "e.toml", "--db", "e.sqlite", "--quiet"], dir);
     let row = &results(&dir.join("e.sqlite"), "e")[0];
-    ok(&["export", "--db", "e.sqlite", "--job", &row.id[..10], "--out", "p.json"], dir);
-    let doc: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("p.json")).unwrap()).unwrap();
+    ok(
+        &[
+            "export",
+            "--db",
+            "e.sqlite",
+            "--job",
+            &row.id[..10],
+            "--out",
+            "p.json",
+        ],
+        dir,
+    );
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("p.json")).unwrap()).unwrap();
     assert_eq!(doc["phi"].as_f64().unwrap().to_bits(), row.phi.to_bits());
     let particles = doc["particles"].as_array().unwrap();
     assert_eq!(particles.len(), 64);
@@ -320,5 +531,7 @@ fn export_writes_a_packing_in_the_pack_format() {
     }
     assert!(doc["box"].as_f64().unwrap() > 0.0);
     let bad = run(&["export", "--db", "e.sqlite", "--job", "zz"], dir);
-    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("no job id `zz`"));
+    assert!(
+        !bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("no job id `zz`")
+    );
 }

@@ -67,7 +67,8 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         for r in &rows {
             let path = dir.join(format!("{}.json", r.id));
             let packing = store.packing(&r.id)?;
-            write_atomic(&path, &packing_json(&packing)?).with_context(|| format!("writing {}", path.display()))?;
+            write_atomic(&path, &packing_json(&packing)?)
+                .with_context(|| format!("writing {}", path.display()))?;
         }
         eprintln!("wrote {} packings to {}", rows.len(), dir.display());
     }
@@ -76,7 +77,9 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
 
 fn emit(out: &Option<PathBuf>, bytes: &[u8]) -> Result<()> {
     match out {
-        Some(path) => write_atomic(path, bytes).with_context(|| format!("writing {}", path.display())),
+        Some(path) => {
+            write_atomic(path, bytes).with_context(|| format!("writing {}", path.display()))
+        }
         None => {
             let mut o = std::io::stdout().lock();
             o.write_all(bytes).context("writing to standard output")?;

@@ -50,7 +50,10 @@ pub fn selection(study: &Option<String>, conditions: &[String]) -> Result<Select
             filters.push(part.parse::<Filter>().context("in --where")?);
         }
     }
-    Ok(Selection { study: study.clone(), filters })
+    Ok(Selection {
+        study: study.clone(),
+        filters,
+    })
 }
 
 /// The parameters of `--by`.
@@ -62,7 +65,11 @@ pub fn parse_by(by: &str) -> Result<Vec<Param>> {
             Param::from_name(name).with_context(|| {
                 format!(
                     "in --by: unknown parameter `{name}`: the parameters are {}",
-                    Param::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
+                    Param::ALL
+                        .iter()
+                        .map(|p| p.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )
             })
         })
@@ -100,15 +107,38 @@ pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
             let mut s = String::new();
             let mut head: Vec<String> = t.by.iter().map(|p| p.name().to_string()).collect();
             head.extend(
-                ["count", "phi_mean", "phi_std", "phi_sem", "s_mean", "s_std", "s_sem", "iterations_mean", "cpu_seconds_mean"].map(String::from),
+                [
+                    "count",
+                    "phi_mean",
+                    "phi_std",
+                    "phi_sem",
+                    "s_mean",
+                    "s_std",
+                    "s_sem",
+                    "iterations_mean",
+                    "cpu_seconds_mean",
+                ]
+                .map(String::from),
             );
             s.push_str(&head.join(","));
             s.push('\n');
             for r in &t.rows {
-                let mut cells: Vec<String> = t.by.iter().zip(&r.key).map(|(p, v)| if v.is_none() { String::new() } else { key_text(*p, *v) }).collect();
+                let mut cells: Vec<String> =
+                    t.by.iter()
+                        .zip(&r.key)
+                        .map(|(p, v)| {
+                            if v.is_none() {
+                                String::new()
+                            } else {
+                                key_text(*p, *v)
+                            }
+                        })
+                        .collect();
                 cells.push(r.count.to_string());
                 cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
-                let s3 = r.nematic_s.map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
+                let s3 = r
+                    .nematic_s
+                    .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
                 cells.extend(s3.map(opt));
                 cells.push(format!("{}", r.iterations_mean));
                 cells.push(format!("{}", r.cpu_seconds_mean));
@@ -137,8 +167,14 @@ pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
                     o.insert("count".into(), serde_json::json!(r.count));
                     o.insert("phi".into(), stats(Some(r.phi)));
                     o.insert("s".into(), stats(r.nematic_s));
-                    o.insert("iterations_mean".into(), serde_json::json!(r.iterations_mean));
-                    o.insert("cpu_seconds_mean".into(), serde_json::json!(r.cpu_seconds_mean));
+                    o.insert(
+                        "iterations_mean".into(),
+                        serde_json::json!(r.iterations_mean),
+                    );
+                    o.insert(
+                        "cpu_seconds_mean".into(),
+                        serde_json::json!(r.cpu_seconds_mean),
+                    );
                     serde_json::Value::Object(o)
                 })
                 .collect();
@@ -154,7 +190,12 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
         return "no finished jobs match\n".into();
     }
     let shown: Vec<usize> = (0..t.by.len())
-        .filter(|&i| !hide_constant || t.rows.iter().any(|r| r.key[i].map(f64::to_bits) != t.rows[0].key[i].map(f64::to_bits)))
+        .filter(|&i| {
+            !hide_constant
+                || t.rows
+                    .iter()
+                    .any(|r| r.key[i].map(f64::to_bits) != t.rows[0].key[i].map(f64::to_bits))
+        })
         .collect();
     let pm = |st: Option<Stats>, digits: usize| match st {
         None => "-".to_string(),
@@ -164,7 +205,18 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
         },
     };
     let mut head: Vec<String> = shown.iter().map(|&i| t.by[i].name().to_string()).collect();
-    head.extend(["count", "phi (mean ± sem)", "phi std", "S (mean ± sem)", "S std", "iterations", "cpu s"].map(String::from));
+    head.extend(
+        [
+            "count",
+            "phi (mean ± sem)",
+            "phi std",
+            "S (mean ± sem)",
+            "S std",
+            "iterations",
+            "cpu s",
+        ]
+        .map(String::from),
+    );
     let mut rows = vec![head];
     for r in &t.rows {
         let mut cells: Vec<String> = shown.iter().map(|&i| key_text(t.by[i], r.key[i])).collect();
@@ -172,15 +224,25 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
         cells.push(pm(Some(r.phi), 5));
         cells.push(r.phi.std.map_or("-".into(), |x| format!("{x:.5}")));
         cells.push(pm(r.nematic_s, 4));
-        cells.push(r.nematic_s.and_then(|s| s.std).map_or("-".into(), |x| format!("{x:.4}")));
+        cells.push(
+            r.nematic_s
+                .and_then(|s| s.std)
+                .map_or("-".into(), |x| format!("{x:.4}")),
+        );
         cells.push(format!("{:.0}", r.iterations_mean));
         cells.push(format!("{:.3}", r.cpu_seconds_mean));
         rows.push(cells);
     }
-    let widths: Vec<usize> = (0..rows[0].len()).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0)).collect();
+    let widths: Vec<usize> = (0..rows[0].len())
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .collect();
     let mut s = String::new();
     for r in &rows {
-        let line: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
+        let line: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect();
         s.push_str(line.join("  ").trim_end());
         s.push('\n');
     }

@@ -52,7 +52,10 @@ pub fn describe(j: &JobSpec) -> String {
     if let Some(g2) = p.gamma2 {
         s.push_str(&format!(" gamma2={g2} x1={}", p.x1.unwrap_or(0.5)));
     }
-    s.push_str(&format!(" eps={} eps_r={} n_tau={} eta0={:.4} seed={}", p.eps, p.eps_r, p.n_tau, p.eta0, p.seed));
+    s.push_str(&format!(
+        " eps={} eps_r={} n_tau={} eta0={:.4} seed={}",
+        p.eps, p.eps_r, p.n_tau, p.eta0, p.seed
+    ));
     s
 }
 
@@ -62,7 +65,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         bail!("--jobs must be at least 1");
     }
     if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
-        bail!("--checkpoint-every must be a positive number of seconds, not {}", a.checkpoint_every);
+        bail!(
+            "--checkpoint-every must be a positive number of seconds, not {}",
+            a.checkpoint_every
+        );
     }
     // everything about the file is checked before the database is touched
     let study = Study::load(&a.sweep)?;
@@ -75,7 +81,9 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let study_id = store.sync_study(&study, &jobs)?;
     ctrlc::set_handler(|| {
         if SIGNALS.fetch_add(1, Ordering::SeqCst) > 0 {
-            eprintln!("\nsecond interrupt: exiting now (running jobs resume from their last checkpoint)");
+            eprintln!(
+                "\nsecond interrupt: exiting now (running jobs resume from their last checkpoint)"
+            );
             std::process::exit(i32::from(EXIT_STOPPED));
         }
         STOP.store(true, Ordering::SeqCst);
@@ -84,11 +92,17 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
 
     let before = study_status(&store, &study.name)?;
     let total = before.total();
-    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total)
+    };
     bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} done  {msg}  elapsed {elapsed}  ETA {eta}")
-            .expect("a valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix} [{bar:30}] {pos}/{len} done  {msg}  elapsed {elapsed}  ETA {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
     );
     bar.set_prefix(study.name.clone());
     bar.set_position(before.done);
@@ -106,9 +120,19 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         }
     };
     if before.pending + before.running == 0 {
-        say(&bar, format!("{}: all {} jobs are finished or failed; nothing to run", study.name, total));
+        say(
+            &bar,
+            format!(
+                "{}: all {} jobs are finished or failed; nothing to run",
+                study.name, total
+            ),
+        );
     }
-    let opts = PoolOptions { workers, checkpoint_every: Duration::from_secs_f64(a.checkpoint_every), ..PoolOptions::default() };
+    let opts = PoolOptions {
+        workers,
+        checkpoint_every: Duration::from_secs_f64(a.checkpoint_every),
+        ..PoolOptions::default()
+    };
     let t0 = Instant::now();
     let summary = pool::run(&mut store, study_id, &opts, &STOP, &mut |e| match e {
         Event::Started { .. } => {
@@ -124,7 +148,14 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
             running -= 1;
             failed += 1;
             bar.set_message(message(failed, running));
-            say(&bar, format!("job {} failed ({}): {error}", job.short_id(), describe(&job)));
+            say(
+                &bar,
+                format!(
+                    "job {} failed ({}): {error}",
+                    job.short_id(),
+                    describe(&job)
+                ),
+            );
         }
         Event::Released { .. } | Event::Lost { .. } => {
             running -= 1;
@@ -139,23 +170,39 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         study.name, after.done, after.total(), after.failed, after.pending, after.running, summary.finished, summary.failed
     );
     if summary.stopped {
-        eprintln!("stopped: {} running jobs were checkpointed; run the same command again to resume", summary.released);
+        eprintln!(
+            "stopped: {} running jobs were checkpointed; run the same command again to resume",
+            summary.released
+        );
         return Ok(ExitCode::from(EXIT_STOPPED));
     }
     if !a.quiet {
-        let sel = Selection { study: Some(study.name.clone()), filters: vec![] };
+        let sel = Selection {
+            study: Some(study.name.clone()),
+            filters: vec![],
+        };
         let table = q::query(&store, &sel, None)?;
-        print!("{}", crate::query::render(&table, crate::query::Format::Table, false));
+        print!(
+            "{}",
+            crate::query::render(&table, crate::query::Format::Table, false)
+        );
     }
     if after.failed > 0 {
-        eprintln!("{} jobs failed: `fbpack status` shows why, `fbpack retry --study {}` requeues them", after.failed, study.name);
+        eprintln!(
+            "{} jobs failed: `fbpack status` shows why, `fbpack retry --study {}` requeues them",
+            after.failed, study.name
+        );
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
 }
 
 fn study_status(store: &Store, name: &str) -> Result<fbpack_scheduler::store::StudyStatus> {
-    store.status()?.into_iter().find(|s| s.name == name).with_context(|| format!("study `{name}` vanished from the database"))
+    store
+        .status()?
+        .into_iter()
+        .find(|s| s.name == name)
+        .with_context(|| format!("study `{name}` vanished from the database"))
 }
 
 fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Result<ExitCode> {
@@ -171,8 +218,16 @@ fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Resu
     };
     let per_unit = calibrated.unwrap_or(COST_SECONDS_PER_UNIT);
     let mut sorted: Vec<&JobSpec> = jobs.iter().collect();
-    sorted.sort_by(|x, y| y.params.cost().total_cmp(&x.params.cost()).then_with(|| x.id.cmp(&y.id)));
-    println!("{:<12}  {:<8}  {:>10}  parameters", "job", "state", "est. cpu s");
+    sorted.sort_by(|x, y| {
+        y.params
+            .cost()
+            .total_cmp(&x.params.cost())
+            .then_with(|| x.id.cmp(&y.id))
+    });
+    println!(
+        "{:<12}  {:<8}  {:>10}  parameters",
+        "job", "state", "est. cpu s"
+    );
     let mut todo = 0.0;
     let mut counts = [0usize; 5];
     for j in &sorted {
@@ -192,7 +247,13 @@ fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Resu
         if matches!(state, None | Some(JobStatus::Pending | JobStatus::Running)) {
             todo += est;
         }
-        println!("{:<12}  {:<8}  {:>10.1}  {}", j.short_id(), label, est, describe(j));
+        println!(
+            "{:<12}  {:<8}  {:>10.1}  {}",
+            j.short_id(),
+            label,
+            est,
+            describe(j)
+        );
     }
     println!(
         "{}: {} jobs ({} new, {} pending, {} running, {} done, {} failed)",
@@ -204,7 +265,11 @@ fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Resu
         counts[3],
         counts[4]
     );
-    let source = if calibrated.is_some() { "calibrated on the finished jobs in the database" } else { "built-in estimate" };
+    let source = if calibrated.is_some() {
+        "calibrated on the finished jobs in the database"
+    } else {
+        "built-in estimate"
+    };
     println!(
         "estimated CPU time to run: {:.0} s, about {:.0} s of wall time on {workers} workers ({source}); nothing was run or written",
         todo,

@@ -39,34 +39,80 @@ pub fn run(a: StatusArgs) -> Result<ExitCode> {
         println!("no studies in {}", a.db.display());
         return Ok(ExitCode::SUCCESS);
     }
-    let w = studies.iter().map(|s| s.name.len()).max().unwrap_or(5).max(5);
-    println!("{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}", "study", "total", "pending", "running", "done", "failed");
+    let w = studies
+        .iter()
+        .map(|s| s.name.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    println!(
+        "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}",
+        "study", "total", "pending", "running", "done", "failed"
+    );
     for s in &studies {
-        println!("{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}", s.name, s.total(), s.pending, s.running, s.done, s.failed);
+        println!(
+            "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}",
+            s.name,
+            s.total(),
+            s.pending,
+            s.running,
+            s.done,
+            s.failed
+        );
     }
     let running = store.running_jobs()?;
     if !running.is_empty() {
         println!("\nrunning jobs:");
-        println!("  {:<12}  {:<w$}  {:>10}  {:>8}  {:>8}  {:>7}  runner / parameters", "job", "study", "iteration", "eta_act", "updated", "attempt");
+        println!(
+            "  {:<12}  {:<w$}  {:>10}  {:>8}  {:>8}  {:>7}  runner / parameters",
+            "job", "study", "iteration", "eta_act", "updated", "attempt"
+        );
         for r in &running {
             let it = r.iteration.map_or("-".into(), |i| i.to_string());
             let eta = r.eta_act.map_or("-".into(), |e| format!("{e:.5}"));
-            let age = r.age_seconds.map_or("-".into(), |s| format!("{s:.0} s ago"));
+            let age = r
+                .age_seconds
+                .map_or("-".into(), |s| format!("{s:.0} s ago"));
             let p = &r.params;
             let mut params = format!("n={} gamma1={}", p.n, p.gamma1);
             if let Some(g2) = p.gamma2 {
                 params.push_str(&format!(" gamma2={g2}"));
             }
             params.push_str(&format!(" seed={}", p.seed));
-            println!("  {:<12}  {:<w$}  {:>10}  {:>8}  {:>8}  {:>7}  {} / {}", &r.id[..12], r.study, it, eta, age, r.attempts, r.runner, params);
+            println!(
+                "  {:<12}  {:<w$}  {:>10}  {:>8}  {:>8}  {:>7}  {} / {}",
+                &r.id[..12],
+                r.study,
+                it,
+                eta,
+                age,
+                r.attempts,
+                r.runner,
+                params
+            );
         }
     }
     let failed = store.failed_jobs(None)?;
     if !failed.is_empty() {
-        let shown = if a.all_failures { failed.len() } else { failed.len().min(10) };
-        println!("\nfailed jobs ({} of {}; `fbpack retry` requeues them):", shown, failed.len());
+        let shown = if a.all_failures {
+            failed.len()
+        } else {
+            failed.len().min(10)
+        };
+        println!(
+            "\nfailed jobs ({} of {}; `fbpack retry` requeues them):",
+            shown,
+            failed.len()
+        );
         for f in &failed[..shown] {
-            println!("  {}  n={} gamma1={} seed={}: {}", &f.id[..12], f.params.n, f.params.gamma1, f.params.seed, f.error);
+            println!(
+                "  {}  n={} gamma1={} seed={}: {}",
+                &f.id[..12],
+                f.params.n,
+                f.params.gamma1,
+                f.params.seed,
+                f.error
+            );
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -91,7 +91,10 @@ fn describe(pt: &Point) -> String {
     if pt.is_empty() {
         return "(all defaults)".into();
     }
-    pt.iter().map(|(p, (v, _))| format!("{p} = {v}")).collect::<Vec<_>>().join(", ")
+    pt.iter()
+        .map(|(p, (v, _))| format!("{p} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn kernel_params(n: usize, gamma1: f64, gamma2: Option<f64>, x1: f64) -> Params {
@@ -129,7 +132,8 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
         Some(n) => n,
         None => {
             // the number fractions are what matter to eq. (17): take them at N = 2000
-            let species = kernel_params(AUTO_N_MIN as usize, gamma1, gamma2, x1.unwrap_or(0.5)).species;
+            let species =
+                kernel_params(AUTO_N_MIN as usize, gamma1, gamma2, x1.unwrap_or(0.5)).species;
             let eta = eta0_given.unwrap_or(fbpack_kernel::scene::DEFAULT_ETA0);
             let (_, min_n) = fbpack_kernel::min_n_eq17(&species, eta);
             (min_n as u64).max(AUTO_N_MIN)
@@ -145,7 +149,8 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
         eps_r: float(pt, Param::EpsR, 0.02),
         n_tau,
         eta0: 0.0,
-        max_iter: int(pt, Param::MaxIter).unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(n_tau)),
+        max_iter: int(pt, Param::MaxIter)
+            .unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(n_tau)),
         growth_g0: float(pt, Param::GrowthG0, 0.0),
         growth_iter: int(pt, Param::GrowthIter).unwrap_or(200),
         growth_tol: float(pt, Param::GrowthTol, 1e-4),
@@ -163,33 +168,46 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
             }
         }
     }
-    params.to_kernel().validate().map_err(|e| invalid(origin, pt, &params, e))?;
+    params
+        .to_kernel()
+        .validate()
+        .map_err(|e| invalid(origin, pt, &params, e))?;
     Ok(params)
 }
 
 /// Maps a kernel refusal to the key responsible for it.
 fn invalid(origin: &str, pt: &Point, params: &JobParams, e: ParamError) -> SweepError {
     let param = match &e {
-        ParamError::BoxTooSmall { .. } | ParamError::TooFew { .. } | ParamError::TooMany { .. } => Param::N,
-        ParamError::NonFinite { param, .. } | ParamError::OutOfRange { param, .. } => match param.as_str() {
-            "eta0" => Param::Eta0,
-            "eps" => Param::Eps,
-            "eps_r" => Param::EpsR,
-            "n_tau" => Param::NTau,
-            "max_iter" => Param::MaxIter,
-            "growth.g0" => Param::GrowthG0,
-            "growth.tol" => Param::GrowthTol,
-            "growth.max_iter" => Param::GrowthIter,
-            p if p.starts_with("species[1]") => Param::Gamma2,
-            _ => Param::Gamma1,
-        },
+        ParamError::BoxTooSmall { .. } | ParamError::TooFew { .. } | ParamError::TooMany { .. } => {
+            Param::N
+        }
+        ParamError::NonFinite { param, .. } | ParamError::OutOfRange { param, .. } => {
+            match param.as_str() {
+                "eta0" => Param::Eta0,
+                "eps" => Param::Eps,
+                "eps_r" => Param::EpsR,
+                "n_tau" => Param::NTau,
+                "max_iter" => Param::MaxIter,
+                "growth.g0" => Param::GrowthG0,
+                "growth.tol" => Param::GrowthTol,
+                "growth.max_iter" => Param::GrowthIter,
+                p if p.starts_with("species[1]") => Param::Gamma2,
+                _ => Param::Gamma1,
+            }
+        }
         ParamError::NoSpecies => Param::N,
     };
     let (key, value) = match pt.get(&param) {
         Some((v, key)) => (key.clone(), v.to_string()),
         None => (param.name().to_string(), resolved_value(params, param)),
     };
-    SweepError::Invalid { origin: origin.into(), key, value, point: describe(pt), source: e }
+    SweepError::Invalid {
+        origin: origin.into(),
+        key,
+        value,
+        point: describe(pt),
+        source: Box::new(e),
+    }
 }
 
 fn resolved_value(p: &JobParams, param: Param) -> String {
@@ -206,7 +224,13 @@ mod tests {
     use super::*;
 
     fn expand(text: &str) -> Vec<JobParams> {
-        Study::parse(text, "test.toml").unwrap().expand().unwrap().into_iter().map(|j| j.params).collect()
+        Study::parse(text, "test.toml")
+            .unwrap()
+            .expand()
+            .unwrap()
+            .into_iter()
+            .map(|j| j.params)
+            .collect()
     }
 
     #[test]
@@ -214,11 +238,17 @@ mod tests {
         let jobs = expand("name = \"s\"\nn = 500\n");
         assert_eq!(jobs.len(), 1);
         let j = &jobs[0];
-        assert_eq!((j.n, j.gamma1, j.gamma2, j.x1, j.seed), (500, 0.0, None, None, 0));
+        assert_eq!(
+            (j.n, j.gamma1, j.gamma2, j.x1, j.seed),
+            (500, 0.0, None, None, 0)
+        );
         assert_eq!((j.eps, j.eps_r, j.n_tau), (0.1, 0.02, 1e4));
         assert_eq!(j.max_iter, fbpack_kernel::scene::default_max_iter(1e4));
         assert_eq!((j.growth_g0, j.growth_iter, j.growth_tol), (0.0, 200, 1e-4));
-        assert_eq!(j.eta0, fbpack_kernel::auto_eta0(&Params::monodisperse(500, 0.0).species));
+        assert_eq!(
+            j.eta0,
+            fbpack_kernel::auto_eta0(&Params::monodisperse(500, 0.0).species)
+        );
     }
 
     #[test]
@@ -234,14 +264,22 @@ mod tests {
         // an explicit eta0 is kept, and n follows it
         let jobs = expand("name = \"s\"\neta0 = 0.4\ngamma1 = 20.0\n");
         assert_eq!(jobs[0].eta0, 0.4);
-        assert_eq!(jobs[0].n, 2000.max(fbpack_kernel::min_n_eq17(&Params::monodisperse(1, 20.0).species, 0.4).1 as u64));
+        assert_eq!(
+            jobs[0].n,
+            2000.max(
+                fbpack_kernel::min_n_eq17(&Params::monodisperse(1, 20.0).species, 0.4).1 as u64
+            )
+        );
     }
 
     #[test]
     fn grid_is_the_cartesian_product_times_the_seeds() {
         let jobs = expand("name = \"s\"\nn = 300\nreplicas = 2\n[grid]\ngamma1 = [0.0, 0.4]\neps_r = [0.0, 0.02, 0.1]\n");
         assert_eq!(jobs.len(), 2 * 3 * 2);
-        let mut combos: Vec<(u64, u64, u64)> = jobs.iter().map(|j| (j.gamma1.to_bits(), j.eps_r.to_bits(), j.seed)).collect();
+        let mut combos: Vec<(u64, u64, u64)> = jobs
+            .iter()
+            .map(|j| (j.gamma1.to_bits(), j.eps_r.to_bits(), j.seed))
+            .collect();
         combos.sort();
         combos.dedup();
         assert_eq!(combos.len(), 12);
@@ -269,25 +307,45 @@ mod tests {
         let jobs = expand("name = \"s\"\nn = 300\ngamma1 = 0.4\n[grid]\ngamma2 = [0.0, 2.0]\n");
         assert!(jobs.iter().all(|j| j.x1 == Some(0.5)));
         assert_eq!(jobs[1].gamma2, Some(2.0));
-        let e = Study::parse("name = \"s\"\nx1 = 0.3\n", "t").unwrap().expand().unwrap_err().to_string();
+        let e = Study::parse("name = \"s\"\nx1 = 0.3\n", "t")
+            .unwrap()
+            .expand()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`x1`") && e.contains("gamma2"), "{e}");
     }
 
     #[test]
     fn eq17_is_reported_with_the_key_and_the_smallest_n() {
-        let e = Study::parse("name = \"s\"\neta0 = 0.8\n[grid]\ngamma1 = [0.0, 20.0]\nn = [2000]\n", "fig.toml")
-            .unwrap()
-            .expand()
-            .unwrap_err();
+        let e = Study::parse(
+            "name = \"s\"\neta0 = 0.8\n[grid]\ngamma1 = [0.0, 20.0]\nn = [2000]\n",
+            "fig.toml",
+        )
+        .unwrap()
+        .expand()
+        .unwrap_err();
         assert_eq!(e.key(), Some("grid.n"));
         let m = e.to_string();
-        assert!(m.starts_with("fig.toml: key `grid.n` = 2000") && m.contains("smallest valid n is 3652"), "{m}");
+        assert!(
+            m.starts_with("fig.toml: key `grid.n` = 2000")
+                && m.contains("smallest valid n is 3652"),
+            "{m}"
+        );
     }
 
     #[test]
     fn ids_do_not_depend_on_how_a_value_was_written() {
-        let a = Study::parse("name = \"a\"\nn = 300\ngamma1 = 1\n", "a").unwrap().expand().unwrap();
-        let b = Study::parse("name = \"b\"\nn = 300\n[grid]\ngamma1 = [1.0]\neps = [0.1]\n", "b").unwrap().expand().unwrap();
+        let a = Study::parse("name = \"a\"\nn = 300\ngamma1 = 1\n", "a")
+            .unwrap()
+            .expand()
+            .unwrap();
+        let b = Study::parse(
+            "name = \"b\"\nn = 300\n[grid]\ngamma1 = [1.0]\neps = [0.1]\n",
+            "b",
+        )
+        .unwrap()
+        .expand()
+        .unwrap();
         assert_eq!(a[0].id, b[0].id);
     }
 }

@@ -67,7 +67,11 @@ impl JobParams {
         p.n_tau = self.n_tau;
         p.eta0 = self.eta0;
         p.max_iter = self.max_iter;
-        p.growth = Growth { g0: self.growth_g0, max_iter: self.growth_iter, tol: self.growth_tol };
+        p.growth = Growth {
+            g0: self.growth_g0,
+            max_iter: self.growth_iter,
+            tol: self.growth_tol,
+        };
         p.history_stride = self.history_stride;
         p
     }
@@ -77,7 +81,15 @@ impl JobParams {
     /// written as `0.0`.
     pub fn canonical(&self) -> String {
         let mut c = self.clone();
-        for x in [&mut c.gamma1, &mut c.eps, &mut c.eps_r, &mut c.n_tau, &mut c.eta0, &mut c.growth_g0, &mut c.growth_tol] {
+        for x in [
+            &mut c.gamma1,
+            &mut c.eps,
+            &mut c.eps_r,
+            &mut c.n_tau,
+            &mut c.eta0,
+            &mut c.growth_g0,
+            &mut c.growth_tol,
+        ] {
             *x = positive_zero(*x);
         }
         c.gamma2 = c.gamma2.map(positive_zero);
@@ -141,7 +153,11 @@ impl JobSpec {
     /// The job of these parameters.
     pub fn new(params: JobParams) -> JobSpec {
         let canonical = params.canonical();
-        JobSpec { id: job_id(&canonical), canonical, params }
+        JobSpec {
+            id: job_id(&canonical),
+            canonical,
+            params,
+        }
     }
 
     /// The first 12 hex digits of the id, as shown to people.
@@ -184,14 +200,18 @@ mod tests {
             r#"{"format":1,"n":500,"gamma1":0.4,"eps":0.1,"eps_r":0.02,"n_tau":1000.0,"eta0":0.8,"max_iter":74000,"growth_g0":0.0,"growth_iter":200,"growth_tol":0.0001,"history_stride":50,"seed":3}"#
         );
         // the id is the SHA-256 of exactly that text (checked against sha256sum)
-        assert_eq!(j.id, "537d3aae4f10e003aea189706d599e3f3e6b7c966870687248cdcf559f18a701");
+        assert_eq!(
+            j.id,
+            "537d3aae4f10e003aea189706d599e3f3e6b7c966870687248cdcf559f18a701"
+        );
         assert_eq!(JobSpec::new(sample()).id, j.id);
     }
 
     #[test]
     fn every_parameter_changes_the_id() {
         let base = JobSpec::new(sample()).id;
-        let edits: Vec<Box<dyn Fn(&mut JobParams)>> = vec![
+        type Edit = Box<dyn Fn(&mut JobParams)>;
+        let edits: Vec<Edit> = vec![
             Box::new(|p| p.n += 1),
             Box::new(|p| p.gamma1 = f64::from_bits(p.gamma1.to_bits() + 1)),
             Box::new(|p| p.gamma2 = Some(0.4)),

@@ -112,11 +112,29 @@ pub struct Summary {
 }
 
 enum Msg {
-    Progress { id: String, iteration: u64, eta_act: f64 },
-    Checkpoint { id: String, cp: Checkpoint },
-    Finished { id: String, packing: Box<Packing>, cpu: f64, wall: f64 },
-    Failed { id: String, error: String },
-    Stopped { id: String, cp: Option<Checkpoint> },
+    Progress {
+        id: String,
+        iteration: u64,
+        eta_act: f64,
+    },
+    Checkpoint {
+        id: String,
+        cp: Checkpoint,
+    },
+    Finished {
+        id: String,
+        packing: Box<Packing>,
+        cpu: f64,
+        wall: f64,
+    },
+    Failed {
+        id: String,
+        error: String,
+    },
+    Stopped {
+        id: String,
+        cp: Option<Checkpoint>,
+    },
 }
 
 struct Running {
@@ -128,7 +146,13 @@ struct Running {
 /// Runs the pending jobs of a study until none is left, or until `stop` is set (then
 /// every running job is checkpointed and given back). Registers a runner for the
 /// duration; requeues the jobs of dead runners first.
-pub fn run(store: &mut Store, study: i64, opts: &PoolOptions, stop: &AtomicBool, on_event: &mut dyn FnMut(Event)) -> Result<Summary, StoreError> {
+pub fn run(
+    store: &mut Store,
+    study: i64,
+    opts: &PoolOptions,
+    stop: &AtomicBool,
+    on_event: &mut dyn FnMut(Event),
+) -> Result<Summary, StoreError> {
     let host = host_name();
     let runner = store.register_runner(&host, std::process::id())?;
     store.reclaim_stale(Some(runner), opts.stale_after.as_secs_f64())?;
@@ -148,7 +172,17 @@ pub fn run(store: &mut Store, study: i64, opts: &PoolOptions, stop: &AtomicBool,
                 .expect("spawning a worker thread");
         }
         drop(msg_tx);
-        let mut c = Coordinator { store, study, runner, host: &host, opts, stop, on_event, running: HashMap::new(), summary: Summary::default() };
+        let mut c = Coordinator {
+            store,
+            study,
+            runner,
+            host: &host,
+            opts,
+            stop,
+            on_event,
+            running: HashMap::new(),
+            summary: Summary::default(),
+        };
         let r = c.coordinate(workers, &job_tx, &msg_rx);
         if r.is_err() {
             abort.store(true, Ordering::SeqCst);
@@ -181,7 +215,12 @@ struct Coordinator<'a, 'e> {
 }
 
 impl Coordinator<'_, '_> {
-    fn coordinate(&mut self, workers: usize, job_tx: &Sender<Claim>, msg_rx: &Receiver<Msg>) -> Result<(), StoreError> {
+    fn coordinate(
+        &mut self,
+        workers: usize,
+        job_tx: &Sender<Claim>,
+        msg_rx: &Receiver<Msg>,
+    ) -> Result<(), StoreError> {
         let mut exhausted = false;
         let mut last_beat = Instant::now();
         let mut last_reclaim = Instant::now();
@@ -200,7 +239,14 @@ impl Coordinator<'_, '_> {
                         });
                         let id = claim.job.id.clone();
                         let iteration = claim.checkpoint.as_ref().map_or(0, |c| c.iteration);
-                        self.running.insert(id, Running { claim: claim.clone(), iteration, eta_act: 0.0 });
+                        self.running.insert(
+                            id,
+                            Running {
+                                claim: claim.clone(),
+                                iteration,
+                                eta_act: 0.0,
+                            },
+                        );
                         job_tx.send(claim).expect("workers outlive the coordinator");
                     }
                     None => exhausted = true,
@@ -216,16 +262,23 @@ impl Coordinator<'_, '_> {
                     }
                 }
                 Err(RecvTimeoutError::Timeout) => {}
-                Err(RecvTimeoutError::Disconnected) => unreachable!("the coordinator holds the workers' channel open"),
+                Err(RecvTimeoutError::Disconnected) => {
+                    unreachable!("the coordinator holds the workers' channel open")
+                }
             }
             if last_beat.elapsed() >= self.opts.heartbeat_every {
-                let progress: Vec<(String, u64, f64)> = self.running.iter().map(|(id, r)| (id.clone(), r.iteration, r.eta_act)).collect();
+                let progress: Vec<(String, u64, f64)> = self
+                    .running
+                    .iter()
+                    .map(|(id, r)| (id.clone(), r.iteration, r.eta_act))
+                    .collect();
                 self.store.heartbeat(self.runner, &progress)?;
                 last_beat = Instant::now();
                 exhausted = false;
             }
             if last_reclaim.elapsed() >= 5 * self.opts.heartbeat_every {
-                self.store.reclaim_stale(Some(self.runner), self.opts.stale_after.as_secs_f64())?;
+                self.store
+                    .reclaim_stale(Some(self.runner), self.opts.stale_after.as_secs_f64())?;
                 last_reclaim = Instant::now();
             }
         }
@@ -234,7 +287,11 @@ impl Coordinator<'_, '_> {
     /// Handles one worker message; returns whether a worker became idle.
     fn handle(&mut self, msg: Msg) -> Result<bool, StoreError> {
         match msg {
-            Msg::Progress { id, iteration, eta_act } => {
+            Msg::Progress {
+                id,
+                iteration,
+                eta_act,
+            } => {
                 if let Some(r) = self.running.get_mut(&id) {
                     r.iteration = iteration;
                     r.eta_act = eta_act;
@@ -248,7 +305,12 @@ impl Coordinator<'_, '_> {
                 self.store.save_checkpoint(&id, self.runner, &cp)?;
                 Ok(false)
             }
-            Msg::Finished { id, packing, cpu, wall } => {
+            Msg::Finished {
+                id,
+                packing,
+                cpu,
+                wall,
+            } => {
                 let r = self.running.remove(&id).expect("a running job");
                 let f = Finished {
                     packing: &packing,
@@ -260,7 +322,12 @@ impl Coordinator<'_, '_> {
                 };
                 if self.store.finish(&id, self.runner, &f)? {
                     self.summary.finished += 1;
-                    (self.on_event)(Event::Finished { job: r.claim.job, phi: packing.phi, nematic_s: packing.nematic_s, cpu_seconds: cpu });
+                    (self.on_event)(Event::Finished {
+                        job: r.claim.job,
+                        phi: packing.phi,
+                        nematic_s: packing.nematic_s,
+                        cpu_seconds: cpu,
+                    });
                 } else {
                     (self.on_event)(Event::Lost { job: r.claim.job });
                 }
@@ -270,7 +337,10 @@ impl Coordinator<'_, '_> {
                 let r = self.running.remove(&id).expect("a running job");
                 if self.store.fail(&id, self.runner, &error)? {
                     self.summary.failed += 1;
-                    (self.on_event)(Event::Failed { job: r.claim.job, error });
+                    (self.on_event)(Event::Failed {
+                        job: r.claim.job,
+                        error,
+                    });
                 } else {
                     (self.on_event)(Event::Lost { job: r.claim.job });
                 }
@@ -281,19 +351,32 @@ impl Coordinator<'_, '_> {
                 self.store.release(&id, self.runner, cp.as_ref())?;
                 self.summary.released += 1;
                 let iteration = cp.as_ref().map_or(0, |c| c.iteration);
-                (self.on_event)(Event::Released { job: r.claim.job, iteration });
+                (self.on_event)(Event::Released {
+                    job: r.claim.job,
+                    iteration,
+                });
                 Ok(true)
             }
         }
     }
 }
 
-fn worker(jobs: Receiver<Claim>, msgs: Sender<Msg>, stop: &AtomicBool, abort: &AtomicBool, every: Duration) {
+fn worker(
+    jobs: Receiver<Claim>,
+    msgs: Sender<Msg>,
+    stop: &AtomicBool,
+    abort: &AtomicBool,
+    every: Duration,
+) {
     for claim in jobs {
         let id = claim.job.id.clone();
         let stopped = || stop.load(Ordering::SeqCst) || abort.load(Ordering::SeqCst);
-        let msg = std::panic::catch_unwind(AssertUnwindSafe(|| run_job(&claim, &msgs, &stopped, every)))
-            .unwrap_or_else(|payload| Msg::Failed { id, error: format!("panicked: {}", panic_message(&*payload)) });
+        let msg =
+            std::panic::catch_unwind(AssertUnwindSafe(|| run_job(&claim, &msgs, &stopped, every)))
+                .unwrap_or_else(|payload| Msg::Failed {
+                    id,
+                    error: format!("panicked: {}", panic_message(&*payload)),
+                });
         if msgs.send(msg).is_err() {
             return;
         }
@@ -319,7 +402,10 @@ fn encode(snap: &Snapshot) -> Vec<u8> {
 fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every: Duration) -> Msg {
     let id = claim.job.id.clone();
     let params = &claim.job.params;
-    let fail = |error: String| Msg::Failed { id: id.clone(), error };
+    let fail = |error: String| Msg::Failed {
+        id: id.clone(),
+        error,
+    };
     let scene = match params.to_kernel().validate() {
         Ok(s) => s,
         Err(e) => return fail(format!("invalid parameters: {e}")),
@@ -333,14 +419,20 @@ fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every:
         Some((packer, cp.cpu_seconds, cp.wall_seconds))
     });
     // an unreadable checkpoint is dropped: the run from the seed reaches the same bits
-    let (mut packer, base_cpu, base_wall) = resumed.unwrap_or_else(|| (Packer::new(scene, params.seed), 0.0, 0.0));
+    let (mut packer, base_cpu, base_wall) =
+        resumed.unwrap_or_else(|| (Packer::new(scene, params.seed), 0.0, 0.0));
     let cpu0 = cpu_time::ThreadTime::now();
     let wall0 = Instant::now();
     let cpu = || base_cpu + cpu0.elapsed().as_secs_f64();
     let wall = || base_wall + wall0.elapsed().as_secs_f64();
     let checkpoint = |packer: &Packer| {
         let snap = packer.snapshot();
-        Checkpoint { iteration: snap.iteration, snapshot: encode(&snap), cpu_seconds: cpu(), wall_seconds: wall() }
+        Checkpoint {
+            iteration: snap.iteration,
+            snapshot: encode(&snap),
+            cpu_seconds: cpu(),
+            wall_seconds: wall(),
+        }
     };
     let mut chunk: u64 = 16;
     let mut last_cp = Instant::now();
@@ -355,20 +447,33 @@ fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every:
             chunk = (chunk / 2).max(1);
         }
         if !(pr.eta_act.is_finite() && pr.eta_nom.is_finite()) {
-            return fail(format!("non-finite density at iteration {}: eta_nom = {}, eta_act = {}", pr.iteration, pr.eta_nom, pr.eta_act));
+            return fail(format!(
+                "non-finite density at iteration {}: eta_nom = {}, eta_act = {}",
+                pr.iteration, pr.eta_nom, pr.eta_act
+            ));
         }
         if pr.state.is_finished() {
             break pr;
         }
         if stopped() {
-            return Msg::Stopped { id: id.clone(), cp: Some(checkpoint(&packer)) };
+            return Msg::Stopped {
+                id: id.clone(),
+                cp: Some(checkpoint(&packer)),
+            };
         }
         if last_cp.elapsed() >= every {
-            let _ = msgs.send(Msg::Checkpoint { id: id.clone(), cp: checkpoint(&packer) });
+            let _ = msgs.send(Msg::Checkpoint {
+                id: id.clone(),
+                cp: checkpoint(&packer),
+            });
             last_cp = Instant::now();
         }
         if last_report.elapsed() >= Duration::from_millis(500) {
-            let _ = msgs.send(Msg::Progress { id: id.clone(), iteration: pr.iteration, eta_act: pr.eta_act });
+            let _ = msgs.send(Msg::Progress {
+                id: id.clone(),
+                iteration: pr.iteration,
+                eta_act: pr.eta_act,
+            });
             last_report = Instant::now();
         }
     };
@@ -379,7 +484,10 @@ fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every:
         ));
     }
     let Some(packing) = packer.packing() else {
-        return fail(format!("the packer stopped in state {:?} without a packing", progress.state));
+        return fail(format!(
+            "the packer stopped in state {:?} without a packing",
+            progress.state
+        ));
     };
     if !fbpack_kernel::check::all_finite(&packing) {
         return fail("the final packing holds a non-finite number".into());
@@ -387,5 +495,10 @@ fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every:
     if let Some(o) = fbpack_kernel::check::find_overlap(&packing, 1e-9) {
         return fail(format!("the final packing has an overlap: {o}"));
     }
-    Msg::Finished { id, packing: Box::new(packing), cpu: cpu(), wall: wall() }
+    Msg::Finished {
+        id,
+        packing: Box::new(packing),
+        cpu: cpu(),
+        wall: wall(),
+    }
 }

@@ -77,16 +77,36 @@ pub struct FilterError {
 impl FromStr for Filter {
     type Err = FilterError;
     fn from_str(text: &str) -> Result<Filter, FilterError> {
-        let err = |why: String| FilterError { text: text.to_string(), why };
-        let pos = text.find(['=', '!', '<', '>']).ok_or_else(|| err("expected KEY=VALUE (or !=, <, <=, >, >=)".into()))?;
+        let err = |why: String| FilterError {
+            text: text.to_string(),
+            why,
+        };
+        let pos = text
+            .find(['=', '!', '<', '>'])
+            .ok_or_else(|| err("expected KEY=VALUE (or !=, <, <=, >, >=)".into()))?;
         let (key, rest) = text.split_at(pos);
-        let (op, value) = [("==", Op::Eq), ("!=", Op::Ne), ("<=", Op::Le), (">=", Op::Ge), ("=", Op::Eq), ("<", Op::Lt), (">", Op::Gt)]
-            .iter()
-            .find_map(|(s, op)| rest.strip_prefix(s).map(|v| (*op, v)))
-            .ok_or_else(|| err("expected one of = != < <= > >=".into()))?;
+        let (op, value) = [
+            ("==", Op::Eq),
+            ("!=", Op::Ne),
+            ("<=", Op::Le),
+            (">=", Op::Ge),
+            ("=", Op::Eq),
+            ("<", Op::Lt),
+            (">", Op::Gt),
+        ]
+        .iter()
+        .find_map(|(s, op)| rest.strip_prefix(s).map(|v| (*op, v)))
+        .ok_or_else(|| err("expected one of = != < <= > >=".into()))?;
         let key = key.trim();
         let param = Param::from_name(key).ok_or_else(|| {
-            err(format!("unknown parameter `{key}`: the parameters are {}", Param::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")))
+            err(format!(
+                "unknown parameter `{key}`: the parameters are {}",
+                Param::ALL
+                    .iter()
+                    .map(|p| p.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
         })?;
         let value = value.trim();
         let value = if value.eq_ignore_ascii_case("null") {
@@ -95,7 +115,11 @@ impl FromStr for Filter {
             }
             None
         } else {
-            Some(value.parse::<f64>().map_err(|_| err(format!("`{value}` is not a number")))?)
+            Some(
+                value
+                    .parse::<f64>()
+                    .map_err(|_| err(format!("`{value}` is not a number")))?,
+            )
         };
         Ok(Filter { param, op, value })
     }
@@ -126,7 +150,10 @@ impl Selection {
         let mut args = Vec::new();
         if let Some(name) = &self.study {
             let id = store.study_id(name)?;
-            clause.push("EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ? AND s.job_id = j.id)".into());
+            clause.push(
+                "EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ? AND s.job_key = j.key)"
+                    .into(),
+            );
             args.push(SqlValue::Integer(id));
         }
         for f in &self.filters {
@@ -173,7 +200,12 @@ impl Stats {
         } else {
             (None, None)
         };
-        Some(Stats { count: values.len() as u64, mean, std, sem })
+        Some(Stats {
+            count: values.len() as u64,
+            mean,
+            std,
+            sem,
+        })
     }
 }
 
@@ -209,13 +241,20 @@ pub struct QueryTable {
 pub fn default_by(store: &Store, sel: &Selection) -> Result<Vec<Param>, StoreError> {
     match &sel.study {
         Some(s) => store.grid_keys(s),
-        None => Ok(Param::ALL.into_iter().filter(|p| *p != Param::Seed).collect()),
+        None => Ok(Param::ALL
+            .into_iter()
+            .filter(|p| *p != Param::Seed)
+            .collect()),
     }
 }
 
 /// Aggregates the selected finished jobs per distinct value of `by` (default:
 /// [`default_by`]).
-pub fn query(store: &Store, sel: &Selection, by: Option<&[Param]>) -> Result<QueryTable, StoreError> {
+pub fn query(
+    store: &Store,
+    sel: &Selection,
+    by: Option<&[Param]>,
+) -> Result<QueryTable, StoreError> {
     let by: Vec<Param> = match by {
         Some(b) => b.to_vec(),
         None => default_by(store, sel)?,
@@ -223,59 +262,88 @@ pub fn query(store: &Store, sel: &Selection, by: Option<&[Param]>) -> Result<Que
     let (clause, args) = sel.sql(store)?;
     let cols: Vec<String> = by.iter().map(|p| format!("j.{}", p.name())).collect();
     let select = cols.iter().map(|c| format!("{c}, ")).collect::<String>();
-    let order = if cols.is_empty() { String::new() } else { format!("ORDER BY {}", cols.join(", ")) };
+    let order = if cols.is_empty() {
+        String::new()
+    } else {
+        format!("ORDER BY {}", cols.join(", "))
+    };
     let sql = format!(
         "SELECT {select}r.phi, r.nematic_s, r.iterations, r.cpu_seconds
-         FROM results r JOIN jobs j ON j.id = r.job_id WHERE {clause} {order}"
+         FROM results r JOIN jobs j ON j.key = r.job_key WHERE {clause} {order}"
     );
     let path = store.path().to_string();
-    let ctx = |source| StoreError::Sqlite { path: path.clone(), doing: "querying results".into(), source };
+    let ctx = |source| StoreError::Sqlite {
+        path: path.clone(),
+        doing: "querying results".into(),
+        source,
+    };
     let mut stmt = store.conn().prepare(&sql).map_err(ctx)?;
     let k = by.len();
-    let mut rows = stmt.query(rusqlite::params_from_iter(args.iter())).map_err(ctx)?;
+    let mut rows = stmt
+        .query(rusqlite::params_from_iter(args.iter()))
+        .map_err(ctx)?;
     let mut out = Vec::new();
-    let mut group: Option<(Vec<Option<f64>>, Vec<f64>, Vec<f64>, f64, f64)> = None;
-    let flush = |g: (Vec<Option<f64>>, Vec<f64>, Vec<f64>, f64, f64), out: &mut Vec<GroupRow>| {
-        let (key, phi, s, it, cpu) = g;
-        let n = phi.len() as f64;
-        out.push(GroupRow {
-            key,
-            count: phi.len() as u64,
-            phi: Stats::of(&phi).expect("a group has a row"),
-            nematic_s: Stats::of(&s),
-            iterations_mean: it / n,
-            cpu_seconds_mean: cpu / n,
-        });
-    };
+    let mut group: Option<Group> = None;
     while let Some(r) = rows.next().map_err(ctx)? {
-        let key: Vec<Option<f64>> = (0..k).map(|i| r.get::<_, Option<f64>>(i)).collect::<Result<_, _>>().map_err(ctx)?;
+        let key: Vec<Option<f64>> = (0..k)
+            .map(|i| r.get::<_, Option<f64>>(i))
+            .collect::<Result<_, _>>()
+            .map_err(ctx)?;
         let phi: f64 = r.get(k).map_err(ctx)?;
         let s: Option<f64> = r.get(k + 1).map_err(ctx)?;
         let it: i64 = r.get(k + 2).map_err(ctx)?;
         let cpu: f64 = r.get(k + 3).map_err(ctx)?;
-        let same = group.as_ref().is_some_and(|g| same_key(&g.0, &key));
-        if !same {
+        if !group.as_ref().is_some_and(|g| same_key(&g.key, &key)) {
             if let Some(g) = group.take() {
-                flush(g, &mut out);
+                out.push(g.row());
             }
-            group = Some((key, Vec::new(), Vec::new(), 0.0, 0.0));
+            group = Some(Group {
+                key,
+                phi: Vec::new(),
+                s: Vec::new(),
+                iterations: 0.0,
+                cpu: 0.0,
+            });
         }
         let g = group.as_mut().expect("set above");
-        g.1.push(phi);
-        if let Some(s) = s {
-            g.2.push(s);
-        }
-        g.3 += it as f64;
-        g.4 += cpu;
+        g.phi.push(phi);
+        g.s.extend(s);
+        g.iterations += it as f64;
+        g.cpu += cpu;
     }
     if let Some(g) = group.take() {
-        flush(g, &mut out);
+        out.push(g.row());
     }
     Ok(QueryTable { by, rows: out })
 }
 
+/// The rows of one grid point while they are read.
+struct Group {
+    key: Vec<Option<f64>>,
+    phi: Vec<f64>,
+    s: Vec<f64>,
+    iterations: f64,
+    cpu: f64,
+}
+
+impl Group {
+    fn row(self) -> GroupRow {
+        let n = self.phi.len() as f64;
+        GroupRow {
+            count: self.phi.len() as u64,
+            phi: Stats::of(&self.phi).expect("a group has a row"),
+            nematic_s: Stats::of(&self.s),
+            iterations_mean: self.iterations / n,
+            cpu_seconds_mean: self.cpu / n,
+            key: self.key,
+        }
+    }
+}
+
 fn same_key(a: &[Option<f64>], b: &[Option<f64>]) -> bool {
-    a.iter().zip(b).all(|(x, y)| x.map(f64::to_bits) == y.map(f64::to_bits))
+    a.iter()
+        .zip(b)
+        .all(|(x, y)| x.map(f64::to_bits) == y.map(f64::to_bits))
 }
 
 #[cfg(test)]
@@ -285,12 +353,24 @@ mod tests {
     #[test]
     fn filters_parse() {
         let f: Filter = "eps_r=0.02".parse().unwrap();
-        assert_eq!(f, Filter { param: Param::EpsR, op: Op::Eq, value: Some(0.02) });
+        assert_eq!(
+            f,
+            Filter {
+                param: Param::EpsR,
+                op: Op::Eq,
+                value: Some(0.02)
+            }
+        );
         let f: Filter = " gamma1 >= 1 ".parse().unwrap();
         assert_eq!((f.param, f.op, f.value), (Param::Gamma1, Op::Ge, Some(1.0)));
         let f: Filter = "gamma2!=null".parse().unwrap();
         assert_eq!((f.op, f.value), (Op::Ne, None));
-        for (bad, why) in [("eps", "expected KEY=VALUE"), ("temp=3", "unknown parameter `temp`"), ("eps=x", "not a number"), ("gamma2<null", "null")] {
+        for (bad, why) in [
+            ("eps", "expected KEY=VALUE"),
+            ("temp=3", "unknown parameter `temp`"),
+            ("eps=x", "not a number"),
+            ("gamma2<null", "null"),
+        ] {
             let e = bad.parse::<Filter>().unwrap_err().to_string();
             assert!(e.contains(why), "{bad}: {e}");
         }

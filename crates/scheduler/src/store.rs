@@ -23,7 +23,10 @@ use crate::job::{JobParams, JobSpec};
 use crate::sweep::{Param, Study};
 
 /// The schema migrations, in order. Never remove or edit an entry: append.
-pub const MIGRATIONS: &[(&str, &str)] = &[("0001_init", include_str!("../../../migrations/0001_init.sql"))];
+pub const MIGRATIONS: &[(&str, &str)] = &[(
+    "0001_init",
+    include_str!("../../../migrations/0001_init.sql"),
+)];
 
 /// The schema version this build writes (`PRAGMA user_version`).
 pub const SCHEMA_VERSION: u32 = MIGRATIONS.len() as u32;
@@ -268,14 +271,21 @@ pub struct ResultRow {
 
 /// Unix time in seconds.
 pub fn now() -> f64 {
-    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
 }
 
 /// This machine's host name (`unknown` when it cannot be read).
 pub fn host_name() -> String {
     ["/proc/sys/kernel/hostname", "/etc/hostname"]
         .iter()
-        .find_map(|p| std::fs::read_to_string(p).ok().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()))
+        .find_map(|p| {
+            std::fs::read_to_string(p)
+                .ok()
+                .map(|s| s.trim().to_string())
+                .filter(|s| !s.is_empty())
+        })
         .or_else(|| std::env::var("HOSTNAME").ok())
         .unwrap_or_else(|| "unknown".into())
 }
@@ -289,7 +299,10 @@ fn pid_alive(pid: u32) -> Option<bool> {
         Err(_) => Some(false),
         Ok(stat) => {
             // the state follows the last ')' (the command name may hold any character)
-            let state = stat.rsplit(')').next().and_then(|rest| rest.trim_start().chars().next());
+            let state = stat
+                .rsplit(')')
+                .next()
+                .and_then(|rest| rest.trim_start().chars().next());
             Some(!matches!(state, Some('Z' | 'X')))
         }
     }
@@ -313,7 +326,11 @@ trait Ctx<T> {
 
 impl<T> Ctx<T> for rusqlite::Result<T> {
     fn ctx(self, path: &str, doing: &str) -> Result<T, StoreError> {
-        self.map_err(|source| StoreError::Sqlite { path: path.to_string(), doing: doing.to_string(), source })
+        self.map_err(|source| StoreError::Sqlite {
+            path: path.to_string(),
+            doing: doing.to_string(),
+            source,
+        })
     }
 }
 
@@ -333,7 +350,9 @@ impl Store {
     /// Opens an existing database (refusing a missing file) and migrates it.
     pub fn open_existing(path: &Path) -> Result<Store, StoreError> {
         if !path.exists() {
-            return Err(StoreError::Missing { path: path.display().to_string() });
+            return Err(StoreError::Missing {
+                path: path.display().to_string(),
+            });
         }
         Store::open(path)
     }
@@ -345,9 +364,13 @@ impl Store {
             return Ok(None);
         }
         let p = path.display().to_string();
-        let conn = Connection::open_with_flags(path, OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX)
-            .ctx(&p, "opening the database")?;
-        conn.busy_timeout(BUSY_TIMEOUT).ctx(&p, "setting the busy timeout")?;
+        let conn = Connection::open_with_flags(
+            path,
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+        )
+        .ctx(&p, "opening the database")?;
+        conn.busy_timeout(BUSY_TIMEOUT)
+            .ctx(&p, "setting the busy timeout")?;
         let store = Store { conn, path: p };
         if store.schema_version()? != SCHEMA_VERSION {
             return Ok(None);
@@ -366,20 +389,33 @@ impl Store {
 
     fn configure(&self) -> Result<(), StoreError> {
         let p = &self.path;
-        self.conn.busy_timeout(BUSY_TIMEOUT).ctx(p, "setting the busy timeout")?;
-        let mode: String = self.conn.query_row("PRAGMA journal_mode = WAL", [], |r| r.get(0)).ctx(p, "enabling WAL mode")?;
+        self.conn
+            .busy_timeout(BUSY_TIMEOUT)
+            .ctx(p, "setting the busy timeout")?;
+        let mode: String = self
+            .conn
+            .query_row("PRAGMA journal_mode = WAL", [], |r| r.get(0))
+            .ctx(p, "enabling WAL mode")?;
         if !mode.eq_ignore_ascii_case("wal") {
-            return Err(StoreError::Corrupt { path: p.clone(), job: "-".into(), what: format!("cannot enable WAL mode (journal_mode is {mode})") });
+            return Err(StoreError::Corrupt {
+                path: p.clone(),
+                job: "-".into(),
+                what: format!("cannot enable WAL mode (journal_mode is {mode})"),
+            });
         }
         // NORMAL in WAL mode: a crash of the process loses nothing committed; a power
         // loss may lose the last commits but never corrupts the database.
-        self.conn.execute_batch("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;").ctx(p, "setting pragmas")?;
+        self.conn
+            .execute_batch("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;")
+            .ctx(p, "setting pragmas")?;
         Ok(())
     }
 
     /// The database's schema version (`PRAGMA user_version`).
     pub fn schema_version(&self) -> Result<u32, StoreError> {
-        self.conn.query_row("PRAGMA user_version", [], |r| r.get(0)).ctx(&self.path, "reading the schema version")
+        self.conn
+            .query_row("PRAGMA user_version", [], |r| r.get(0))
+            .ctx(&self.path, "reading the schema version")
     }
 
     /// Applies the migrations the database lacks, in one exclusive transaction; returns
@@ -388,31 +424,53 @@ impl Store {
         let p = self.path.clone();
         let found = self.schema_version()?;
         if found > SCHEMA_VERSION {
-            return Err(StoreError::TooNew { path: p, found, supported: SCHEMA_VERSION });
+            return Err(StoreError::TooNew {
+                path: p,
+                found,
+                supported: SCHEMA_VERSION,
+            });
         }
         if found == SCHEMA_VERSION {
             return Ok(0);
         }
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Exclusive).ctx(&p, "starting the migration")?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Exclusive)
+            .ctx(&p, "starting the migration")?;
         // another process may have migrated while we waited for the lock
-        let found: u32 = tx.query_row("PRAGMA user_version", [], |r| r.get(0)).ctx(&p, "reading the schema version")?;
+        let found: u32 = tx
+            .query_row("PRAGMA user_version", [], |r| r.get(0))
+            .ctx(&p, "reading the schema version")?;
         if found > SCHEMA_VERSION {
-            return Err(StoreError::TooNew { path: p, found, supported: SCHEMA_VERSION });
+            return Err(StoreError::TooNew {
+                path: p,
+                found,
+                supported: SCHEMA_VERSION,
+            });
         }
         let mut applied = 0;
         for (name, sql) in &MIGRATIONS[found as usize..] {
-            tx.execute_batch(sql).ctx(&p, &format!("applying migration {name}"))?;
+            tx.execute_batch(sql)
+                .ctx(&p, &format!("applying migration {name}"))?;
             applied += 1;
         }
-        tx.pragma_update(None, "user_version", SCHEMA_VERSION).ctx(&p, "setting the schema version")?;
+        tx.pragma_update(None, "user_version", SCHEMA_VERSION)
+            .ctx(&p, "setting the schema version")?;
         tx.commit().ctx(&p, "committing the migration")?;
         Ok(applied)
     }
 
     /// `PRAGMA integrity_check`: `"ok"` for a sound database.
     pub fn integrity_check(&self) -> Result<String, StoreError> {
-        let mut stmt = self.conn.prepare("PRAGMA integrity_check").ctx(&self.path, "checking integrity")?;
-        let rows: Vec<String> = stmt.query_map([], |r| r.get(0)).ctx(&self.path, "checking integrity")?.collect::<Result<_, _>>().ctx(&self.path, "checking integrity")?;
+        let mut stmt = self
+            .conn
+            .prepare("PRAGMA integrity_check")
+            .ctx(&self.path, "checking integrity")?;
+        let rows: Vec<String> = stmt
+            .query_map([], |r| r.get(0))
+            .ctx(&self.path, "checking integrity")?
+            .collect::<Result<_, _>>()
+            .ctx(&self.path, "checking integrity")?;
         Ok(rows.join("\n"))
     }
 
@@ -422,7 +480,10 @@ impl Store {
     pub fn sync_study(&mut self, study: &Study, jobs: &[JobSpec]) -> Result<i64, StoreError> {
         let p = self.path.clone();
         let doing = format!("storing study `{}`", study.name);
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, &doing)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, &doing)?;
         let t = now();
         let keys: Vec<&str> = study.grid_keys().iter().map(|k| k.name()).collect();
         tx.execute(
@@ -432,8 +493,15 @@ impl Store {
             params![study.name, study.description, study.origin, study.source, keys.join(","), t],
         )
         .ctx(&p, &doing)?;
-        let id: i64 = tx.query_row("SELECT id FROM studies WHERE name = ?1", [&study.name], |r| r.get(0)).ctx(&p, &doing)?;
-        tx.execute("DELETE FROM study_jobs WHERE study_id = ?1", [id]).ctx(&p, &doing)?;
+        let id: i64 = tx
+            .query_row(
+                "SELECT id FROM studies WHERE name = ?1",
+                [&study.name],
+                |r| r.get(0),
+            )
+            .ctx(&p, &doing)?;
+        tx.execute("DELETE FROM study_jobs WHERE study_id = ?1", [id])
+            .ctx(&p, &doing)?;
         {
             let mut ins = tx
                 .prepare(
@@ -442,7 +510,7 @@ impl Store {
                      VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
                 )
                 .ctx(&p, &doing)?;
-            let mut link = tx.prepare("INSERT OR IGNORE INTO study_jobs (study_id, job_id) VALUES (?1, ?2)").ctx(&p, &doing)?;
+            let mut link = tx.prepare("INSERT OR IGNORE INTO study_jobs (study_id, job_key) SELECT ?1, key FROM jobs WHERE id = ?2").ctx(&p, &doing)?;
             for j in jobs {
                 let q = &j.params;
                 ins.execute(params![
@@ -475,39 +543,69 @@ impl Store {
     pub fn study_id(&self, name: &str) -> Result<i64, StoreError> {
         let id = self
             .conn
-            .query_row("SELECT id FROM studies WHERE name = ?1", [name], |r| r.get(0))
+            .query_row("SELECT id FROM studies WHERE name = ?1", [name], |r| {
+                r.get(0)
+            })
             .optional()
             .ctx(&self.path, "looking up a study")?;
         match id {
             Some(id) => Ok(id),
             None => {
                 let known = self.study_names()?.join(", ");
-                Err(StoreError::NoStudy { path: self.path.clone(), name: name.into(), known: if known.is_empty() { "none".into() } else { known } })
+                Err(StoreError::NoStudy {
+                    path: self.path.clone(),
+                    name: name.into(),
+                    known: if known.is_empty() {
+                        "none".into()
+                    } else {
+                        known
+                    },
+                })
             }
         }
     }
 
     /// The names of all studies.
     pub fn study_names(&self) -> Result<Vec<String>, StoreError> {
-        let mut stmt = self.conn.prepare("SELECT name FROM studies ORDER BY name").ctx(&self.path, "listing studies")?;
-        let names = stmt.query_map([], |r| r.get(0)).ctx(&self.path, "listing studies")?.collect::<Result<_, _>>().ctx(&self.path, "listing studies")?;
+        let mut stmt = self
+            .conn
+            .prepare("SELECT name FROM studies ORDER BY name")
+            .ctx(&self.path, "listing studies")?;
+        let names = stmt
+            .query_map([], |r| r.get(0))
+            .ctx(&self.path, "listing studies")?
+            .collect::<Result<_, _>>()
+            .ctx(&self.path, "listing studies")?;
         Ok(names)
     }
 
     /// The parameters a study's grid varies, as stored.
     pub fn grid_keys(&self, study: &str) -> Result<Vec<Param>, StoreError> {
         self.study_id(study)?;
-        let keys: String =
-            self.conn.query_row("SELECT grid_keys FROM studies WHERE name = ?1", [study], |r| r.get(0)).ctx(&self.path, "reading a study")?;
+        let keys: String = self
+            .conn
+            .query_row(
+                "SELECT grid_keys FROM studies WHERE name = ?1",
+                [study],
+                |r| r.get(0),
+            )
+            .ctx(&self.path, "reading a study")?;
         Ok(keys.split(',').filter_map(Param::from_name).collect())
     }
 
     /// The state of each of these jobs that the database knows.
     pub fn job_states(&self, ids: &[&str]) -> Result<HashMap<String, JobStatus>, StoreError> {
-        let mut stmt = self.conn.prepare_cached("SELECT status FROM jobs WHERE id = ?1").ctx(&self.path, "reading job states")?;
+        let mut stmt = self
+            .conn
+            .prepare_cached("SELECT status FROM jobs WHERE id = ?1")
+            .ctx(&self.path, "reading job states")?;
         let mut out = HashMap::new();
         for id in ids {
-            if let Some(s) = stmt.query_row([id], |r| r.get::<_, String>(0)).optional().ctx(&self.path, "reading job states")? {
+            if let Some(s) = stmt
+                .query_row([id], |r| r.get::<_, String>(0))
+                .optional()
+                .ctx(&self.path, "reading job states")?
+            {
                 out.insert(id.to_string(), JobStatus::parse(&s));
             }
         }
@@ -518,7 +616,7 @@ impl Store {
     pub fn seconds_per_cost(&self) -> Result<Option<f64>, StoreError> {
         let (cpu, cost): (Option<f64>, Option<f64>) = self
             .conn
-            .query_row("SELECT sum(r.cpu_seconds), sum(j.cost) FROM results r JOIN jobs j ON j.id = r.job_id", [], |r| Ok((r.get(0)?, r.get(1)?)))
+            .query_row("SELECT sum(r.cpu_seconds), sum(j.cost) FROM results r JOIN jobs j ON j.key = r.job_key", [], |r| Ok((r.get(0)?, r.get(1)?)))
             .ctx(&self.path, "calibrating the cost estimate")?;
         Ok(match (cpu, cost) {
             (Some(c), Some(k)) if k > 0.0 && c > 0.0 => Some(c / k),
@@ -530,7 +628,10 @@ impl Store {
     pub fn register_runner(&mut self, host: &str, pid: u32) -> Result<i64, StoreError> {
         let t = now();
         self.conn
-            .execute("INSERT INTO runners (host, pid, started_at, heartbeat_at) VALUES (?1, ?2, ?3, ?3)", params![host, pid, t])
+            .execute(
+                "INSERT INTO runners (host, pid, started_at, heartbeat_at) VALUES (?1, ?2, ?3, ?3)",
+                params![host, pid, t],
+            )
             .ctx(&self.path, "registering the runner")?;
         Ok(self.conn.last_insert_rowid())
     }
@@ -538,20 +639,35 @@ impl Store {
     /// Removes a runner, requeueing any job it still holds.
     pub fn remove_runner(&mut self, runner: i64) -> Result<(), StoreError> {
         let p = self.path.clone();
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, "removing the runner")?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, "removing the runner")?;
         tx.execute("UPDATE jobs SET status = 'pending', runner_id = NULL WHERE runner_id = ?1 AND status = 'running'", [runner])
             .ctx(&p, "removing the runner")?;
-        tx.execute("DELETE FROM runners WHERE id = ?1", [runner]).ctx(&p, "removing the runner")?;
+        tx.execute("DELETE FROM runners WHERE id = ?1", [runner])
+            .ctx(&p, "removing the runner")?;
         tx.commit().ctx(&p, "removing the runner")
     }
 
     /// Refreshes a runner's heartbeat and records the progress of its running jobs
     /// (`(job id, iteration, η_act)`), in one transaction.
-    pub fn heartbeat(&mut self, runner: i64, progress: &[(String, u64, f64)]) -> Result<(), StoreError> {
+    pub fn heartbeat(
+        &mut self,
+        runner: i64,
+        progress: &[(String, u64, f64)],
+    ) -> Result<(), StoreError> {
         let p = self.path.clone();
         let t = now();
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, "recording progress")?;
-        tx.execute("UPDATE runners SET heartbeat_at = ?2 WHERE id = ?1", params![runner, t]).ctx(&p, "recording progress")?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, "recording progress")?;
+        tx.execute(
+            "UPDATE runners SET heartbeat_at = ?2 WHERE id = ?1",
+            params![runner, t],
+        )
+        .ctx(&p, "recording progress")?;
         {
             let mut stmt = tx
                 .prepare_cached(
@@ -560,7 +676,8 @@ impl Store {
                 )
                 .ctx(&p, "recording progress")?;
             for (job, it, eta) in progress {
-                stmt.execute(params![job, runner, *it as i64, eta, t]).ctx(&p, "recording progress")?;
+                stmt.execute(params![job, runner, *it as i64, eta, t])
+                    .ctx(&p, "recording progress")?;
             }
         }
         tx.commit().ctx(&p, "recording progress")
@@ -569,15 +686,26 @@ impl Store {
     /// Requeues the jobs of runners that are gone: their process is dead (same host), or
     /// their heartbeat is older than `stale_after` seconds; and running jobs of no runner.
     /// Never touches `me`. Returns how many jobs it requeued.
-    pub fn reclaim_stale(&mut self, me: Option<i64>, stale_after: f64) -> Result<usize, StoreError> {
+    pub fn reclaim_stale(
+        &mut self,
+        me: Option<i64>,
+        stale_after: f64,
+    ) -> Result<usize, StoreError> {
         let p = self.path.clone();
         let doing = "requeueing the jobs of dead runners";
         let host = host_name();
         let t = now();
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, doing)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, doing)?;
         let runners: Vec<(i64, String, u32, f64)> = {
-            let mut stmt = tx.prepare("SELECT id, host, pid, heartbeat_at FROM runners").ctx(&p, doing)?;
-            let rows = stmt.query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?))).ctx(&p, doing)?;
+            let mut stmt = tx
+                .prepare("SELECT id, host, pid, heartbeat_at FROM runners")
+                .ctx(&p, doing)?;
+            let rows = stmt
+                .query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))
+                .ctx(&p, doing)?;
             rows.collect::<Result<_, _>>().ctx(&p, doing)?
         };
         let mut requeued = 0;
@@ -590,7 +718,8 @@ impl Store {
                 requeued += tx
                     .execute("UPDATE jobs SET status = 'pending', runner_id = NULL WHERE runner_id = ?1 AND status = 'running'", [id])
                     .ctx(&p, doing)?;
-                tx.execute("DELETE FROM runners WHERE id = ?1", [id]).ctx(&p, doing)?;
+                tx.execute("DELETE FROM runners WHERE id = ?1", [id])
+                    .ctx(&p, doing)?;
             }
         }
         requeued += tx
@@ -610,20 +739,25 @@ impl Store {
     pub fn claim(&mut self, study: i64, runner: i64) -> Result<Option<Claim>, StoreError> {
         let p = self.path.clone();
         let doing = "claiming a job";
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, doing)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, doing)?;
         let claim = loop {
             let row: Option<(String, String, u32, Option<f64>)> = tx
                 .prepare_cached(&format!(
                     "SELECT {JOB_COLUMNS}, j.attempts, j.first_started_at FROM jobs j
                      WHERE j.status = 'pending'
-                       AND EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_id = j.id)
+                       AND EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_key = j.key)
                      ORDER BY j.cost DESC, j.id LIMIT 1"
                 ))
                 .ctx(&p, doing)?
                 .query_row([study], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?)))
                 .optional()
                 .ctx(&p, doing)?;
-            let Some((id, canonical, attempts, first)) = row else { break None };
+            let Some((id, canonical, attempts, first)) = row else {
+                break None;
+            };
             if attempts >= MAX_ATTEMPTS {
                 tx.execute(
                     "UPDATE jobs SET status = 'failed', last_error = ?2 WHERE id = ?1",
@@ -632,8 +766,12 @@ impl Store {
                 .ctx(&p, doing)?;
                 continue;
             }
-            let params = JobParams::from_canonical(&canonical)
-                .map_err(|e| StoreError::Corrupt { path: p.clone(), job: id.clone(), what: format!("unreadable canonical parameters: {e}") })?;
+            let params =
+                JobParams::from_canonical(&canonical).map_err(|e| StoreError::Corrupt {
+                    path: p.clone(),
+                    job: id.clone(),
+                    what: format!("unreadable canonical parameters: {e}"),
+                })?;
             let started_at = first.unwrap_or_else(now);
             tx.prepare_cached(
                 "UPDATE jobs SET status = 'running', runner_id = ?2, attempts = attempts + 1, first_started_at = ?3,
@@ -643,25 +781,42 @@ impl Store {
             .execute(params![id, runner, started_at])
             .ctx(&p, doing)?;
             let checkpoint = tx
-                .prepare_cached("SELECT iteration, snapshot, cpu_seconds, wall_seconds FROM checkpoints WHERE job_id = ?1")
+                .prepare_cached("SELECT iteration, snapshot, cpu_seconds, wall_seconds FROM checkpoints WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)")
                 .ctx(&p, doing)?
                 .query_row([&id], |r| {
                     Ok(Checkpoint { iteration: r.get::<_, i64>(0)? as u64, snapshot: r.get(1)?, cpu_seconds: r.get(2)?, wall_seconds: r.get(3)? })
                 })
                 .optional()
                 .ctx(&p, doing)?;
-            let job = JobSpec { id, canonical, params };
-            break Some(Claim { job, attempt: attempts + 1, started_at, checkpoint });
+            let job = JobSpec {
+                id,
+                canonical,
+                params,
+            };
+            break Some(Claim {
+                job,
+                attempt: attempts + 1,
+                started_at,
+                checkpoint,
+            });
         };
         tx.commit().ctx(&p, doing)?;
         Ok(claim)
     }
 
     /// Saves a job's latest snapshot, if `runner` still holds it (returns whether it did).
-    pub fn save_checkpoint(&mut self, job: &str, runner: i64, cp: &Checkpoint) -> Result<bool, StoreError> {
+    pub fn save_checkpoint(
+        &mut self,
+        job: &str,
+        runner: i64,
+        cp: &Checkpoint,
+    ) -> Result<bool, StoreError> {
         let p = self.path.clone();
         let doing = format!("saving a checkpoint of job {job}");
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, &doing)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, &doing)?;
         let held = tx
             .execute("UPDATE jobs SET progress_iteration = ?3, progress_at = ?4 WHERE id = ?1 AND runner_id = ?2 AND status = 'running'", params![
                 job,
@@ -673,8 +828,8 @@ impl Store {
             == 1;
         if held {
             tx.execute(
-                "INSERT OR REPLACE INTO checkpoints (job_id, iteration, snapshot, cpu_seconds, wall_seconds, saved_at)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+                "INSERT OR REPLACE INTO checkpoints (job_key, iteration, snapshot, cpu_seconds, wall_seconds, saved_at)
+                 VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6)",
                 params![job, cp.iteration as i64, cp.snapshot, cp.cpu_seconds, cp.wall_seconds, now()],
             )
             .ctx(&p, &doing)?;
@@ -684,7 +839,12 @@ impl Store {
     }
 
     /// Gives a job back to the queue (after a stop), saving its snapshot first if given.
-    pub fn release(&mut self, job: &str, runner: i64, cp: Option<&Checkpoint>) -> Result<(), StoreError> {
+    pub fn release(
+        &mut self,
+        job: &str,
+        runner: i64,
+        cp: Option<&Checkpoint>,
+    ) -> Result<(), StoreError> {
         if let Some(cp) = cp {
             self.save_checkpoint(job, runner, cp)?;
         }
@@ -701,9 +861,15 @@ impl Store {
         let doing = format!("storing the result of job {job}");
         let mut packing = f.packing.clone();
         let history = std::mem::take(&mut packing.history);
-        let blob = postcard::to_stdvec(&packing)
-            .map_err(|e| StoreError::Corrupt { path: p.clone(), job: job.into(), what: format!("cannot encode the packing: {e}") })?;
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, &doing)?;
+        let blob = postcard::to_stdvec(&packing).map_err(|e| StoreError::Corrupt {
+            path: p.clone(),
+            job: job.into(),
+            what: format!("cannot encode the packing: {e}"),
+        })?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, &doing)?;
         let held = tx
             .execute(
                 "UPDATE jobs SET status = 'done', runner_id = NULL, last_error = NULL, progress_iteration = ?3, progress_at = ?4
@@ -714,9 +880,9 @@ impl Store {
             == 1;
         if held {
             tx.execute(
-                "INSERT INTO results (job_id, phi, nematic_s, iterations, contraction_iterations, phi_contraction, converged,
-                 cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at, packing)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
+                "INSERT INTO results (job_key, phi, nematic_s, iterations, contraction_iterations, phi_contraction, converged,
+                 cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at)
+                 VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
                 params![
                     job,
                     packing.phi,
@@ -730,20 +896,35 @@ impl Store {
                     env!("CARGO_PKG_VERSION"),
                     f.host,
                     f.started_at,
-                    now(),
-                    blob
+                    now()
                 ],
             )
             .ctx(&p, &doing)?;
-            tx.execute("DELETE FROM histories WHERE job_id = ?1", [job]).ctx(&p, &doing)?;
+            tx.execute("INSERT OR REPLACE INTO packings (job_key, packing) VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2)", params![job, blob]).ctx(&p, &doing)?;
+            tx.execute(
+                "DELETE FROM histories WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
+                [job],
+            )
+            .ctx(&p, &doing)?;
             {
                 let mut stmt =
-                    tx.prepare_cached("INSERT INTO histories (job_id, idx, iteration, eta_nom, eta_act) VALUES (?1, ?2, ?3, ?4, ?5)").ctx(&p, &doing)?;
+                    tx.prepare_cached("INSERT INTO histories (job_key, idx, iteration, eta_nom, eta_act) VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5)").ctx(&p, &doing)?;
                 for (k, h) in history.iter().enumerate() {
-                    stmt.execute(params![job, k as i64, h.iteration as i64, h.eta_nom, h.eta_act]).ctx(&p, &doing)?;
+                    stmt.execute(params![
+                        job,
+                        k as i64,
+                        h.iteration as i64,
+                        h.eta_nom,
+                        h.eta_act
+                    ])
+                    .ctx(&p, &doing)?;
                 }
             }
-            tx.execute("DELETE FROM checkpoints WHERE job_id = ?1", [job]).ctx(&p, &doing)?;
+            tx.execute(
+                "DELETE FROM checkpoints WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
+                [job],
+            )
+            .ctx(&p, &doing)?;
         }
         tx.commit().ctx(&p, &doing)?;
         Ok(held)
@@ -754,7 +935,10 @@ impl Store {
     pub fn fail(&mut self, job: &str, runner: i64, message: &str) -> Result<bool, StoreError> {
         let p = self.path.clone();
         let doing = format!("recording the failure of job {job}");
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, &doing)?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, &doing)?;
         let held = tx
             .execute(
                 "UPDATE jobs SET status = 'failed', runner_id = NULL, last_error = ?3 WHERE id = ?1 AND runner_id = ?2 AND status = 'running'",
@@ -763,7 +947,11 @@ impl Store {
             .ctx(&p, &doing)?
             == 1;
         if held {
-            tx.execute("DELETE FROM checkpoints WHERE job_id = ?1", [job]).ctx(&p, &doing)?;
+            tx.execute(
+                "DELETE FROM checkpoints WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
+                [job],
+            )
+            .ctx(&p, &doing)?;
         }
         tx.commit().ctx(&p, &doing)?;
         Ok(held)
@@ -774,20 +962,34 @@ impl Store {
     pub fn retry(&mut self, study: Option<&str>, ids: &[String]) -> Result<usize, StoreError> {
         let study_id = study.map(|s| self.study_id(s)).transpose()?;
         let p = self.path.clone();
-        let tx = self.conn.transaction_with_behavior(TransactionBehavior::Immediate).ctx(&p, "requeueing failed jobs")?;
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .ctx(&p, "requeueing failed jobs")?;
         let failed: Vec<String> = {
             let mut stmt = tx
                 .prepare(
                     "SELECT j.id FROM jobs j WHERE j.status = 'failed'
-                     AND (?1 IS NULL OR EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_id = j.id))",
+                     AND (?1 IS NULL OR EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_key = j.key))",
                 )
                 .ctx(&p, "requeueing failed jobs")?;
-            let rows = stmt.query_map([study_id], |r| r.get(0)).ctx(&p, "requeueing failed jobs")?;
-            rows.collect::<Result<_, _>>().ctx(&p, "requeueing failed jobs")?
+            let rows = stmt
+                .query_map([study_id], |r| r.get(0))
+                .ctx(&p, "requeueing failed jobs")?;
+            rows.collect::<Result<_, _>>()
+                .ctx(&p, "requeueing failed jobs")?
         };
         let mut n = 0;
-        for id in failed.iter().filter(|id| ids.is_empty() || ids.iter().any(|x| id.starts_with(x.as_str()))) {
-            n += tx.execute("UPDATE jobs SET status = 'pending', attempts = 0 WHERE id = ?1", [id]).ctx(&p, "requeueing failed jobs")?;
+        for id in failed
+            .iter()
+            .filter(|id| ids.is_empty() || ids.iter().any(|x| id.starts_with(x.as_str())))
+        {
+            n += tx
+                .execute(
+                    "UPDATE jobs SET status = 'pending', attempts = 0 WHERE id = ?1",
+                    [id],
+                )
+                .ctx(&p, "requeueing failed jobs")?;
         }
         tx.commit().ctx(&p, "requeueing failed jobs")?;
         Ok(n)
@@ -800,18 +1002,29 @@ impl Store {
             .conn
             .prepare(
                 "SELECT s.name, s.description, j.status, count(*) FROM studies s
-                 JOIN study_jobs sj ON sj.study_id = s.id JOIN jobs j ON j.id = sj.job_id
+                 JOIN study_jobs sj ON sj.study_id = s.id JOIN jobs j INDEXED BY jobs_key_status ON j.key = sj.job_key
                  GROUP BY s.id, j.status ORDER BY s.name",
             )
             .ctx(&self.path, doing)?;
         let rows = stmt
-            .query_map([], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?, r.get::<_, String>(2)?, r.get::<_, i64>(3)?)))
+            .query_map([], |r| {
+                Ok((
+                    r.get::<_, String>(0)?,
+                    r.get::<_, String>(1)?,
+                    r.get::<_, String>(2)?,
+                    r.get::<_, i64>(3)?,
+                ))
+            })
             .ctx(&self.path, doing)?;
         let mut out: Vec<StudyStatus> = Vec::new();
         for row in rows {
             let (name, description, status, count) = row.ctx(&self.path, doing)?;
             if out.last().is_none_or(|s| s.name != name) {
-                out.push(StudyStatus { name, description, ..Default::default() });
+                out.push(StudyStatus {
+                    name,
+                    description,
+                    ..Default::default()
+                });
             }
             let s = out.last_mut().expect("pushed");
             let c = count as u64;
@@ -825,7 +1038,10 @@ impl Store {
         // studies without jobs
         for name in self.study_names()? {
             if !out.iter().any(|s| s.name == name) {
-                out.push(StudyStatus { name, ..Default::default() });
+                out.push(StudyStatus {
+                    name,
+                    ..Default::default()
+                });
             }
         }
         Ok(out)
@@ -839,7 +1055,7 @@ impl Store {
             .conn
             .prepare(&format!(
                 "SELECT {JOB_COLUMNS}, j.attempts, j.progress_iteration, j.progress_eta_act, j.progress_at,
-                        (SELECT s.name FROM study_jobs sj JOIN studies s ON s.id = sj.study_id WHERE sj.job_id = j.id ORDER BY s.name LIMIT 1),
+                        (SELECT s.name FROM study_jobs sj JOIN studies s ON s.id = sj.study_id WHERE sj.job_key = j.key ORDER BY s.name LIMIT 1),
                         coalesce(r.host || ':' || r.pid, '?')
                  FROM jobs j LEFT JOIN runners r ON r.id = j.runner_id
                  WHERE j.status = 'running' ORDER BY j.cost DESC, j.id"
@@ -861,7 +1077,8 @@ impl Store {
             .ctx(&self.path, doing)?;
         let mut out = Vec::new();
         for row in rows {
-            let (id, canonical, attempts, it, eta, at, study, runner) = row.ctx(&self.path, doing)?;
+            let (id, canonical, attempts, it, eta, at, study, runner) =
+                row.ctx(&self.path, doing)?;
             let params = self.decode_params(&id, &canonical)?;
             out.push(RunningJob {
                 id,
@@ -885,11 +1102,19 @@ impl Store {
             .conn
             .prepare(&format!(
                 "SELECT {JOB_COLUMNS}, coalesce(j.last_error, '') FROM jobs j WHERE j.status = 'failed'
-                 AND (?1 IS NULL OR EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_id = j.id))
+                 AND (?1 IS NULL OR EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_key = j.key))
                  ORDER BY j.id"
             ))
             .ctx(&self.path, doing)?;
-        let rows = stmt.query_map([study_id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?, r.get::<_, String>(2)?))).ctx(&self.path, doing)?;
+        let rows = stmt
+            .query_map([study_id], |r| {
+                Ok((
+                    r.get::<_, String>(0)?,
+                    r.get::<_, String>(1)?,
+                    r.get::<_, String>(2)?,
+                ))
+            })
+            .ctx(&self.path, doing)?;
         let mut out = Vec::new();
         for row in rows {
             let (id, canonical, error) = row.ctx(&self.path, doing)?;
@@ -900,21 +1125,39 @@ impl Store {
     }
 
     fn decode_params(&self, id: &str, canonical: &str) -> Result<JobParams, StoreError> {
-        JobParams::from_canonical(canonical)
-            .map_err(|e| StoreError::Corrupt { path: self.path.clone(), job: id.into(), what: format!("unreadable canonical parameters: {e}") })
+        JobParams::from_canonical(canonical).map_err(|e| StoreError::Corrupt {
+            path: self.path.clone(),
+            job: id.into(),
+            what: format!("unreadable canonical parameters: {e}"),
+        })
     }
 
     /// The full id of the one job whose id starts with `prefix`.
     pub fn find_job(&self, prefix: &str) -> Result<String, StoreError> {
         let doing = "looking up a job";
-        let clean: String = prefix.chars().filter(char::is_ascii_hexdigit).collect::<String>().to_ascii_lowercase();
-        let err = |what| StoreError::JobId { path: self.path.clone(), prefix: prefix.into(), what };
+        let clean: String = prefix
+            .chars()
+            .filter(char::is_ascii_hexdigit)
+            .collect::<String>()
+            .to_ascii_lowercase();
+        let err = |what| StoreError::JobId {
+            path: self.path.clone(),
+            prefix: prefix.into(),
+            what,
+        };
         if clean.is_empty() || clean.len() != prefix.len() {
             return Err(err("no"));
         }
         let hi = format!("{clean}g");
-        let mut stmt = self.conn.prepare("SELECT id FROM jobs WHERE id >= ?1 AND id < ?2 LIMIT 2").ctx(&self.path, doing)?;
-        let ids: Vec<String> = stmt.query_map([&clean, &hi], |r| r.get(0)).ctx(&self.path, doing)?.collect::<Result<_, _>>().ctx(&self.path, doing)?;
+        let mut stmt = self
+            .conn
+            .prepare("SELECT id FROM jobs WHERE id >= ?1 AND id < ?2 LIMIT 2")
+            .ctx(&self.path, doing)?;
+        let ids: Vec<String> = stmt
+            .query_map([&clean, &hi], |r| r.get(0))
+            .ctx(&self.path, doing)?
+            .collect::<Result<_, _>>()
+            .ctx(&self.path, doing)?;
         match ids.len() {
             0 => Err(err("no")),
             1 => Ok(ids.into_iter().next().expect("one")),
@@ -925,11 +1168,26 @@ impl Store {
     /// A finished job's packing (with its history), by full id.
     pub fn packing(&self, job: &str) -> Result<Packing, StoreError> {
         let doing = format!("reading the packing of job {job}");
-        let blob: Option<Vec<u8>> =
-            self.conn.query_row("SELECT packing FROM results WHERE job_id = ?1", [job], |r| r.get(0)).optional().ctx(&self.path, &doing)?;
-        let blob = blob.ok_or_else(|| StoreError::Corrupt { path: self.path.clone(), job: job.into(), what: "has no result (not finished)".into() })?;
-        let mut packing: Packing = postcard::from_bytes(&blob)
-            .map_err(|e| StoreError::Corrupt { path: self.path.clone(), job: job.into(), what: format!("unreadable packing: {e}") })?;
+        let blob: Option<Vec<u8>> = self
+            .conn
+            .query_row(
+                "SELECT packing FROM packings WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
+                [job],
+                |r| r.get(0),
+            )
+            .optional()
+            .ctx(&self.path, &doing)?;
+        let blob = blob.ok_or_else(|| StoreError::Corrupt {
+            path: self.path.clone(),
+            job: job.into(),
+            what: "has no result (not finished)".into(),
+        })?;
+        let mut packing: Packing =
+            postcard::from_bytes(&blob).map_err(|e| StoreError::Corrupt {
+                path: self.path.clone(),
+                job: job.into(),
+                what: format!("unreadable packing: {e}"),
+            })?;
         packing.history = self.history(job)?;
         Ok(packing)
     }
@@ -937,9 +1195,15 @@ impl Store {
     /// A finished job's convergence history.
     pub fn history(&self, job: &str) -> Result<Vec<HistoryPoint>, StoreError> {
         let doing = format!("reading the history of job {job}");
-        let mut stmt = self.conn.prepare("SELECT iteration, eta_nom, eta_act FROM histories WHERE job_id = ?1 ORDER BY idx").ctx(&self.path, &doing)?;
+        let mut stmt = self.conn.prepare("SELECT iteration, eta_nom, eta_act FROM histories WHERE job_key = (SELECT key FROM jobs WHERE id = ?1) ORDER BY idx").ctx(&self.path, &doing)?;
         let rows = stmt
-            .query_map([job], |r| Ok(HistoryPoint { iteration: r.get::<_, i64>(0)? as u64, eta_nom: r.get(1)?, eta_act: r.get(2)? }))
+            .query_map([job], |r| {
+                Ok(HistoryPoint {
+                    iteration: r.get::<_, i64>(0)? as u64,
+                    eta_nom: r.get(1)?,
+                    eta_act: r.get(2)?,
+                })
+            })
             .ctx(&self.path, &doing)?;
         rows.collect::<Result<_, _>>().ctx(&self.path, &doing)
     }
@@ -951,15 +1215,20 @@ impl Store {
         let sql = format!(
             "SELECT {JOB_COLUMNS}, r.phi, r.nematic_s, r.iterations, r.contraction_iterations, r.phi_contraction, r.converged,
                     r.cpu_seconds, r.wall_seconds, r.attempts, r.fbpack_version, r.host, r.started_at, r.finished_at
-             FROM results r JOIN jobs j ON j.id = r.job_id WHERE {clause} ORDER BY j.id"
+             FROM results r JOIN jobs j ON j.key = r.job_key WHERE {clause} ORDER BY j.id"
         );
         let mut stmt = self.conn.prepare(&sql).ctx(&self.path, doing)?;
         let rows = stmt
             .query_map(rusqlite::params_from_iter(args.iter()), |r| {
                 let id: String = r.get(0)?;
                 let canonical: String = r.get(1)?;
-                let params = JobParams::from_canonical(&canonical)
-                    .map_err(|e| rusqlite::Error::FromSqlConversionFailure(1, rusqlite::types::Type::Text, Box::new(e)))?;
+                let params = JobParams::from_canonical(&canonical).map_err(|e| {
+                    rusqlite::Error::FromSqlConversionFailure(
+                        1,
+                        rusqlite::types::Type::Text,
+                        Box::new(e),
+                    )
+                })?;
                 Ok(ResultRow {
                     id,
                     params,
@@ -1011,8 +1280,14 @@ mod tests {
         assert_eq!(s.schema_version().unwrap(), SCHEMA_VERSION);
         assert_eq!(s.migrate().unwrap(), 0);
         let schema = |s: &Store| -> Vec<String> {
-            let mut st = s.conn.prepare("SELECT sql FROM sqlite_master WHERE sql IS NOT NULL ORDER BY name").unwrap();
-            st.query_map([], |r| r.get(0)).unwrap().collect::<Result<_, _>>().unwrap()
+            let mut st = s
+                .conn
+                .prepare("SELECT sql FROM sqlite_master WHERE sql IS NOT NULL ORDER BY name")
+                .unwrap();
+            st.query_map([], |r| r.get(0))
+                .unwrap()
+                .collect::<Result<_, _>>()
+                .unwrap()
         };
         let before = schema(&s);
         drop(s);
@@ -1036,10 +1311,14 @@ mod tests {
         let (_d, path) = tmp();
         drop(Store::open(&path).unwrap());
         let conn = Connection::open(&path).unwrap();
-        conn.pragma_update(None, "user_version", SCHEMA_VERSION + 1).unwrap();
+        conn.pragma_update(None, "user_version", SCHEMA_VERSION + 1)
+            .unwrap();
         drop(conn);
         let e = Store::open(&path).unwrap_err();
-        assert!(matches!(e, StoreError::TooNew { found, .. } if found == SCHEMA_VERSION + 1), "{e}");
+        assert!(
+            matches!(e, StoreError::TooNew { found, .. } if found == SCHEMA_VERSION + 1),
+            "{e}"
+        );
         assert!(e.to_string().contains("newer than this fbpack"), "{e}");
     }
 
@@ -1047,7 +1326,10 @@ mod tests {
     fn wal_mode_is_on() {
         let (_d, path) = tmp();
         let s = Store::open(&path).unwrap();
-        let mode: String = s.conn.query_row("PRAGMA journal_mode", [], |r| r.get(0)).unwrap();
+        let mode: String = s
+            .conn
+            .query_row("PRAGMA journal_mode", [], |r| r.get(0))
+            .unwrap();
         assert_eq!(mode, "wal");
     }
 
@@ -1072,7 +1354,10 @@ mod tests {
         assert_eq!(s.sync_study(&wide, &wjobs).unwrap(), id);
         let st = &s.status().unwrap()[0];
         assert_eq!((st.pending, st.failed, st.total()), (2, 1, 3));
-        let count: i64 = s.conn.query_row("SELECT count(*) FROM jobs", [], |r| r.get(0)).unwrap();
+        let count: i64 = s
+            .conn
+            .query_row("SELECT count(*) FROM jobs", [], |r| r.get(0))
+            .unwrap();
         assert_eq!(count, 3);
         assert_eq!(s.retry(Some("a"), &[]).unwrap(), 1);
         assert_eq!(s.status().unwrap()[0].pending, 3);
@@ -1088,7 +1373,11 @@ mod tests {
         let ra = a.register_runner(&host_name(), std::process::id()).unwrap();
         let rb = b.register_runner(&host_name(), std::process::id()).unwrap();
         let mut got = vec![];
-        while let Some(c) = if got.len() % 2 == 0 { a.claim(id, ra).unwrap() } else { b.claim(id, rb).unwrap() } {
+        while let Some(c) = if got.len() % 2 == 0 {
+            a.claim(id, ra).unwrap()
+        } else {
+            b.claim(id, rb).unwrap()
+        } {
             got.push(c.job.id);
         }
         got.sort();
@@ -1097,10 +1386,14 @@ mod tests {
         // live runners are left alone
         assert_eq!(a.reclaim_stale(Some(ra), 60.0).unwrap(), 0);
         // a runner whose heartbeat is old is gone
-        b.conn.execute("UPDATE runners SET heartbeat_at = 0 WHERE id = ?1", [rb]).unwrap();
+        b.conn
+            .execute("UPDATE runners SET heartbeat_at = 0 WHERE id = ?1", [rb])
+            .unwrap();
         assert_eq!(a.reclaim_stale(Some(ra), 60.0).unwrap(), 1);
         // a runner whose pid is dead is gone at once
-        a.conn.execute("UPDATE runners SET pid = 999999999 WHERE id = ?1", [ra]).unwrap();
+        a.conn
+            .execute("UPDATE runners SET pid = 999999999 WHERE id = ?1", [ra])
+            .unwrap();
         assert_eq!(b.reclaim_stale(None, 60.0).unwrap(), 2);
         assert_eq!(a.claim(id, ra).unwrap().unwrap().attempt, 2);
     }

@@ -143,11 +143,15 @@ impl Param {
                 (x.is_finite() && x >= 0.0, "a finite number >= 0")
             }
             (Param::X1, Value::Float(x)) => ((0.0..=1.0).contains(&x), "in [0, 1]"),
-            (Param::Eps | Param::GrowthTol, Value::Float(x)) => (x.is_finite() && x > 0.0, "a finite number > 0"),
+            (Param::Eps | Param::GrowthTol, Value::Float(x)) => {
+                (x.is_finite() && x > 0.0, "a finite number > 0")
+            }
             (Param::NTau, Value::Float(x)) => (x.is_finite() && x >= 1.0, "a finite number >= 1"),
             (Param::Eta0, Value::Float(x)) => (x > 0.0 && x <= 1.0, "in (0, 1]"),
             (Param::Seed, Value::Int(n)) => (n <= i64::MAX as u64, "<= 9223372036854775807"),
-            (Param::MaxIter | Param::GrowthIter, Value::Int(n)) => ((1..=i64::MAX as u64).contains(&n), ">= 1"),
+            (Param::MaxIter | Param::GrowthIter, Value::Int(n)) => {
+                ((1..=i64::MAX as u64).contains(&n), ">= 1")
+            }
             _ => (false, "of the right type"),
         };
         if ok {
@@ -313,7 +317,9 @@ pub enum SweepError {
         why: &'static str,
     },
     /// The grid expands to too many jobs.
-    #[error("{origin}: key `grid`: the study expands to {count} jobs, more than the limit of {max}")]
+    #[error(
+        "{origin}: key `grid`: the study expands to {count} jobs, more than the limit of {max}"
+    )]
     TooManyJobs {
         /// The path.
         origin: String,
@@ -334,7 +340,7 @@ pub enum SweepError {
         /// The grid point, as `name = value` pairs.
         point: String,
         /// The kernel's message.
-        source: fbpack_kernel::ParamError,
+        source: Box<fbpack_kernel::ParamError>,
     },
 }
 
@@ -363,14 +369,26 @@ fn unknown(origin: &str, key: &str, prefix: &str) -> SweepError {
     if prefix.is_empty() {
         valid.extend(TOP_KEYS);
     }
-    let best = valid.iter().map(|v| edit_distance(v, bare)).min().unwrap_or(usize::MAX);
-    let close: Vec<String> = valid.iter().filter(|v| best <= 2 && edit_distance(v, bare) == best).map(|c| format!("`{prefix}{c}`")).collect();
+    let best = valid
+        .iter()
+        .map(|v| edit_distance(v, bare))
+        .min()
+        .unwrap_or(usize::MAX);
+    let close: Vec<String> = valid
+        .iter()
+        .filter(|v| best <= 2 && edit_distance(v, bare) == best)
+        .map(|c| format!("`{prefix}{c}`"))
+        .collect();
     let hint = if close.is_empty() {
         format!(": the keys are {}", valid.join(", "))
     } else {
         format!(" (did you mean {}?)", close.join(" or "))
     };
-    SweepError::UnknownKey { origin: origin.to_string(), key: key.to_string(), hint }
+    SweepError::UnknownKey {
+        origin: origin.to_string(),
+        key: key.to_string(),
+        hint,
+    }
 }
 
 fn edit_distance(a: &str, b: &str) -> usize {
@@ -379,7 +397,11 @@ fn edit_distance(a: &str, b: &str) -> usize {
     for (i, ca) in a.chars().enumerate() {
         let mut cur = vec![i + 1];
         for (j, cb) in b.iter().enumerate() {
-            cur.push((prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1));
+            cur.push(
+                (prev[j] + usize::from(ca != *cb))
+                    .min(prev[j + 1] + 1)
+                    .min(cur[j] + 1),
+            );
         }
         prev = cur;
     }
@@ -389,14 +411,23 @@ fn edit_distance(a: &str, b: &str) -> usize {
 fn show(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => format!("{s:?}"),
-        toml::Value::Array(a) if a.len() > 8 => format!("[{}, ...] ({} values)", a.iter().take(3).map(show).collect::<Vec<_>>().join(", "), a.len()),
+        toml::Value::Array(a) if a.len() > 8 => format!(
+            "[{}, ...] ({} values)",
+            a.iter().take(3).map(show).collect::<Vec<_>>().join(", "),
+            a.len()
+        ),
         other => other.to_string(),
     }
 }
 
 /// Reads one scalar value of a parameter.
 fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, SweepError> {
-    let wrong = |expected: String| SweepError::WrongType { origin: origin.into(), key: key.into(), value: show(v), expected };
+    let wrong = |expected: String| SweepError::WrongType {
+        origin: origin.into(),
+        key: key.into(),
+        value: show(v),
+        expected,
+    };
     let value = match (p.kind(), v) {
         (Kind::FloatOrAuto | Kind::IntOrAuto, toml::Value::String(s)) if s == "auto" => Value::Auto,
         (Kind::Float | Kind::FloatOrAuto, toml::Value::Float(x)) => Value::Float(*x),
@@ -413,7 +444,10 @@ fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, S
             Value::Int(*i as u64)
         }
         (_, toml::Value::Array(_)) => {
-            return Err(wrong(format!("{} (a list of values belongs under [grid])", p.expected_type())));
+            return Err(wrong(format!(
+                "{} (a list of values belongs under [grid])",
+                p.expected_type()
+            )));
         }
         _ => return Err(wrong(p.expected_type().to_string())),
     };
@@ -429,13 +463,22 @@ fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, S
 fn string(origin: &str, key: &str, v: &toml::Value) -> Result<String, SweepError> {
     match v {
         toml::Value::String(s) => Ok(s.clone()),
-        other => Err(SweepError::WrongType { origin: origin.into(), key: key.into(), value: show(other), expected: "a string".into() }),
+        other => Err(SweepError::WrongType {
+            origin: origin.into(),
+            key: key.into(),
+            value: show(other),
+            expected: "a string".into(),
+        }),
     }
 }
 
 fn grid_table(origin: &str, prefix: &str, t: &toml::Table) -> Result<Grid, SweepError> {
     if t.is_empty() {
-        return Err(SweepError::EmptyGrid { origin: origin.into(), key: prefix.into(), why: "the table lists no parameter" });
+        return Err(SweepError::EmptyGrid {
+            origin: origin.into(),
+            key: prefix.into(),
+            why: "the table lists no parameter",
+        });
     }
     let mut axes = Vec::new();
     for (k, v) in t {
@@ -444,7 +487,11 @@ fn grid_table(origin: &str, prefix: &str, t: &toml::Table) -> Result<Grid, Sweep
         let values = match v {
             toml::Value::Array(items) => {
                 if items.is_empty() {
-                    return Err(SweepError::EmptyGrid { origin: origin.into(), key, why: "the list has no values" });
+                    return Err(SweepError::EmptyGrid {
+                        origin: origin.into(),
+                        key,
+                        why: "the list has no values",
+                    });
                 }
                 let mut out: Vec<Value> = Vec::with_capacity(items.len());
                 for (i, item) in items.iter().enumerate() {
@@ -460,7 +507,10 @@ fn grid_table(origin: &str, prefix: &str, t: &toml::Table) -> Result<Grid, Sweep
         axes.push((p, values));
     }
     axes.sort_by_key(|(p, _)| *p);
-    Ok(Grid { key: prefix.to_string(), axes })
+    Ok(Grid {
+        key: prefix.to_string(),
+        axes,
+    })
 }
 
 impl Study {
@@ -468,8 +518,10 @@ impl Study {
     /// I/O. Does not resolve grid points: [`Study::expand`] does, and reports the points
     /// the kernel refuses.
     pub fn parse(text: &str, origin: &str) -> Result<Study, SweepError> {
-        let table: toml::Table =
-            toml::from_str(text).map_err(|e| SweepError::Toml { origin: origin.into(), message: e.to_string().trim_end().to_string() })?;
+        let table: toml::Table = toml::from_str(text).map_err(|e| SweepError::Toml {
+            origin: origin.into(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
         let mut name = None;
         let mut description = String::new();
         let mut replicas: Option<u64> = None;
@@ -492,7 +544,9 @@ impl Study {
                 }
                 "description" => description = string(origin, k, v)?,
                 "replicas" => match v {
-                    toml::Value::Integer(r) if (1..=MAX_JOBS as i64).contains(r) => replicas = Some(*r as u64),
+                    toml::Value::Integer(r) if (1..=MAX_JOBS as i64).contains(r) => {
+                        replicas = Some(*r as u64)
+                    }
                     toml::Value::Integer(r) => {
                         return Err(SweepError::OutOfRange {
                             origin: origin.into(),
@@ -520,11 +574,17 @@ impl Study {
                         });
                     };
                     if items.is_empty() {
-                        return Err(SweepError::EmptyGrid { origin: origin.into(), key: k.clone(), why: "the list of seeds is empty" });
+                        return Err(SweepError::EmptyGrid {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            why: "the list of seeds is empty",
+                        });
                     }
                     let mut out = Vec::new();
                     for (i, item) in items.iter().enumerate() {
-                        let Value::Int(s) = scalar(origin, &format!("seeds[{i}]"), Param::Seed, item)? else {
+                        let Value::Int(s) =
+                            scalar(origin, &format!("seeds[{i}]"), Param::Seed, item)?
+                        else {
                             unreachable!("seed is an integer parameter")
                         };
                         if !out.contains(&s) {
@@ -537,7 +597,11 @@ impl Study {
                     toml::Value::Table(t) => grids.push(grid_table(origin, "grid", t)?),
                     toml::Value::Array(tables) => {
                         if tables.is_empty() {
-                            return Err(SweepError::EmptyGrid { origin: origin.into(), key: k.clone(), why: "no [[grid]] table" });
+                            return Err(SweepError::EmptyGrid {
+                                origin: origin.into(),
+                                key: k.clone(),
+                                why: "no [[grid]] table",
+                            });
                         }
                         for (i, t) in tables.iter().enumerate() {
                             let key = format!("grid[{i}]");
@@ -567,7 +631,11 @@ impl Study {
                 }
             }
         }
-        let name = name.ok_or_else(|| SweepError::Missing { origin: origin.into(), key: "name".into(), what: "the study's name" })?;
+        let name = name.ok_or_else(|| SweepError::Missing {
+            origin: origin.into(),
+            key: "name".into(),
+            what: "the study's name",
+        })?;
         if replicas.is_some() && seeds.is_some() {
             return Err(SweepError::Conflict {
                 origin: origin.into(),
@@ -579,7 +647,12 @@ impl Study {
         let seed_key = fixed
             .contains_key(&Param::Seed)
             .then(|| "seed".to_string())
-            .or_else(|| grids.iter().find(|g| g.axes.iter().any(|(p, _)| *p == Param::Seed)).map(|g| format!("{}.seed", g.key)));
+            .or_else(|| {
+                grids
+                    .iter()
+                    .find(|g| g.axes.iter().any(|(p, _)| *p == Param::Seed))
+                    .map(|g| format!("{}.seed", g.key))
+            });
         let seeds = match (seed_key, replicas, seeds) {
             (Some(key), Some(_), _) => {
                 return Err(SweepError::Conflict {
@@ -602,10 +675,22 @@ impl Study {
             (None, None, Some(s)) => Some(s),
             (None, None, None) => Some(vec![0]),
         };
-        let study = Study { name, description, origin: origin.to_string(), source: text.to_string(), seeds, fixed, grids };
+        let study = Study {
+            name,
+            description,
+            origin: origin.to_string(),
+            source: text.to_string(),
+            seeds,
+            fixed,
+            grids,
+        };
         let count = study.job_count_bound();
         if count > MAX_JOBS {
-            return Err(SweepError::TooManyJobs { origin: origin.into(), count, max: MAX_JOBS });
+            return Err(SweepError::TooManyJobs {
+                origin: origin.into(),
+                count,
+                max: MAX_JOBS,
+            });
         }
         Ok(study)
     }
@@ -613,7 +698,10 @@ impl Study {
     /// Reads and parses a sweep file.
     pub fn load(path: &Path) -> Result<Study, SweepError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Io { origin: origin.clone(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Io {
+            origin: origin.clone(),
+            source,
+        })?;
         Study::parse(&text, &origin)
     }
 
@@ -625,7 +713,11 @@ impl Study {
         } else {
             self.grids
                 .iter()
-                .map(|g| g.axes.iter().fold(1u64, |a, (_, v)| a.saturating_mul(v.len() as u64)))
+                .map(|g| {
+                    g.axes
+                        .iter()
+                        .fold(1u64, |a, (_, v)| a.saturating_mul(v.len() as u64))
+                })
                 .fold(0u64, u64::saturating_add)
         };
         points.saturating_mul(seeds)
@@ -657,7 +749,11 @@ impl Study {
                 }
             }
         }
-        values.into_iter().filter(|(p, v)| *p != Param::Seed && v.len() > 1).map(|(p, _)| p).collect()
+        values
+            .into_iter()
+            .filter(|(p, v)| *p != Param::Seed && v.len() > 1)
+            .map(|(p, _)| p)
+            .collect()
     }
 }
 
@@ -667,11 +763,23 @@ mod tests {
 
     #[test]
     fn suggestions_for_misspelt_keys() {
-        let e = Study::parse("name = \"x\"\ngama1 = 0.4\n", "t.toml").unwrap_err().to_string();
-        assert!(e.contains("unknown key `gama1`") && e.contains("did you mean `gamma1`"), "{e}");
-        let e = Study::parse("name = \"x\"\n[grid]\nepsr = [0.1]\n", "t.toml").unwrap_err().to_string();
-        assert!(e.contains("`grid.epsr`") && e.contains("`grid.eps_r`"), "{e}");
-        let e = Study::parse("name = \"x\"\ntemperature = 3\n", "t.toml").unwrap_err().to_string();
+        let e = Study::parse("name = \"x\"\ngama1 = 0.4\n", "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unknown key `gama1`") && e.contains("did you mean `gamma1`"),
+            "{e}"
+        );
+        let e = Study::parse("name = \"x\"\n[grid]\nepsr = [0.1]\n", "t.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`grid.epsr`") && e.contains("`grid.eps_r`"),
+            "{e}"
+        );
+        let e = Study::parse("name = \"x\"\ntemperature = 3\n", "t.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("the keys are n, gamma1"), "{e}");
     }
 
@@ -689,15 +797,36 @@ mod tests {
         let s = Study::parse("name = \"x\"\nreplicas = 3\n[[grid]]\ngamma1 = [0, 1]\neps = [0.1, 0.2]\n[[grid]]\ngamma1 = 5\n", "t")
             .unwrap();
         assert_eq!(s.job_count_bound(), (4 + 1) * 3);
-        let e = Study::parse("name = \"x\"\nreplicas = 2000000\n[grid]\ngamma1 = [0, 1]\n", "t").unwrap_err();
-        assert!(matches!(e, SweepError::TooManyJobs { count: 4_000_000, .. }), "{e}");
+        let e = Study::parse(
+            "name = \"x\"\nreplicas = 2000000\n[grid]\ngamma1 = [0, 1]\n",
+            "t",
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SweepError::TooManyJobs {
+                    count: 4_000_000,
+                    ..
+                }
+            ),
+            "{e}"
+        );
     }
 
     #[test]
     fn grid_keys_are_the_varied_parameters() {
-        let s = Study::parse("name = \"x\"\nn = 500\n[[grid]]\ngamma1 = [0, 1]\n[[grid]]\ngamma1 = 40\nn = 6000\n", "t").unwrap();
+        let s = Study::parse(
+            "name = \"x\"\nn = 500\n[[grid]]\ngamma1 = [0, 1]\n[[grid]]\ngamma1 = 40\nn = 6000\n",
+            "t",
+        )
+        .unwrap();
         assert_eq!(s.grid_keys(), vec![Param::N, Param::Gamma1]);
-        let s = Study::parse("name = \"x\"\n[grid]\ngamma1 = [0]\neps = [0.1, 0.2]\n", "t").unwrap();
+        let s = Study::parse(
+            "name = \"x\"\n[grid]\ngamma1 = [0]\neps = [0.1, 0.2]\n",
+            "t",
+        )
+        .unwrap();
         assert_eq!(s.grid_keys(), vec![Param::Eps]);
     }
 }

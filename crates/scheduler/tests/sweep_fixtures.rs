@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 use fbpack_scheduler::Study;
 
 fn fixtures(kind: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/sweeps").join(kind);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/fixtures/sweeps")
+        .join(kind);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
@@ -34,8 +36,15 @@ fn bad_sweep_files_give_their_error() {
         let got = Study::load(&path).and_then(|s| s.expand().map(|_| ()));
         let e = got.expect_err(&format!("{} was accepted", path.display()));
         let msg = e.to_string();
-        assert!(msg.contains(&want), "{}:\n  want `{want}`\n  got  `{msg}`", path.display());
-        assert!(msg.starts_with(&path.display().to_string()), "{msg} does not name the file");
+        assert!(
+            msg.contains(&want),
+            "{}:\n  want `{want}`\n  got  `{msg}`",
+            path.display()
+        );
+        assert!(
+            msg.starts_with(&path.display().to_string()),
+            "{msg} does not name the file"
+        );
     }
 }
 
@@ -51,14 +60,20 @@ fn good_sweep_files_expand_to_their_job_count() {
         ids.dedup();
         assert_eq!(ids.len(), want, "{}: duplicate ids", path.display());
         for j in &jobs {
-            assert!(j.params.to_kernel().validate().is_ok(), "{}: {:?}", path.display(), j.params);
+            assert!(
+                j.params.to_kernel().validate().is_ok(),
+                "{}: {:?}",
+                path.display(),
+                j.params
+            );
         }
     }
 }
 
 #[test]
 fn fig3_pattern_gives_each_table_its_n() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/sweeps/good/fig3_like.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/fixtures/sweeps/good/fig3_like.toml");
     let jobs = Study::load(&path).unwrap().expand().unwrap();
     let n_of = |g: f64| jobs.iter().find(|j| j.params.gamma1 == g).unwrap().params.n;
     assert_eq!(n_of(40.0), 6000);
