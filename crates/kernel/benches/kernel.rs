@@ -6,7 +6,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use fbpack_kernel::distance::shaft_shaft;
 use fbpack_kernel::rng::PortableRng;
-use fbpack_kernel::{Packer, Params};
+use fbpack_kernel::{LoopKind, Packer, Params};
 use nalgebra::Vector3;
 
 fn distance(c: &mut Criterion) {
@@ -78,5 +78,61 @@ fn iteration(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, distance, iteration);
+/// What each effect costs: the same scene through loops of increasing generality, and
+/// rods with and without rotation (10 iterations per sample from one snapshot).
+fn effects(c: &mut Criterion) {
+    let mut g = c.benchmark_group("effects");
+    g.sample_size(20);
+    let n = 2000;
+    g.throughput(Throughput::Elements((10 * n) as u64));
+    let spheres = mid_run(0.0, n);
+    let sphere = LoopKind {
+        rods: false,
+        polydisperse: false,
+        rotation: false,
+    };
+    for (name, kind) in [
+        ("spheres/general_entry", None),
+        ("spheres/sphere_loop", Some(sphere)),
+        (
+            "spheres/rod_loop",
+            Some(LoopKind {
+                rods: true,
+                ..sphere
+            }),
+        ),
+        (
+            "spheres/rod_rotation_loop",
+            Some(LoopKind {
+                rods: true,
+                rotation: true,
+                ..sphere
+            }),
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter_batched(
+                || spheres.clone(),
+                |mut p| match kind {
+                    Some(k) => p.step_with_loop(10, k),
+                    None => Some(p.step(10)),
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    let mut p = Params::monodisperse(n, 0.4);
+    p.eps_r = 0.0;
+    let mut norot = Packer::new(p.validate().unwrap(), 1);
+    while norot.step(50).eta_act < 0.97 * norot.progress().eta_nom {}
+    let rot = mid_run(0.4, n);
+    for (name, start) in [("rods/eps_r=0", &norot), ("rods/eps_r=0.02", &rot)] {
+        g.bench_function(name, |b| {
+            b.iter_batched(|| start.clone(), |mut p| p.step(10), BatchSize::LargeInput)
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, distance, iteration, effects);
 criterion_main!(benches);

@@ -44,6 +44,11 @@ pub struct PairList {
     ref_scale: f64,
     skin: f64,
     builds: u64,
+    // Transposed index for the parallel force sum, rebuilt lazily after each build.
+    transposed_at: u64,
+    first_start: Vec<u32>,
+    second_start: Vec<u32>,
+    second: Vec<u32>,
 }
 
 impl PairList {
@@ -53,6 +58,46 @@ impl PairList {
             ref_scale: f64::NEG_INFINITY,
             ..Default::default()
         }
+    }
+
+    /// Prepares [`PairList::first_range`] and [`PairList::as_second`] for `n` particles.
+    pub fn ensure_transpose(&mut self, n: usize) {
+        if self.transposed_at == self.builds && self.first_start.len() == n + 1 {
+            return;
+        }
+        self.first_start.clear();
+        self.first_start.resize(n + 1, 0);
+        self.second_start.clear();
+        self.second_start.resize(n + 1, 0);
+        for &(i, j) in &self.pairs {
+            self.first_start[i as usize + 1] += 1;
+            self.second_start[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.first_start[k + 1] += self.first_start[k];
+            self.second_start[k + 1] += self.second_start[k];
+        }
+        let mut fill = self.second_start.clone();
+        self.second.clear();
+        self.second.resize(self.pairs.len(), 0);
+        // Scanning the sorted pairs keeps each particle's entries in increasing `i`.
+        for (q, &(_, j)) in self.pairs.iter().enumerate() {
+            self.second[fill[j as usize] as usize] = q as u32;
+            fill[j as usize] += 1;
+        }
+        self.transposed_at = self.builds;
+    }
+
+    /// Indices of the pairs `(k, j)` (particle `k` first), in list order.
+    /// Needs [`PairList::ensure_transpose`].
+    pub fn first_range(&self, k: usize) -> std::ops::Range<usize> {
+        self.first_start[k] as usize..self.first_start[k + 1] as usize
+    }
+
+    /// Indices of the pairs `(i, k)` (particle `k` second), in increasing `i`.
+    /// Needs [`PairList::ensure_transpose`].
+    pub fn as_second(&self, k: usize) -> &[u32] {
+        &self.second[self.second_start[k] as usize..self.second_start[k + 1] as usize]
     }
 
     /// Number of builds so far.

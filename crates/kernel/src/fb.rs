@@ -181,6 +181,84 @@ pub struct Packer {
     list: PairList,
     dr: Vec<Vector3<f64>>,
     du: Vec<Vector3<f64>>,
+    threads: usize,
+    pool: Option<ThreadPool>,
+    pair_out: Vec<Option<PairOut>>,
+}
+
+/// Which effects a pair loop simulates (see [`Packer::loop_kind`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LoopKind {
+    /// Shaft distances (some particle has `γ > 0`).
+    pub rods: bool,
+    /// Per-pair diameters, eq. (6) (the diameters differ).
+    pub polydisperse: bool,
+    /// Torques and rotations (rods and `ε_r > 0`).
+    pub rotation: bool,
+}
+
+/// A rayon pool owned by one packer (threads inside one iteration).
+#[derive(Clone)]
+struct ThreadPool(std::sync::Arc<rayon::ThreadPool>);
+
+impl ThreadPool {
+    fn new(threads: usize) -> Self {
+        // Building a pool fails only when the OS refuses threads; fall back to the
+        // global pool's size rather than fail inside the loop.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap_or_else(|_| {
+                rayon::ThreadPoolBuilder::new()
+                    .build()
+                    .expect("a rayon pool")
+            });
+        ThreadPool(std::sync::Arc::new(pool))
+    }
+}
+
+impl std::fmt::Debug for ThreadPool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "ThreadPool({})", self.0.current_num_threads())
+    }
+}
+
+/// The per-iteration constants of the pair loop.
+struct PairConsts {
+    rho: f64,
+    box_len: f64,
+    eps: f64,
+    eps_r: f64,
+    d_mono: f64,
+    d_mono2: f64,
+    d1: f64,
+}
+
+impl PairConsts {
+    fn new(p: &Packer) -> Self {
+        let rho = p.rho_out;
+        let d_mono = rho * p.scene.d_min;
+        PairConsts {
+            rho,
+            box_len: p.scene.box_len,
+            eps: p.scene.params.eps,
+            eps_r: p.scene.params.eps_r,
+            d_mono,
+            d_mono2: d_mono * d_mono,
+            d1: d_mono,
+        }
+    }
+}
+
+/// One overlapping pair's contribution: pushes on `i` and `j`, axis changes, and the
+/// scale at which it just touches (∞ when the search was pruned).
+#[derive(Clone, Copy, Debug)]
+struct PairOut {
+    scale: f64,
+    fi: Vector3<f64>,
+    fj: Vector3<f64>,
+    ti: Option<Vector3<f64>>,
+    tj: Option<Vector3<f64>>,
 }
 
 impl Packer {
@@ -291,7 +369,25 @@ impl Packer {
             list: PairList::new(),
             dr: vec![Vector3::zeros(); n],
             du: Vec::new(),
+            threads: 1,
+            pool: None,
+            pair_out: Vec::new(),
         }
+    }
+
+    /// Threads used inside one iteration (default 1). Results are bit-identical for any
+    /// number: it is not part of the state and never enters a snapshot.
+    pub fn set_threads(&mut self, threads: usize) {
+        let threads = threads.max(1);
+        if threads != self.threads {
+            self.threads = threads;
+            self.pool = None;
+        }
+    }
+
+    /// Threads used inside one iteration.
+    pub fn threads(&self) -> usize {
+        self.threads
     }
 
     /// The scene.
@@ -357,6 +453,41 @@ impl Packer {
             (true, true, true) => self.run::<true, true, true>(max_iterations),
         }
         self.progress()
+    }
+
+    /// The loop [`Packer::step`] picks for this scene: the least general one that
+    /// simulates every effect the scene holds.
+    pub fn loop_kind(&self) -> LoopKind {
+        LoopKind {
+            rods: self.scene.has_rods,
+            polydisperse: self.scene.polydisperse,
+            rotation: self.scene.rotates(),
+        }
+    }
+
+    /// Like [`Packer::step`], but through a given loop, which must be at least as
+    /// general as [`Packer::loop_kind`] (a benchmark of what each effect costs: spheres
+    /// through the rod loop pay for shaft distances they do not need). A more general
+    /// loop simulates the same physics; its results may differ from the specialised
+    /// loop's in the last bits (the contact scale is computed another way).
+    pub fn step_with_loop(&mut self, max_iterations: u64, kind: LoopKind) -> Option<Progress> {
+        let need = self.loop_kind();
+        if (need.rods && !kind.rods)
+            || (need.polydisperse && !kind.polydisperse)
+            || (need.rotation && !kind.rotation)
+        {
+            return None;
+        }
+        match (kind.rods, kind.polydisperse, kind.rotation) {
+            (false, false, false) => self.run::<false, false, false>(max_iterations),
+            (false, true, false) => self.run::<false, true, false>(max_iterations),
+            (false, _, true) => return None,
+            (true, false, false) => self.run::<true, false, false>(max_iterations),
+            (true, true, false) => self.run::<true, true, false>(max_iterations),
+            (true, false, true) => self.run::<true, false, true>(max_iterations),
+            (true, true, true) => self.run::<true, true, true>(max_iterations),
+        }
+        Some(self.progress())
     }
 
     /// Steps until finished.
@@ -555,11 +686,6 @@ impl Packer {
                 self.list.build(&g, rho, SKIN * d_max, RODS);
             }
         }
-        let eps = self.scene.params.eps;
-        let eps_r = self.scene.params.eps_r;
-        let d_mono = rho * self.scene.d_min;
-        let d_mono2 = d_mono * d_mono;
-        let d1 = rho * self.scene.d_min;
         for v in self.dr.iter_mut() {
             *v = Vector3::zeros();
         }
@@ -569,103 +695,33 @@ impl Packer {
                 *v = Vector3::zeros();
             }
         }
-        let mut rho_min = rho;
-        let mut any = false;
-        for &(i, j) in &self.list.pairs {
-            let (i, j) = (i as usize, j as usize);
-            let r = minimum_image_inside(self.pos[j] - self.pos[i], l);
-            let (sigma, sigma2) = if POLY {
-                let s = 0.5 * (self.diam[i] + self.diam[j]);
-                (s, s * s)
-            } else {
-                (d_mono, d_mono2)
-            };
-            let dist2;
-            let dir;
-            let mut arms = (0.0, 0.0);
-            if RODS {
-                let ext = 0.5 * (self.len[i] + self.len[j]) + sigma;
-                if r.norm_squared() >= ext * ext {
-                    continue;
-                }
-                let c = shaft_shaft(
-                    r,
-                    self.axis[i],
-                    0.5 * self.len[i],
-                    self.axis[j],
-                    0.5 * self.len[j],
-                );
-                if c.dist2 >= sigma2 {
-                    continue;
-                }
-                dist2 = c.dist2;
-                let n2 = c.delta.norm_squared();
-                dir = if n2 > 1e-24 * sigma2 {
-                    c.delta / n2.sqrt()
-                } else {
-                    let w = self.axis[i].cross(&self.axis[j]);
-                    let w2 = w.norm_squared();
-                    if w2 > 1e-20 {
-                        w / w2.sqrt()
-                    } else {
-                        pair_direction(i, j)
-                    }
-                };
-                arms = (c.s, c.t);
-                let sref = sigma / rho;
-                let lo = dist2.sqrt() / sref;
-                // Prune: s* ≥ lo always, and s* ≥ rho_min when the pair is apart there.
-                // The root itself is searched on the pair's own bracket [lo, ρ], so the
-                // minimum never depends on the order pairs are visited.
-                if lo < rho_min && (rho_min == rho || self.apart_at(r, i, j, sref, rho_min) < 0.0) {
-                    let s = self.contact_scale(r, i, j, sref, lo, rho, dist2.sqrt() - sigma);
-                    rho_min = rho_min.min(s);
-                }
-            } else {
-                dist2 = r.norm_squared();
-                if dist2 >= sigma2 {
-                    continue;
-                }
-                dir = if dist2 > 1e-24 * sigma2 {
-                    r / dist2.sqrt()
-                } else {
-                    pair_direction(i, j)
-                };
-                rho_min = rho_min.min(rho * dist2.sqrt() / sigma);
-            }
-            any = true;
-            let overlap = 1.0 - dist2 / sigma2;
-            let (pi, pj) = if POLY {
-                let (di, dj) = (self.diam[i], self.diam[j]);
-                (d1 * (dj / di) * overlap, d1 * (di / dj) * overlap)
-            } else {
-                (d_mono * overlap, d_mono * overlap)
-            };
-            self.dr[i] -= dir * (eps * pi);
-            self.dr[j] += dir * (eps * pj);
-            if ROT {
-                let (s, t) = arms;
-                if self.len[i] > 0.0 {
-                    let ui = self.axis[i];
-                    let nr = dir - ui * dir.dot(&ui);
-                    let nr2 = nr.norm_squared();
-                    if nr2 > 1e-24 {
-                        self.du[i] -=
-                            nr * (eps_r * self.diam[i] * overlap * (s / self.len[i]) / nr2.sqrt());
-                    }
-                }
-                if self.len[j] > 0.0 {
-                    let uj = self.axis[j];
-                    let back = -dir;
-                    let nr = back - uj * back.dot(&uj);
-                    let nr2 = nr.norm_squared();
-                    if nr2 > 1e-24 {
-                        self.du[j] -=
-                            nr * (eps_r * self.diam[j] * overlap * (t / self.len[j]) / nr2.sqrt());
+        let k = PairConsts::new(self);
+        let (rho_min, any) = if self.threads > 1 {
+            self.forces_parallel::<RODS, POLY, ROT>(&k)
+        } else {
+            // One thread: accumulate as the pairs come (sorted), the order the parallel
+            // path reproduces particle by particle.
+            let mut rho_min = rho;
+            let mut any = false;
+            for &(i, j) in &self.list.pairs {
+                let (i, j) = (i as usize, j as usize);
+                if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j, rho_min) {
+                    any = true;
+                    rho_min = rho_min.min(o.scale);
+                    self.dr[i] += o.fi;
+                    self.dr[j] += o.fj;
+                    if ROT {
+                        if let Some(t) = o.ti {
+                            self.du[i] += t;
+                        }
+                        if let Some(t) = o.tj {
+                            self.du[j] += t;
+                        }
                     }
                 }
             }
-        }
+            (rho_min, any)
+        };
         self.rho_in = rho_min;
         if !any || rho_min >= accept_at {
             return true;
@@ -686,6 +742,192 @@ impl Packer {
         }
         self.iteration += 1;
         false
+    }
+
+    /// The push, torques and contact scale of one pair, `None` when it does not overlap
+    /// at `ρ_out`. `rho_min` only prunes the contact-scale search (a pair whose lower
+    /// bound is already above it cannot lower the minimum), so the minimum over pairs
+    /// does not depend on the order they are visited.
+    #[inline(always)]
+    fn pair<const RODS: bool, const POLY: bool, const ROT: bool>(
+        &self,
+        k: &PairConsts,
+        i: usize,
+        j: usize,
+        rho_min: f64,
+    ) -> Option<PairOut> {
+        let rho = k.rho;
+        let r = minimum_image_inside(self.pos[j] - self.pos[i], k.box_len);
+        let (sigma, sigma2) = if POLY {
+            let s = 0.5 * (self.diam[i] + self.diam[j]);
+            (s, s * s)
+        } else {
+            (k.d_mono, k.d_mono2)
+        };
+        let dist2;
+        let dir;
+        let mut arms = (0.0, 0.0);
+        let mut scale = f64::INFINITY;
+        if RODS {
+            let ext = 0.5 * (self.len[i] + self.len[j]) + sigma;
+            if r.norm_squared() >= ext * ext {
+                return None;
+            }
+            let c = shaft_shaft(
+                r,
+                self.axis[i],
+                0.5 * self.len[i],
+                self.axis[j],
+                0.5 * self.len[j],
+            );
+            if c.dist2 >= sigma2 {
+                return None;
+            }
+            dist2 = c.dist2;
+            let n2 = c.delta.norm_squared();
+            dir = if n2 > 1e-24 * sigma2 {
+                c.delta / n2.sqrt()
+            } else {
+                let w = self.axis[i].cross(&self.axis[j]);
+                let w2 = w.norm_squared();
+                if w2 > 1e-20 {
+                    w / w2.sqrt()
+                } else {
+                    pair_direction(i, j)
+                }
+            };
+            arms = (c.s, c.t);
+            let sref = sigma / rho;
+            let lo = dist2.sqrt() / sref;
+            if lo < rho_min {
+                // The root is searched on the pair's own bracket [lo, ρ]: its value
+                // depends on the pair only.
+                scale = self.contact_scale(r, i, j, sref, lo, rho, dist2.sqrt() - sigma);
+            }
+        } else {
+            dist2 = r.norm_squared();
+            if dist2 >= sigma2 {
+                return None;
+            }
+            dir = if dist2 > 1e-24 * sigma2 {
+                r / dist2.sqrt()
+            } else {
+                pair_direction(i, j)
+            };
+            scale = rho * dist2.sqrt() / sigma;
+        }
+        let overlap = 1.0 - dist2 / sigma2;
+        let (pi, pj) = if POLY {
+            let (di, dj) = (self.diam[i], self.diam[j]);
+            (k.d1 * (dj / di) * overlap, k.d1 * (di / dj) * overlap)
+        } else {
+            (k.d_mono * overlap, k.d_mono * overlap)
+        };
+        let mut out = PairOut {
+            scale,
+            fi: -(dir * (k.eps * pi)),
+            fj: dir * (k.eps * pj),
+            ti: None,
+            tj: None,
+        };
+        if ROT {
+            let (s, t) = arms;
+            if self.len[i] > 0.0 {
+                let ui = self.axis[i];
+                let nr = dir - ui * dir.dot(&ui);
+                let nr2 = nr.norm_squared();
+                if nr2 > 1e-24 {
+                    out.ti = Some(
+                        -(nr * (k.eps_r * self.diam[i] * overlap * (s / self.len[i]) / nr2.sqrt())),
+                    );
+                }
+            }
+            if self.len[j] > 0.0 {
+                let uj = self.axis[j];
+                let back = -dir;
+                let nr = back - uj * back.dot(&uj);
+                let nr2 = nr.norm_squared();
+                if nr2 > 1e-24 {
+                    out.tj = Some(
+                        -(nr * (k.eps_r * self.diam[j] * overlap * (t / self.len[j]) / nr2.sqrt())),
+                    );
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// The pair loop on several threads (rayon), bit-identical to one thread: every
+    /// pair's contribution is computed in parallel, then each particle sums its own in
+    /// the order the sequential loop adds them (pairs `(i, k)` by `i`, then `(k, j)` by
+    /// `j`: the lexicographic order of the sorted list).
+    fn forces_parallel<const RODS: bool, const POLY: bool, const ROT: bool>(
+        &mut self,
+        k: &PairConsts,
+    ) -> (f64, bool) {
+        use rayon::prelude::*;
+        const CHUNK: usize = 1024;
+        let threads = self.threads;
+        let pool =
+            std::sync::Arc::clone(&self.pool.get_or_insert_with(|| ThreadPool::new(threads)).0);
+        self.list.ensure_transpose(self.pos.len());
+        let npairs = self.list.pairs.len();
+        let mut outs = std::mem::take(&mut self.pair_out);
+        outs.clear();
+        outs.resize(npairs, None);
+        let this = &*self;
+        let rho = k.rho;
+        let (rho_min, any) = pool.install(|| {
+            outs.par_chunks_mut(CHUNK)
+                .zip(this.list.pairs.par_chunks(CHUNK))
+                .map(|(o, p)| {
+                    let mut m = rho;
+                    let mut any = false;
+                    for (slot, &(i, j)) in o.iter_mut().zip(p) {
+                        *slot = this.pair::<RODS, POLY, ROT>(k, i as usize, j as usize, m);
+                        if let Some(x) = slot {
+                            any = true;
+                            m = m.min(x.scale);
+                        }
+                    }
+                    (m, any)
+                })
+                .reduce(|| (rho, false), |a, b| (a.0.min(b.0), a.1 || b.1))
+        });
+        let list = &self.list;
+        let outs_ref = &outs;
+        let dr = &mut self.dr;
+        let du = &mut self.du;
+        pool.install(|| {
+            dr.par_iter_mut().enumerate().for_each(|(p, dr)| {
+                for &q in list.as_second(p) {
+                    if let Some(o) = &outs_ref[q as usize] {
+                        *dr += o.fj;
+                    }
+                }
+                for q in list.first_range(p) {
+                    if let Some(o) = &outs_ref[q] {
+                        *dr += o.fi;
+                    }
+                }
+            });
+            if ROT {
+                du.par_iter_mut().enumerate().for_each(|(p, du)| {
+                    for &q in list.as_second(p) {
+                        if let Some(Some(t)) = outs_ref[q as usize].as_ref().map(|o| o.tj) {
+                            *du += t;
+                        }
+                    }
+                    for q in list.first_range(p) {
+                        if let Some(Some(t)) = outs_ref[q].as_ref().map(|o| o.ti) {
+                            *du += t;
+                        }
+                    }
+                });
+            }
+        });
+        self.pair_out = outs;
+        (rho_min, any)
     }
 
     /// `dist(shafts at s) − s σ_ref` for the pair: ≥ 0 when it does not overlap at `s`.
@@ -717,16 +959,7 @@ impl Packer {
         hi: f64,
         h_hi: f64,
     ) -> f64 {
-        let h = |s: f64| -> f64 {
-            let c = shaft_shaft(
-                r,
-                self.axis[i],
-                0.5 * s * self.l_ref[i],
-                self.axis[j],
-                0.5 * s * self.l_ref[j],
-            );
-            c.dist2.sqrt() - s * sref
-        };
+        let h = |s: f64| self.apart_at(r, i, j, sref, s);
         let (mut a, mut b) = (lo, hi);
         let (mut fa, mut fb) = (h(lo), h_hi);
         if fa < 0.0 {

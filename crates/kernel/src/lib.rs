@@ -33,7 +33,8 @@ pub mod scene;
 pub mod snapshot;
 
 pub use fb::{
-    ConfigError, HistoryPoint, Packer, Packing, Particle, Progress, RunState, SnapshotError,
+    ConfigError, HistoryPoint, LoopKind, Packer, Packing, Particle, Progress, RunState,
+    SnapshotError,
 };
 pub use scene::{auto_eta0, max_eta0, min_n_eq17, Growth, ParamError, Params, Scene, Species};
 pub use snapshot::{Phase, Snapshot};

@@ -244,3 +244,40 @@ fn history_is_coarse_and_monotone_in_iteration() {
     assert_eq!(last.iteration, p.iterations);
     assert!(p.history.iter().all(|h| h.eta_act <= h.eta_nom));
 }
+
+/// Threads inside an iteration change nothing: bit-identical to one thread, for
+/// spheres, polydisperse spheres, rods with and without rotation, and a mixture.
+#[test]
+fn threads_inside_an_iteration_are_bit_identical_to_one() {
+    let mut poly = Params::with_species(vec![
+        fbpack_kernel::Species {
+            count: 150,
+            gamma: 0.0,
+            diameter: 1.0,
+        },
+        fbpack_kernel::Species {
+            count: 150,
+            gamma: 0.0,
+            diameter: 1.7,
+        },
+    ]);
+    poly.n_tau = 1000.0;
+    let mut norot = quick(300, 2.0);
+    norot.eps_r = 0.0;
+    let mut mix = Params::bidisperse_equal_volume(300, 0.0, 1.5, 0.5);
+    mix.n_tau = 1000.0;
+    for (k, p) in [quick(300, 0.0), poly, quick(300, 0.4), norot, mix]
+        .into_iter()
+        .enumerate()
+    {
+        let one = pack(&p, 21);
+        for threads in [2, 3] {
+            let mut packer = Packer::new(p.validate().unwrap(), 21);
+            packer.set_threads(threads);
+            packer.run_to_end();
+            let many = packer.packing().expect("converged");
+            assert_eq!(bits(&many), bits(&one), "case {k}, {threads} threads");
+            assert_eq!(many.history, one.history);
+        }
+    }
+}
