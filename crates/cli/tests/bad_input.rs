@@ -1,0 +1,49 @@
+//! Non-finite or absurd input to `fbpack pack` is refused before any work, with a message
+//! that names the value, and a non-zero exit code (issue 5: "refused by validation with a
+//! message, in the kernel API and in the CLI").
+
+use std::process::Command;
+
+fn pack(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
+        .arg("pack")
+        .args(args)
+        .output()
+        .expect("run fbpack");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    (out.status.code().unwrap_or(-1), stderr)
+}
+
+#[test]
+fn cli_refuses_non_finite_and_absurd_parameters_with_a_message() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--n", "0"], "species[0].count"),
+        (&["--n", "1"], "n = 1"),
+        (&["--eps", "nan"], "eps = NaN"),
+        (&["--eps", "inf"], "eps = inf"),
+        (&["--eps=-0.5"], "eps = -0.5"),
+        (&["--eps-r=-1"], "eps_r = -1"),
+        (&["--n-tau=-inf"], "n_tau = -inf"),
+        (&["--eta0", "NaN"], "eta0 = NaN"),
+        (&["--eta0", "1.5"], "eta0 = 1.5"),
+        (&["--gamma=-1"], "gamma = -1"),
+        (&["--gamma", "inf"], "gamma = inf"),
+        (&["--gamma", "2", "--gamma2", "nan"], "gamma = NaN"),
+        // a box smaller than a particle (eta0 given: without it the CLI lowers eta0 until
+        // eq. 17 holds): the message gives the smallest valid N
+        (
+            &["--n", "50", "--gamma", "40", "--eta0", "0.5"],
+            "smallest valid n",
+        ),
+        (&["--growth-g0", "nan"], "growth.g0 = NaN"),
+    ];
+    for (args, want) in cases {
+        let (code, stderr) = pack(args);
+        assert_ne!(code, 0, "{args:?} was accepted");
+        assert!(
+            stderr.contains(want),
+            "{args:?}: stderr {stderr:?} lacks {want:?}"
+        );
+        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+    }
+}
