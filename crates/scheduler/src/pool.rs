@@ -13,7 +13,7 @@
 
 use std::collections::HashMap;
 use std::panic::AssertUnwindSafe;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use crossbeam_channel::{unbounded, Receiver, RecvTimeoutError, Sender};
@@ -36,6 +36,10 @@ pub struct PoolOptions {
     pub heartbeat_every: Duration,
     /// Another host's runner whose heartbeat is older than this is taken for dead.
     pub stale_after: Duration,
+    /// When fewer jobs run than there are workers (the tail of a study), a job uses the
+    /// idle workers' share of threads inside its iterations. Results are bit-identical
+    /// for any number of threads (`Packer::set_threads`).
+    pub tail_threads: bool,
 }
 
 impl Default for PoolOptions {
@@ -45,6 +49,7 @@ impl Default for PoolOptions {
             checkpoint_every: Duration::from_secs(30),
             heartbeat_every: Duration::from_secs(2),
             stale_after: Duration::from_secs(120),
+            tail_threads: true,
         }
     }
 }
@@ -158,6 +163,8 @@ pub fn run(
     store.reclaim_stale(Some(runner), opts.stale_after.as_secs_f64())?;
     let abort = AtomicBool::new(false);
     let workers = opts.workers.max(1);
+    let busy = AtomicUsize::new(0);
+    let tail = Tail { workers, busy: &busy, enabled: opts.tail_threads };
     let result = std::thread::scope(|s| {
         let (job_tx, job_rx) = unbounded::<Claim>();
         let (msg_tx, msg_rx) = unbounded::<Msg>();
@@ -168,7 +175,7 @@ pub fn run(
             let every = opts.checkpoint_every;
             std::thread::Builder::new()
                 .name(format!("fbpack-worker-{k}"))
-                .spawn_scoped(s, move || worker(job_rx, msg_tx, stop, abort, every))
+                .spawn_scoped(s, move || worker(job_rx, msg_tx, stop, abort, every, tail))
                 .expect("spawning a worker thread");
         }
         drop(msg_tx);
@@ -361,22 +368,43 @@ impl Coordinator<'_, '_> {
     }
 }
 
+/// How many threads a job may use inside its iterations: the workers' share of the
+/// running jobs (all of them for the last job of a study).
+#[derive(Clone, Copy)]
+struct Tail<'a> {
+    workers: usize,
+    busy: &'a AtomicUsize,
+    enabled: bool,
+}
+
+impl Tail<'_> {
+    fn threads(&self) -> usize {
+        if !self.enabled {
+            return 1;
+        }
+        (self.workers / self.busy.load(Ordering::Relaxed).max(1)).max(1)
+    }
+}
+
 fn worker(
     jobs: Receiver<Claim>,
     msgs: Sender<Msg>,
     stop: &AtomicBool,
     abort: &AtomicBool,
     every: Duration,
+    tail: Tail,
 ) {
     for claim in jobs {
+        tail.busy.fetch_add(1, Ordering::SeqCst);
         let id = claim.job.id.clone();
         let stopped = || stop.load(Ordering::SeqCst) || abort.load(Ordering::SeqCst);
         let msg =
-            std::panic::catch_unwind(AssertUnwindSafe(|| run_job(&claim, &msgs, &stopped, every)))
+            std::panic::catch_unwind(AssertUnwindSafe(|| run_job(&claim, &msgs, &stopped, every, tail)))
                 .unwrap_or_else(|payload| Msg::Failed {
                     id,
                     error: format!("panicked: {}", panic_message(&*payload)),
                 });
+        tail.busy.fetch_sub(1, Ordering::SeqCst);
         if msgs.send(msg).is_err() {
             return;
         }
@@ -399,7 +427,13 @@ fn encode(snap: &Snapshot) -> Vec<u8> {
 
 /// Runs one job to its end, a stop, or a failure; the returned message is the last the
 /// coordinator gets about it.
-fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every: Duration) -> Msg {
+fn run_job(
+    claim: &Claim,
+    msgs: &Sender<Msg>,
+    stopped: &dyn Fn() -> bool,
+    every: Duration,
+    tail: Tail,
+) -> Msg {
     let id = claim.job.id.clone();
     let params = &claim.job.params;
     let fail = |error: String| Msg::Failed {
@@ -439,6 +473,7 @@ fn run_job(claim: &Claim, msgs: &Sender<Msg>, stopped: &dyn Fn() -> bool, every:
     let mut last_report = Instant::now();
     let progress = loop {
         let t = Instant::now();
+        packer.set_threads(tail.threads());
         let pr = packer.step(chunk);
         let dt = t.elapsed();
         if dt < CHUNK_TARGET / 2 {
