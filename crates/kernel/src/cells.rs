@@ -133,6 +133,12 @@ impl PairList {
 
     /// Rebuilds the list for the geometry at `scale` with the given skin.
     pub fn build(&mut self, g: &Geometry, scale: f64, skin: f64, rods: bool) {
+        self.build_with(g, scale, skin, rods, false);
+    }
+
+    /// [`PairList::build`], on the threads of the current rayon pool when `parallel`
+    /// (the list is the same).
+    pub fn build_with(&mut self, g: &Geometry, scale: f64, skin: f64, rods: bool, parallel: bool) {
         let n = g.pos.len();
         self.pairs.clear();
         self.skin = skin;
@@ -219,9 +225,11 @@ impl PairList {
             start[c + 1] += start[c];
         }
         let mut fill = start.clone();
+        // Each cell lists the owners of its samples (not the samples: one indirection
+        // less in the hot loop).
         let mut items = vec![0u32; pts.len()];
         for (k, &c) in cells.iter().enumerate() {
-            items[fill[c] as usize] = k as u32;
+            items[fill[c] as usize] = owner[k];
             fill[c] += 1;
         }
         // First sample of each particle.
@@ -235,47 +243,76 @@ impl PairList {
 
         // Each cell and each partner is visited once per particle: stamps instead of a
         // sort of duplicates (a long rod's samples share most of their neighbour cells).
-        let mut cand: Vec<u32> = Vec::new();
-        let mut cell_stamp = vec![u32::MAX; ncells];
-        let mut partner_stamp = vec![u32::MAX; n];
         let nc = ncell as isize;
-        for i in 0..n {
-            cand.clear();
-            let stamp = i as u32;
-            for &c in &cells[first[i]..first[i + 1]] {
-                let (cx, cy, cz) = (
-                    (c / (ncell * ncell)) as isize,
-                    ((c / ncell) % ncell) as isize,
-                    (c % ncell) as isize,
-                );
-                for dx in -1..=1isize {
-                    let x = (cx + dx).rem_euclid(nc);
-                    for dy in -1..=1isize {
-                        let y = (cy + dy).rem_euclid(nc);
-                        for dz in -1..=1isize {
-                            let z = (cz + dz).rem_euclid(nc);
-                            let cc = ((x * nc + y) * nc + z) as usize;
-                            if cell_stamp[cc] == stamp {
-                                continue;
-                            }
-                            cell_stamp[cc] = stamp;
-                            for &q in &items[start[cc] as usize..start[cc + 1] as usize] {
-                                let j = owner[q as usize];
-                                if j > stamp && partner_stamp[j as usize] != stamp {
-                                    partner_stamp[j as usize] = stamp;
-                                    cand.push(j);
+        let collect = |range: std::ops::Range<usize>, out: &mut Vec<(u32, u32)>| {
+            let mut cand: Vec<u32> = Vec::new();
+            let mut cell_stamp = vec![u32::MAX; ncells];
+            let mut partner_stamp = vec![u32::MAX; n];
+            for i in range {
+                cand.clear();
+                let stamp = i as u32;
+                let mut prev = usize::MAX;
+                for &c in &cells[first[i]..first[i + 1]] {
+                    // Consecutive samples of a long rod often share a cell (and then its
+                    // 27 neighbours): skip the repeats.
+                    if c == prev {
+                        continue;
+                    }
+                    prev = c;
+                    let (cx, cy, cz) = (
+                        (c / (ncell * ncell)) as isize,
+                        ((c / ncell) % ncell) as isize,
+                        (c % ncell) as isize,
+                    );
+                    for dx in -1..=1isize {
+                        let x = (cx + dx).rem_euclid(nc);
+                        for dy in -1..=1isize {
+                            let y = (cy + dy).rem_euclid(nc);
+                            for dz in -1..=1isize {
+                                let z = (cz + dz).rem_euclid(nc);
+                                let cc = ((x * nc + y) * nc + z) as usize;
+                                if cell_stamp[cc] == stamp {
+                                    continue;
+                                }
+                                cell_stamp[cc] = stamp;
+                                for &j in &items[start[cc] as usize..start[cc + 1] as usize] {
+                                    if j > stamp && partner_stamp[j as usize] != stamp {
+                                        partner_stamp[j as usize] = stamp;
+                                        cand.push(j);
+                                    }
                                 }
                             }
                         }
                     }
                 }
-            }
-            cand.sort_unstable();
-            for &j in &cand {
-                if keep(i, j as usize) {
-                    self.pairs.push((i as u32, j));
+                cand.sort_unstable();
+                for &j in &cand {
+                    if keep(i, j as usize) {
+                        out.push((i as u32, j));
+                    }
                 }
             }
+        };
+        if parallel && n >= 2048 {
+            // Ranges of particles in parallel (in the caller's rayon pool), concatenated in
+            // order: the same sorted list as one thread builds.
+            use rayon::prelude::*;
+            let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(512);
+            let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
+                .into_par_iter()
+                .map(|k| {
+                    let mut out = Vec::new();
+                    collect(k * chunk..((k + 1) * chunk).min(n), &mut out);
+                    out
+                })
+                .collect();
+            for part in parts {
+                self.pairs.extend_from_slice(&part);
+            }
+        } else {
+            let mut out = std::mem::take(&mut self.pairs);
+            collect(0..n, &mut out);
+            self.pairs = out;
         }
     }
 }

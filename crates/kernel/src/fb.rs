@@ -683,7 +683,16 @@ impl Packer {
             };
             let d_max = rho * self.scene.d_max;
             if !self.list.is_valid(&g, rho, RODS) {
-                self.list.build(&g, rho, SKIN * d_max, RODS);
+                if self.threads > 1 {
+                    let threads = self.threads;
+                    let pool = std::sync::Arc::clone(
+                        &self.pool.get_or_insert_with(|| ThreadPool::new(threads)).0,
+                    );
+                    let list = &mut self.list;
+                    pool.install(|| list.build_with(&g, rho, SKIN * d_max, RODS, true));
+                } else {
+                    self.list.build(&g, rho, SKIN * d_max, RODS);
+                }
             }
         }
         for v in self.dr.iter_mut() {
