@@ -377,3 +377,206 @@ fn render_fails_when_povray_fails() {
         "the scene is written before povray runs"
     );
 }
+
+/// Runs a small study (sweep text `toml`) into `dir/db.sqlite` and returns the database.
+fn run_study(dir: &Path, toml: &str) -> PathBuf {
+    let sweep = dir.join("sweep.toml");
+    std::fs::write(&sweep, toml).unwrap();
+    let db = dir.join("db.sqlite");
+    ok(&fbpack(&[
+        "run",
+        s(&sweep),
+        "--db",
+        s(&db),
+        "--jobs",
+        "2",
+        "-q",
+    ]));
+    db
+}
+
+/// The per-job rows of `fbpack export --format csv`, as (column name → cell) maps.
+fn export_rows(db: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let out = fbpack(&["export", "--db", s(db), "--format", "csv"]);
+    ok(&out);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// Guards `plot --db`, which once answered "not connected yet", and `render JOB`.
+#[test]
+fn plot_and_render_read_a_study_from_the_database() {
+    let dir = scratch("from-db");
+    let db = run_study(
+        &dir,
+        "name = \"tiny\"\nreplicas = 2\nn = 200\nn_tau = 300\neps = 0.1\neps_r = 0.02\n\n[grid]\ngamma1 = [0.0, 0.4]\n",
+    );
+    // no study `fig3` in the database: its only study is used, and said so
+    let svg = dir.join("fig3.svg");
+    let out = fbpack(&["plot", "fig3", "--db", s(&db), "--out", s(&svg)]);
+    ok(&out);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`tiny`"));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("(1 series, 2 points)"));
+    let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap());
+    assert!(
+        texts.iter().any(|t| t == "ε = 0.1, ε_r = 0.02"),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t.contains("N = 200")), "{texts:?}");
+    assert_eq!(
+        filled_circles(&std::fs::read_to_string(&svg).unwrap()) >= 2,
+        true
+    );
+    // a study that is not there: refused, naming the ones that are
+    let out = fbpack(&[
+        "plot",
+        "fig3",
+        "--db",
+        s(&db),
+        "--study",
+        "nope",
+        "--out",
+        s(&svg),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("nope") && err.contains("tiny"), "{err}");
+
+    // render a job's stored packing by a prefix of its id
+    let rows = export_rows(&db);
+    assert_eq!(rows.len(), 4);
+    let id = &rows[0]["job"];
+    let pov = dir.join("job.pov");
+    let out = fbpack(&[
+        "render",
+        &id[..10],
+        "--db",
+        s(&db),
+        "--out",
+        s(&pov),
+        "--no-png",
+    ]);
+    ok(&out);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("(200 particles)"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let scene = std::fs::read_to_string(&pov).unwrap();
+    // the same packing through `export --job` and the file path gives the same scene
+    let json = dir.join("job.json");
+    ok(&fbpack(&[
+        "export",
+        "--db",
+        s(&db),
+        "--job",
+        id,
+        "--out",
+        s(&json),
+    ]));
+    let pov2 = dir.join("file.pov");
+    ok(&fbpack(&[
+        "render",
+        s(&json),
+        "--out",
+        s(&pov2),
+        "--no-png",
+    ]));
+    assert_eq!(scene, std::fs::read_to_string(&pov2).unwrap());
+    // neither a file nor a job
+    for bad in ["no-such-file.json", "ffffffffffff"] {
+        let out = fbpack(&["render", bad, "--db", s(&db), "--out", s(&pov), "--no-png"]);
+        assert!(!out.status.success(), "{bad} was accepted");
+    }
+}
+
+/// `fbpack cost` against the same numbers recomputed here from the per-job export.
+#[test]
+fn cost_prints_bias_and_the_cheapest_setting_and_plot_cost_draws_them() {
+    let dir = scratch("cost");
+    let db = run_study(
+        &dir,
+        "name = \"acc\"\nreplicas = 3\neps = 0.1\neps_r = 0.02\ngamma1 = 0.0\n\n[grid]\nn = [200, 400]\nn_tau = [100, 1000]\n",
+    );
+    let out = fbpack(&[
+        "cost",
+        "--db",
+        s(&db),
+        "--target-se",
+        "0.002",
+        "--target-bias",
+        "1",
+    ]);
+    ok(&out);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("reference N = 400, n_tau = 1000"), "{text}");
+    // per setting: mean phi, sd, mean CPU from the jobs
+    let rows = export_rows(&db);
+    assert_eq!(rows.len(), 12);
+    let setting = |n: &str, tau: &str| {
+        let phis: Vec<f64> = rows
+            .iter()
+            .filter(|r| r["n"] == n && r["n_tau"] == tau)
+            .map(|r| r["phi"].parse().unwrap())
+            .collect();
+        let cpu: f64 = rows
+            .iter()
+            .filter(|r| r["n"] == n && r["n_tau"] == tau)
+            .map(|r| r["cpu_seconds"].parse::<f64>().unwrap())
+            .sum::<f64>()
+            / 3.0;
+        let m = phis.iter().sum::<f64>() / 3.0;
+        let sd = (phis.iter().map(|p| (p - m) * (p - m)).sum::<f64>() / 2.0).sqrt();
+        (m, sd, cpu)
+    };
+    let (ref_mean, _, _) = setting("400", "1000");
+    let mut best: Option<(f64, &str, &str, u64)> = None;
+    for (n, tau) in [
+        ("200", "100"),
+        ("200", "1000"),
+        ("400", "100"),
+        ("400", "1000"),
+    ] {
+        let (m, sd, cpu) = setting(n, tau);
+        let line = text
+            .lines()
+            .find(|l| {
+                let w: Vec<&str> = l.split_whitespace().collect();
+                w.len() > 2 && w[0] == n && w[1] == tau
+            })
+            .unwrap_or_else(|| panic!("no line for N {n}, n_tau {tau}:\n{text}"));
+        if (n, tau) != ("400", "1000") {
+            let bias = format!("{:+.5}", m - ref_mean);
+            assert!(line.contains(&bias), "bias {bias} not in {line:?}");
+        } else {
+            assert!(line.contains("(reference)"), "{line}");
+        }
+        let r = ((sd / 0.002).powi(2) * (1.0 - 1e-12)).ceil().max(2.0) as u64;
+        let total = r as f64 * cpu;
+        if best.is_none_or(|b| total < b.0) {
+            best = Some((total, n, tau, r));
+        }
+    }
+    let (total, n, tau, r) = best.unwrap();
+    let want = format!("N = {n}, n_tau = {tau}, {r} replicas, {total:.1} CPU s");
+    assert!(text.contains(&want), "want {want:?} in\n{text}");
+
+    let svg = dir.join("cost.svg");
+    ok(&fbpack(&["plot", "cost", "--db", s(&db), "--out", s(&svg)]));
+    let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap());
+    for label in ["N = 200", "N = 400", "CPU seconds per packing"] {
+        assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
+    }
+    // plot cost needs the database
+    let out = fbpack(&["plot", "cost", "--rows", s(&svg), "--out", s(&svg)]);
+    assert!(!out.status.success());
+}

@@ -1,19 +1,50 @@
-//! `fbpack plot fig2|fig3|fig4|fig5`: one of the paper's figures from aggregated rows.
+//! `fbpack plot fig2|fig3|fig4|fig5|cost`: one of the paper's figures from aggregated
+//! rows, or what accuracy costs in time (`cost`, from the study's rows in a database).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{bail, Result};
-use clap::Args;
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use fbpack_scheduler::query::{query, Selection};
+use fbpack_scheduler::{Param, Store};
 
 use crate::figure::{self, PaperFigure, Row};
+
+/// What `fbpack plot` draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PlotWhat {
+    /// φ against γ for several (ε, ε_r) (Fig. 2 of the paper).
+    Fig2,
+    /// φ against γ up to γ = 80, with φ = 4.5/γ (Fig. 3).
+    Fig3,
+    /// S against γ (Fig. 4).
+    Fig4,
+    /// Bidisperse mixtures (Fig. 5).
+    Fig5,
+    /// Error of one packing's φ against its CPU seconds, the front marked (see `fbpack
+    /// cost`); needs --db.
+    Cost,
+}
+
+impl PlotWhat {
+    fn paper(self) -> Option<PaperFigure> {
+        match self {
+            PlotWhat::Fig2 => Some(PaperFigure::Fig2),
+            PlotWhat::Fig3 => Some(PaperFigure::Fig3),
+            PlotWhat::Fig4 => Some(PaperFigure::Fig4),
+            PlotWhat::Fig5 => Some(PaperFigure::Fig5),
+            PlotWhat::Cost => None,
+        }
+    }
+}
 
 /// Flags of `fbpack plot`.
 #[derive(Args, Debug)]
 pub struct PlotArgs {
-    /// Which figure of the paper.
+    /// Which figure: one of the paper's, or `cost`.
     #[arg(value_enum)]
-    pub figure: PaperFigure,
+    pub figure: PlotWhat,
     /// Output file: .svg or .png.
     #[arg(long)]
     pub out: PathBuf,
@@ -25,7 +56,8 @@ pub struct PlotArgs {
     /// Results database to read the rows from (instead of --rows).
     #[arg(long, conflicts_with = "rows")]
     pub db: Option<PathBuf>,
-    /// Study (sweep name) in the database; default: the figure's own (fig2 … fig5).
+    /// Study (sweep name) in the database; default: the figure's own (fig2 … fig5,
+    /// accuracy for cost), or the database's only study when it has just one.
     #[arg(long)]
     pub study: Option<String>,
     /// Logarithmic gamma axis (points at gamma = 0 are then left out).
@@ -57,27 +89,110 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-/// The rows of one study, read from the results database.
-///
-/// Not connected yet: this is where the scheduler's query API (mean and standard error
-/// of φ and S per grid point of study `study`) is to be called and mapped onto [`Row`].
-fn rows_from_db(db: &std::path::Path, study: &str) -> Result<Vec<Row>> {
-    bail!(
-        "reading rows from a database ({}, study {study}) is not connected yet; \
-         pass the aggregated rows with --rows FILE.json|FILE.csv",
-        db.display()
-    )
+/// The study to read: `asked` if given (it must exist), else `default` if the database
+/// has it, else the database's only study (said on standard error); otherwise an error
+/// that lists the studies there are.
+pub fn resolve_study(store: &Store, asked: Option<&str>, default: &str) -> Result<String> {
+    if let Some(name) = asked {
+        store.study_id(name)?;
+        return Ok(name.to_string());
+    }
+    let names = store.study_names()?;
+    if names.iter().any(|n| n == default) {
+        return Ok(default.to_string());
+    }
+    match names.as_slice() {
+        [only] => {
+            eprintln!(
+                "{} has no study `{default}`: using its only study, `{only}`",
+                store.path()
+            );
+            Ok(only.clone())
+        }
+        [] => bail!(
+            "{} holds no study yet (fbpack run SWEEP.toml)",
+            store.path()
+        ),
+        _ => bail!(
+            "{} has no study `{default}`; pick one with --study: {}",
+            store.path(),
+            names.join(", ")
+        ),
+    }
+}
+
+/// The grouping of the rows a paper figure is drawn from.
+const FIGURE_BY: [Param; 6] = [
+    Param::Gamma1,
+    Param::Gamma2,
+    Param::X1,
+    Param::Eps,
+    Param::EpsR,
+    Param::N,
+];
+
+/// The rows of study `study`, read from the results database: mean and standard error
+/// of φ and S per (γ1, γ2, x1, ε, ε_r, N), seeds (and any other parameter) folded.
+pub fn rows_from_store(store: &Store, study: &str) -> Result<Vec<Row>> {
+    let sel = Selection {
+        study: Some(study.into()),
+        filters: vec![],
+    };
+    let table = query(store, &sel, Some(&FIGURE_BY))?;
+    let rows: Vec<Row> = table
+        .rows
+        .iter()
+        .map(|r| {
+            let k = |i: usize| r.key[i];
+            Row {
+                gamma1: k(0).unwrap_or(0.0),
+                gamma2: k(1),
+                x1: k(2),
+                eps: k(3).unwrap_or(0.0),
+                eps_r: k(4).unwrap_or(0.0),
+                n: k(5).unwrap_or(0.0) as u64,
+                phi_mean: r.phi.mean,
+                phi_stderr: r.phi.sem.unwrap_or(0.0),
+                s_mean: r.nematic_s.map(|s| s.mean),
+                s_stderr: r.nematic_s.map(|s| s.sem.unwrap_or(0.0)),
+                count: r.count,
+            }
+        })
+        .collect();
+    if rows.is_empty() {
+        bail!(
+            "study `{study}` in {} has no finished jobs yet (fbpack status)",
+            store.path()
+        );
+    }
+    Ok(rows)
+}
+
+fn open(db: &Path) -> Result<Store> {
+    Store::open_existing(db).with_context(|| format!("opening {}", db.display()))
 }
 
 /// Runs `fbpack plot`.
 pub fn run(a: PlotArgs) -> Result<ExitCode> {
-    let rows = match (&a.rows, &a.db) {
-        (Some(path), _) => figure::read_rows(path)?,
-        (None, Some(db)) => rows_from_db(db, a.study.as_deref().unwrap_or(a.figure.study()))?,
-        (None, None) => bail!("give the rows to plot: --rows FILE.json|FILE.csv (or --db)"),
+    let mut fig = match (a.figure.paper(), &a.rows, &a.db) {
+        (Some(paper), Some(path), _) => paper.build(&figure::read_rows(path)?)?,
+        (Some(paper), None, Some(db)) => {
+            let store = open(db)?;
+            let study = resolve_study(&store, a.study.as_deref(), paper.study())?;
+            paper.build(&rows_from_store(&store, &study)?)?
+        }
+        (None, None, Some(db)) => {
+            let store = open(db)?;
+            let study = resolve_study(&store, a.study.as_deref(), crate::cost::DEFAULT_STUDY)?;
+            let report = crate::cost::report(&store, &study, &[])?;
+            let mut fig = figure::cost_figure(&report)?;
+            fig.log_x = true;
+            fig
+        }
+        (None, Some(_), _) => bail!("plot cost reads a database: --db FILE"),
+        (_, None, None) => bail!("give the rows to plot: --rows FILE.json|FILE.csv (or --db)"),
     };
-    let mut fig = a.figure.build(&rows)?;
-    fig.log_x = a.log_x;
+    fig.log_x |= a.log_x;
     fig.size = a.size;
     if let Some(t) = a.title {
         fig.title = t;

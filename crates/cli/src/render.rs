@@ -49,6 +49,24 @@ pub struct ParticleDoc {
 }
 
 impl PackingDoc {
+    /// Parses and checks a packing JSON document; `what` names it in errors.
+    pub fn parse(text: &[u8], what: &str) -> Result<PackingDoc> {
+        let doc: PackingDoc = serde_json::from_slice(text)
+            .with_context(|| format!("{what} is not a packing JSON"))?;
+        doc.check().with_context(|| what.to_string())?;
+        Ok(doc)
+    }
+
+    /// The final packing of a finished job (`prefix`: its id or a unique prefix of it),
+    /// from the results database `db`, through the same JSON as `fbpack export --job`.
+    pub fn from_job(db: &Path, prefix: &str) -> Result<PackingDoc> {
+        let store = fbpack_scheduler::Store::open_existing(db)?;
+        let id = store.find_job(prefix)?;
+        let packing = store.packing(&id)?;
+        let bytes = crate::pack::packing_json(&packing)?;
+        PackingDoc::parse(&bytes, &format!("job {id} in {}", db.display()))
+    }
+
     /// Reads and checks a packing JSON file.
     pub fn read(path: &Path) -> Result<PackingDoc> {
         let text =
@@ -307,8 +325,13 @@ pub fn render_pov(doc: &PackingDoc, opts: &RenderOpts) -> String {
 /// Flags of `fbpack render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Packing JSON, as written by `fbpack pack --out`.
+    /// Packing JSON, as written by `fbpack pack --out`; or, where no such file exists, a
+    /// job id (or a unique prefix of one) whose final packing is read from --db.
+    #[arg(value_name = "JOB|PACKING.json")]
     pub packing: PathBuf,
+    /// Results database a job's packing is read from.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
     /// The POV-Ray scene to write (.pov).
     #[arg(long)]
     pub out: PathBuf,
@@ -387,7 +410,17 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
     if a.width == 0 || a.height == 0 {
         bail!("--width and --height must be positive");
     }
-    let doc = PackingDoc::read(&a.packing)?;
+    let doc = if a.packing.is_file() {
+        PackingDoc::read(&a.packing)?
+    } else {
+        let arg = a.packing.to_string_lossy();
+        let looks_like_id = !arg.is_empty() && arg.chars().all(|c| c.is_ascii_hexdigit());
+        if !looks_like_id {
+            bail!("{arg}: no such packing file (nor a job id, which is hexadecimal)");
+        }
+        PackingDoc::from_job(&a.db, &arg)
+            .with_context(|| format!("{arg} is no file: reading it as a job id"))?
+    };
     let opts = RenderOpts {
         color: a.color,
         aspect: a.width as f64 / a.height as f64,
