@@ -15,25 +15,25 @@ pub struct PackArgs {
     #[arg(long, default_value_t = 2000)]
     pub n: usize,
     /// Aspect ratio gamma = l/d of species 1 (0 = spheres).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub gamma: f64,
     /// Aspect ratio of species 2 (makes a bidisperse mixture with equal particle volumes).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gamma2: Option<f64>,
     /// Number fraction of species 1 in a mixture (with --gamma2).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     pub x1: f64,
     /// Translation factor epsilon (eq. 1), > 0.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub eps: f64,
     /// Rotation factor epsilon_r (eq. 11), >= 0; 0 disables rotation.
-    #[arg(long = "eps-r", default_value_t = 0.02)]
+    #[arg(long = "eps-r", default_value_t = 0.02, allow_hyphen_values = true)]
     pub eps_r: f64,
     /// Contraction parameter N_tau: the first step is 1/(2 N_tau); larger is slower and denser.
-    #[arg(long = "n-tau", default_value_t = 10000.0)]
+    #[arg(long = "n-tau", default_value_t = 10000.0, allow_hyphen_values = true)]
     pub n_tau: f64,
     /// Nominal (initial) density eta_0 in (0, 1]; default 0.8, or lower where eq. (17) needs it.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub eta0: Option<f64>,
     /// Seed of the initial configuration (same seed, same packing, bit for bit).
     #[arg(long, default_value_t = 1)]
@@ -42,13 +42,13 @@ pub struct PackArgs {
     #[arg(long = "max-iter")]
     pub max_iter: Option<u64>,
     /// Growth phase for rods: first growth factor g_0 (0 = no growth phase).
-    #[arg(long = "growth-g0", default_value_t = 0.0)]
+    #[arg(long = "growth-g0", default_value_t = 0.0, allow_hyphen_values = true)]
     pub growth_g0: f64,
     /// Growth phase: iterations allowed to one growth attempt.
     #[arg(long = "growth-iter", default_value_t = 200)]
     pub growth_iter: u64,
     /// Growth phase: stop when the growth factor falls below this.
-    #[arg(long = "growth-tol", default_value_t = 1e-4)]
+    #[arg(long = "growth-tol", default_value_t = 1e-4, allow_hyphen_values = true)]
     pub growth_tol: f64,
     /// Write the final packing as JSON: {"box", "phi", "nematic_s", "particles": [{"center", "axis", "diameter", "length"}]}.
     #[arg(long)]

@@ -314,7 +314,13 @@ impl Packer {
                     what: "axis",
                 });
             }
-            let u = Vector3::from(*a);
+            // Scale by the largest component first: the norm of huge axes must not overflow.
+            let big = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let u = if big > 0.0 {
+                Vector3::from(*a) / big
+            } else {
+                Vector3::zeros()
+            };
             let norm = u.norm();
             if norm.is_nan() || norm <= 0.0 || !norm.is_finite() {
                 return Err(ConfigError::ZeroAxis { index });

@@ -231,6 +231,14 @@ impl Params {
             .iter()
             .map(|s| s.count as f64 * s.volume())
             .sum();
+        if !volume.is_finite() {
+            let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
+            return Err(ParamError::OutOfRange {
+                param: "species diameters".into(),
+                value: d_max,
+                expected: "small enough that the particles' total volume is a finite number",
+            });
+        }
         let box_len = (volume / self.eta0).cbrt();
         let longest = self.species.iter().map(Species::extent).fold(0.0, f64::max);
         if longest.is_nan() || longest >= box_len / 2.0 || !box_len.is_finite() {
