@@ -5,7 +5,6 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod cost;
 mod export;
 mod figure;
 mod pack;
@@ -14,6 +13,7 @@ mod query;
 mod render;
 mod run;
 mod status;
+mod submit;
 
 /// Dense random packings of spheres and spherocylinders (force-biased algorithm), and
 /// whole parameter studies of them.
@@ -39,15 +39,18 @@ enum Command {
     Export(export::ExportArgs),
     /// Requeue failed jobs (then `fbpack run` the sweep file again).
     Retry(status::RetryArgs),
-    /// Draw one of the paper's figures (fig2 … fig5), or `cost` (error against CPU time),
-    /// as SVG or PNG from aggregated rows.
+    /// Draw one of the paper's figures (fig2 … fig5) as SVG or PNG from aggregated rows.
     Plot(plot::PlotArgs),
-    /// What accuracy costs in time: phi ± se, bias against the slowest setting, CPU
-    /// seconds per packing and the front, per (N, n_tau); with --target-se and
-    /// --target-bias, the cheapest (N, n_tau, replicas) that meets them.
-    Cost(cost::CostArgs),
     /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed.
     Render(render::RenderArgs),
+    /// Run a study on a Slurm cluster: the jobs not done become a job array, one SQLite
+    /// shard per task, merged into the database by a dependent job (or `fbpack merge`).
+    Submit(submit::SubmitArgs),
+    /// Run one array task of a submission on its own shard (what `fbpack submit` runs).
+    Worker(submit::WorkerArgs),
+    /// Fold the shards of cluster submissions into the database (merging twice changes
+    /// nothing).
+    Merge(submit::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -61,7 +64,9 @@ fn main() -> ExitCode {
         Command::Retry(args) => status::retry(args),
         Command::Plot(args) => plot::run(args),
         Command::Render(args) => render::run(args),
-        Command::Cost(args) => cost::run(args),
+        Command::Submit(args) => submit::submit(args),
+        Command::Worker(args) => submit::worker(args),
+        Command::Merge(args) => submit::merge(args),
     };
     match result {
         Ok(code) => code,

@@ -115,6 +115,7 @@ pub fn run(a: StatusArgs) -> Result<ExitCode> {
             );
         }
     }
+    crate::submit::print_slurm(&a.db);
     Ok(ExitCode::SUCCESS)
 }
 

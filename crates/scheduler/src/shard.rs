@@ -181,8 +181,7 @@ pub fn create_shards(
         if path.exists() {
             return Err(ShardError::Format {
                 path,
-                what: "a shard already exists here (a submission directory is written once)"
-                    .into(),
+                what: "a shard already exists here (a submission directory is written once)".into(),
             });
         }
         let mut shard = Store::open(&path)?;
@@ -395,9 +394,7 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
                         .map_err(es)?;
                     for row in rows {
                         let (idx, it, nom, act) = row.map_err(es)?;
-                        write
-                            .execute(params![mkey, idx, it, nom, act])
-                            .map_err(e)?;
+                        write.execute(params![mkey, idx, it, nom, act]).map_err(e)?;
                     }
                 }
                 tx.execute("DELETE FROM checkpoints WHERE job_key = ?1", [mkey])

@@ -89,9 +89,15 @@ pub fn array_script(
     o: &SbatchOptions,
 ) -> String {
     let mut s = String::from("#!/bin/bash\n");
-    s.push_str(&format!("#SBATCH --job-name={}\n", shell_quote(&format!("fbpack-{study}"))));
+    s.push_str(&format!(
+        "#SBATCH --job-name={}\n",
+        shell_quote(&format!("fbpack-{study}"))
+    ));
     let limit = o.array_limit.map_or(String::new(), |k| format!("%{k}"));
-    s.push_str(&format!("#SBATCH --array=0-{}{limit}\n", tasks.saturating_sub(1)));
+    s.push_str(&format!(
+        "#SBATCH --array=0-{}{limit}\n",
+        tasks.saturating_sub(1)
+    ));
     s.push_str(&format!("#SBATCH --cpus-per-task={}\n", o.cpus_per_task));
     s.push_str("#SBATCH --ntasks=1\n");
     if let Some(p) = &o.partition {
@@ -101,7 +107,10 @@ pub fn array_script(
         s.push_str(&format!("#SBATCH --time={}\n", shell_quote(t)));
     }
     s.push_str(&format!("#SBATCH --signal=B:USR1@{}\n", o.signal_seconds));
-    s.push_str(&format!("#SBATCH --output={}\n", q(&dir.join("logs/task-%a.out"))));
+    s.push_str(&format!(
+        "#SBATCH --output={}\n",
+        q(&dir.join("logs/task-%a.out"))
+    ));
     s.push_str("#SBATCH --open-mode=append\n");
     s.push_str(&format!(
         "# fbpack study `{study}`: {tasks} tasks, each on its own SQLite shard in this directory.\n\
@@ -121,7 +130,13 @@ pub fn array_script(
 }
 
 /// The merge job's batch script: folds every shard of `dir` into `db`.
-pub fn merge_script(study: &str, fbpack: &Path, db: &Path, dir: &Path, o: &SbatchOptions) -> String {
+pub fn merge_script(
+    study: &str,
+    fbpack: &Path,
+    db: &Path,
+    dir: &Path,
+    o: &SbatchOptions,
+) -> String {
     let mut s = String::from("#!/bin/bash\n");
     s.push_str(&format!(
         "#SBATCH --job-name={}\n",
@@ -131,7 +146,10 @@ pub fn merge_script(study: &str, fbpack: &Path, db: &Path, dir: &Path, o: &Sbatc
     if let Some(p) = &o.partition {
         s.push_str(&format!("#SBATCH --partition={}\n", shell_quote(p)));
     }
-    s.push_str(&format!("#SBATCH --output={}\n", q(&dir.join("logs/merge.out"))));
+    s.push_str(&format!(
+        "#SBATCH --output={}\n",
+        q(&dir.join("logs/merge.out"))
+    ));
     s.push_str("#SBATCH --open-mode=append\n");
     s.push_str(
         "# Runs after every task of the array has ended (afterany: also after a task failed,\n\
@@ -226,10 +244,28 @@ pub fn squeue(jobs: &[String]) -> Result<Vec<QueuedTask>, SlurmError> {
         }
         Err(e) => return Err(e),
     };
-    parse_squeue(&out).ok_or_else(|| SlurmError::Output {
+    let tasks = parse_squeue(&out).ok_or_else(|| SlurmError::Output {
         command: command_line("squeue", &args),
         output: out.trim().to_string(),
-    })
+    })?;
+    // asked for by id, squeue also lists jobs that ended a moment ago
+    Ok(tasks.into_iter().filter(|t| !is_final(&t.state)).collect())
+}
+
+/// Whether a Slurm job state is one a job never leaves.
+pub fn is_final(state: &str) -> bool {
+    matches!(
+        state,
+        "COMPLETED"
+            | "CANCELLED"
+            | "FAILED"
+            | "TIMEOUT"
+            | "NODE_FAIL"
+            | "PREEMPTED"
+            | "OUT_OF_MEMORY"
+            | "BOOT_FAIL"
+            | "DEADLINE"
+    )
 }
 
 /// Parses `squeue --format=%A|%F|%K|%T|%M|%l|%R` lines.
@@ -330,7 +366,10 @@ mod tests {
         let out = "101|100|1|RUNNING|0:05|10:00|localhost\n102|100|2|PENDING|0:00|10:00|(Resources)\n200|N/A|N/A|PENDING|0:00|5:00|(Dependency)\n";
         let t = parse_squeue(out).unwrap();
         assert_eq!(t.len(), 3);
-        assert_eq!((t[0].job.as_str(), t[0].task.as_deref()), ("100", Some("1")));
+        assert_eq!(
+            (t[0].job.as_str(), t[0].task.as_deref()),
+            ("100", Some("1"))
+        );
         assert_eq!(t[1].reason, "(Resources)");
         assert_eq!((t[2].job.as_str(), t[2].task.as_deref()), ("200", None));
         assert!(parse_squeue("garbage\n").is_none());

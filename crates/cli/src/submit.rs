@@ -1,0 +1,537 @@
+//! `fbpack submit --slurm` (a study as a Slurm job array, one SQLite shard per task),
+//! `fbpack worker` (what each array task runs) and `fbpack merge` (shards into the main
+//! database, idempotently).
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use fbpack_scheduler::job::JobSpec;
+use fbpack_scheduler::pool::{self, Event, PoolOptions};
+use fbpack_scheduler::shard::{self, MergeReport, Submission};
+use fbpack_scheduler::slurm::{self, SbatchOptions, SIGNAL_SECONDS};
+use fbpack_scheduler::store::{now, JobStatus};
+use fbpack_scheduler::{Store, Study};
+
+use crate::run::describe;
+
+/// Flags of `fbpack submit`.
+#[derive(Args, Debug)]
+pub struct SubmitArgs {
+    /// The study's sweep file (TOML; see sweeps/quick.toml).
+    pub sweep: PathBuf,
+    /// Main database file; created if missing. Only this host (the one that submits and
+    /// merges) writes it; the tasks write their own shards.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+    /// Run the study on Slurm as a job array (required: Slurm is the only cluster
+    /// scheduler fbpack submits to).
+    #[arg(long)]
+    pub slurm: bool,
+    /// Number of array tasks to split the jobs into (each its own SQLite shard; default:
+    /// one per job, at most 100). Jobs are dealt costliest first to the least loaded task.
+    #[arg(long, value_name = "M")]
+    pub tasks: Option<usize>,
+    /// At most K array tasks run at once (sbatch --array=0-M%K; default: no limit).
+    #[arg(long, value_name = "K")]
+    pub array_limit: Option<usize>,
+    /// Slurm partition of the tasks and of the merge job (sbatch --partition).
+    #[arg(long, value_name = "P")]
+    pub partition: Option<String>,
+    /// Time limit of each task, in Slurm's format (sbatch --time, e.g. 30, 2:00:00,
+    /// 1-12). SECONDS before it (see --signal-before), a task checkpoints and exits; the
+    /// next `fbpack submit` of the same study resumes from there.
+    #[arg(long, value_name = "T")]
+    pub time: Option<String>,
+    /// CPUs per task (sbatch --cpus-per-task); each task runs this many worker threads.
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cpus_per_task: usize,
+    /// Seconds between checkpoints of each running job in a task (fractions allowed).
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+    pub checkpoint_every: f64,
+    /// Seconds before the time limit at which Slurm sends SIGUSR1 and the task
+    /// checkpoints (sbatch --signal=B:USR1@SECONDS).
+    #[arg(long, value_name = "SECONDS", default_value_t = SIGNAL_SECONDS)]
+    pub signal_before: u32,
+    /// Directory of the submissions' shards, scripts and logs (default: DB.shards beside
+    /// the database). Must be on a filesystem the compute nodes share.
+    #[arg(long, value_name = "DIR")]
+    pub shards: Option<PathBuf>,
+    /// Do not submit the dependent merge job (run `fbpack merge` yourself).
+    #[arg(long)]
+    pub no_merge_job: bool,
+    /// Show the split into tasks and the sbatch scripts; submit nothing and write nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+}
+
+/// Flags of `fbpack worker` (run by each array task; rarely by hand).
+#[derive(Args, Debug)]
+pub struct WorkerArgs {
+    /// Which shard: I/M runs task I (0-based) of a submission of M tasks.
+    #[arg(long, value_name = "I/M")]
+    pub shard: String,
+    /// The submission directory (holding submission.json and task-I.sqlite).
+    #[arg(long, value_name = "DIR")]
+    pub shard_dir: PathBuf,
+    /// Worker threads (default: $SLURM_CPUS_PER_TASK, else the available cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Seconds between checkpoints of each running job (fractions allowed).
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+    pub checkpoint_every: f64,
+}
+
+/// Flags of `fbpack merge`.
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Main database file.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+    /// Merge only this submission directory (repeatable; default: every submission under
+    /// --shards).
+    #[arg(long, value_name = "DIR")]
+    pub submission: Vec<PathBuf>,
+    /// Directory of the submissions (default: DB.shards beside the database).
+    #[arg(long, value_name = "DIR")]
+    pub shards: Option<PathBuf>,
+}
+
+fn shard_root(db: &Path, shards: &Option<PathBuf>) -> PathBuf {
+    shards
+        .clone()
+        .unwrap_or_else(|| slurm::default_shard_root(db))
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    std::path::absolute(p).with_context(|| format!("making {} absolute", p.display()))
+}
+
+/// The submissions under `root` whose array is still in Slurm's queue, with the queue.
+fn live_submissions(root: &Path) -> Result<Vec<(PathBuf, Submission, Vec<slurm::QueuedTask>)>> {
+    let mut out = Vec::new();
+    let subs: Vec<(PathBuf, Submission)> = shard::submissions(root)?
+        .into_iter()
+        .map(|d| Submission::load(&d).map(|s| (d, s)))
+        .collect::<Result<_, _>>()?;
+    let ids: Vec<String> = subs
+        .iter()
+        .flat_map(|(_, s)| s.array_job.iter().chain(s.merge_job.iter()).cloned())
+        .collect();
+    if ids.is_empty() {
+        return Ok(out);
+    }
+    let queue = slurm::squeue(&ids).context("asking Slurm which submissions are still queued")?;
+    for (dir, sub) in subs {
+        let mine: Vec<slurm::QueuedTask> = queue
+            .iter()
+            .filter(|t| {
+                Some(&t.job) == sub.array_job.as_ref() || Some(&t.job) == sub.merge_job.as_ref()
+            })
+            .cloned()
+            .collect();
+        if !mine.is_empty() {
+            out.push((dir, sub, mine));
+        }
+    }
+    Ok(out)
+}
+
+fn safe_name(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Runs `fbpack submit`.
+pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
+    if !a.slurm {
+        bail!("fbpack submit needs --slurm (Slurm is the cluster scheduler it submits to); `fbpack run` runs a study on this machine");
+    }
+    if a.tasks == Some(0) || a.array_limit == Some(0) || a.cpus_per_task == 0 {
+        bail!("--tasks, --array-limit and --cpus-per-task must be at least 1");
+    }
+    if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
+        bail!(
+            "--checkpoint-every must be a positive number of seconds, not {}",
+            a.checkpoint_every
+        );
+    }
+    let study = Study::load(&a.sweep)?;
+    let jobs = study.expand()?;
+    let db = absolute(&a.db)?;
+    let root = absolute(&shard_root(&a.db, &a.shards))?;
+    let fbpack =
+        std::env::current_exe().context("finding the fbpack binary to run in the tasks")?;
+    let opts = SbatchOptions {
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        array_limit: a.array_limit,
+        cpus_per_task: a.cpus_per_task,
+        checkpoint_every: a.checkpoint_every,
+        signal_seconds: a.signal_before,
+    };
+
+    // jobs held by a submission still in the queue are not submitted again
+    let live = live_submissions(&root)?;
+    let held: HashSet<String> = live
+        .iter()
+        .flat_map(|(_, s, _)| s.jobs.iter().flatten().cloned())
+        .collect();
+    for (dir, s, q) in &live {
+        eprintln!(
+            "{}: submission {} (array job {}) is still in the queue ({} tasks); its jobs are left to it",
+            s.study,
+            dir.display(),
+            s.array_job.as_deref().unwrap_or("?"),
+            q.len()
+        );
+    }
+
+    let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
+    let store = if a.dry_run {
+        Store::open_read_only(&a.db)?
+    } else {
+        let mut store = Store::open(&a.db)?;
+        store.sync_study(&study, &jobs)?;
+        store.reclaim_stale(None, 120.0)?;
+        // finished work of earlier submissions counts before the split (idempotent)
+        let (_, dirs) = merge_all(&mut store, &root, &[])?;
+        if dirs > 0 {
+            eprintln!("merged the shards of {dirs} earlier submissions first");
+        }
+        Some(store)
+    };
+    let states = match &store {
+        Some(s) => s.job_states(&ids)?,
+        None => Default::default(),
+    };
+    let todo: Vec<JobSpec> = jobs
+        .iter()
+        .filter(|j| {
+            matches!(states.get(&j.id), None | Some(JobStatus::Pending)) && !held.contains(&j.id)
+        })
+        .cloned()
+        .collect();
+    let skipped = jobs.len() - todo.len();
+    if todo.is_empty() {
+        println!(
+            "{}: nothing to submit ({} jobs: done, failed, running here, or held by a queued submission)",
+            study.name,
+            jobs.len()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let tasks = a.tasks.unwrap_or(todo.len().min(100));
+    let groups = shard::split(&todo, tasks);
+    let stamp = now();
+    let dir = root.join(format!(
+        "{}-{}-{}",
+        stamp as u64,
+        std::process::id(),
+        safe_name(&study.name)
+    ));
+    let array = slurm::array_script(&study.name, &fbpack, &dir, groups.len(), &opts);
+    let merge = slurm::merge_script(&study.name, &fbpack, &db, &dir, &opts);
+    println!(
+        "{}: {} jobs to run in {} array tasks ({} of {} not submitted: done, failed, running here or queued)",
+        study.name,
+        todo.len(),
+        groups.len(),
+        skipped,
+        jobs.len()
+    );
+    if a.dry_run {
+        for (k, g) in groups.iter().enumerate() {
+            let cost: f64 = g.iter().map(|j| j.params.cost()).sum();
+            println!("task {k}: {} jobs, cost {cost:.3e}", g.len());
+            for j in g {
+                println!("  {}  {}", j.short_id(), describe(j));
+            }
+        }
+        println!("\n# {}/fbpack.sbatch\n{array}", dir.display());
+        if !a.no_merge_job {
+            println!(
+                "# {}/merge.sbatch (sbatch --dependency=afterany:<array job>)\n{merge}",
+                dir.display()
+            );
+        }
+        println!("dry run: nothing was written or submitted");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let store = store.expect("opened above");
+    std::fs::create_dir_all(dir.join("logs"))
+        .with_context(|| format!("creating {}", dir.display()))?;
+    shard::create_shards(&store, &study, &groups, &dir)?;
+    let mut sub = Submission {
+        study: study.name.clone(),
+        db: db.clone(),
+        tasks: groups.len(),
+        jobs: groups
+            .iter()
+            .map(|g| g.iter().map(|j| j.id.clone()).collect())
+            .collect(),
+        created_at: stamp,
+        array_job: None,
+        merge_job: None,
+    };
+    sub.save(&dir)?;
+    let array_path = dir.join("fbpack.sbatch");
+    let merge_path = dir.join("merge.sbatch");
+    std::fs::write(&array_path, &array)
+        .with_context(|| format!("writing {}", array_path.display()))?;
+    std::fs::write(&merge_path, &merge)
+        .with_context(|| format!("writing {}", merge_path.display()))?;
+    let id = slurm::sbatch(&array_path, &[]).context("submitting the job array")?;
+    sub.array_job = Some(id.clone());
+    sub.save(&dir)?;
+    println!(
+        "submitted array job {id} ({} tasks): {}",
+        groups.len(),
+        dir.display()
+    );
+    if !a.no_merge_job {
+        let m = slurm::sbatch(&merge_path, &[format!("--dependency=afterany:{id}")])
+            .context("submitting the merge job")?;
+        sub.merge_job = Some(m.clone());
+        sub.save(&dir)?;
+        println!(
+            "submitted merge job {m} (after every task of {id}); `fbpack status` shows the tasks"
+        );
+    } else {
+        println!(
+            "when the tasks are done: fbpack merge --db {}",
+            slurm::shell_quote(&a.db.display().to_string())
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Merges the given submission directories (or every one under `root`); returns the
+/// summed report and how many directories it merged.
+fn merge_all(store: &mut Store, root: &Path, only: &[PathBuf]) -> Result<(MergeReport, usize)> {
+    let dirs = if only.is_empty() {
+        shard::submissions(root)?
+    } else {
+        only.to_vec()
+    };
+    let mut total = MergeReport::default();
+    for d in &dirs {
+        let (r, _) = shard::merge_submission(store, d)
+            .with_context(|| format!("merging submission {}", d.display()))?;
+        total.add(&r);
+    }
+    Ok((total, dirs.len()))
+}
+
+/// Runs `fbpack merge`.
+pub fn merge(a: MergeArgs) -> Result<ExitCode> {
+    let root = shard_root(&a.db, &a.shards);
+    let mut store = Store::open_existing(&a.db)?;
+    let dirs = if a.submission.is_empty() {
+        shard::submissions(&root)?
+    } else {
+        a.submission.clone()
+    };
+    if dirs.is_empty() {
+        println!("no submissions under {}", root.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut total = MergeReport::default();
+    for d in &dirs {
+        let (r, each) = shard::merge_submission(&mut store, d)
+            .with_context(|| format!("merging submission {}", d.display()))?;
+        for (path, r) in &each {
+            println!(
+                "{}: {} new results, {} already merged, {} checkpoints, {} failed, {} unfinished",
+                path.display(),
+                r.results,
+                r.already_done,
+                r.checkpoints,
+                r.failed,
+                r.unfinished
+            );
+        }
+        total.add(&r);
+    }
+    println!(
+        "merged {} submissions into {}: {} new results, {} already merged, {} checkpoints carried, {} failures carried, {} unfinished{}",
+        dirs.len(),
+        a.db.display(),
+        total.results,
+        total.already_done,
+        total.checkpoints,
+        total.failed,
+        total.unfinished,
+        if total.changed() { "" } else { " (nothing changed)" }
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `fbpack worker`: the pool on one shard until its jobs are done, or until SIGUSR1
+/// (Slurm's warning before the time limit), SIGTERM or SIGINT — then every running job is
+/// checkpointed into the shard and the worker exits 0.
+pub fn worker(a: WorkerArgs) -> Result<ExitCode> {
+    let (i, m) = a
+        .shard
+        .split_once('/')
+        .and_then(|(i, m)| {
+            Some((
+                i.trim().parse::<usize>().ok()?,
+                m.trim().parse::<usize>().ok()?,
+            ))
+        })
+        .with_context(|| format!("--shard {}: expected I/M, e.g. 3/16", a.shard))?;
+    if i >= m {
+        bail!(
+            "--shard {}: the task index must be below the task count",
+            a.shard
+        );
+    }
+    if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
+        bail!(
+            "--checkpoint-every must be a positive number of seconds, not {}",
+            a.checkpoint_every
+        );
+    }
+    let sub = Submission::load(&a.shard_dir)?;
+    if sub.tasks != m {
+        bail!(
+            "--shard {}: the submission in {} has {} tasks, not {m}",
+            a.shard,
+            a.shard_dir.display(),
+            sub.tasks
+        );
+    }
+    let path = shard::shard_path(&a.shard_dir, i);
+    let mut store = Store::open_existing(&path)?;
+    let study = store.study_id(&sub.study)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [
+        signal_hook::consts::SIGUSR1,
+        signal_hook::consts::SIGTERM,
+        signal_hook::consts::SIGINT,
+    ] {
+        signal_hook::flag::register(sig, Arc::clone(&stop))
+            .with_context(|| format!("installing the handler of signal {sig}"))?;
+    }
+    let workers = a
+        .jobs
+        .or_else(|| std::env::var("SLURM_CPUS_PER_TASK").ok()?.parse().ok())
+        .unwrap_or_else(pool::default_workers)
+        .max(1);
+    let opts = PoolOptions {
+        workers,
+        checkpoint_every: Duration::from_secs_f64(a.checkpoint_every),
+        ..PoolOptions::default()
+    };
+    eprintln!(
+        "fbpack worker: task {i}/{m} of study `{}`, shard {}, {workers} workers",
+        sub.study,
+        path.display()
+    );
+    let summary = pool::run(&mut store, study, &opts, &stop, &mut |e| match e {
+        Event::Started {
+            job,
+            attempt,
+            resumed_from,
+        } => eprintln!(
+            "started {} (attempt {attempt}{}): {}",
+            job.short_id(),
+            resumed_from.map_or(String::new(), |it| format!(", from iteration {it}")),
+            describe(&job)
+        ),
+        Event::Finished {
+            job,
+            phi,
+            cpu_seconds,
+            ..
+        } => eprintln!(
+            "finished {}: phi = {phi}, {cpu_seconds:.1} CPU s",
+            job.short_id()
+        ),
+        Event::Failed { job, error } => eprintln!("failed {}: {error}", job.short_id()),
+        Event::Released { job, iteration } => {
+            eprintln!("checkpointed {} at iteration {iteration}", job.short_id())
+        }
+        Event::Lost { job } => eprintln!("lost {} to another runner", job.short_id()),
+    })?;
+    eprintln!(
+        "fbpack worker: task {i}/{m}: {} finished, {} failed, {} checkpointed{}",
+        summary.finished,
+        summary.failed,
+        summary.released,
+        if summary.stopped || stop.load(Ordering::SeqCst) {
+            " (stopped by a signal: submit again to resume)"
+        } else {
+            ""
+        }
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The Slurm part of `fbpack status`: the array tasks of the submissions still queued, as
+/// squeue reports them. Prints nothing when there are no submissions; a failing squeue is
+/// reported, not an error (status works without Slurm).
+pub fn print_slurm(db: &Path) {
+    let root = slurm::default_shard_root(db);
+    let subs = match shard::submissions(&root) {
+        Ok(s) if !s.is_empty() => s,
+        _ => return,
+    };
+    println!("\nslurm submissions ({}):", root.display());
+    let live = match live_submissions(&root) {
+        Ok(l) => l,
+        Err(e) => {
+            println!("  cannot ask Slurm: {e:#}");
+            return;
+        }
+    };
+    for d in &subs {
+        let Ok(s) = Submission::load(d) else { continue };
+        let name = d
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        let queued = live.iter().find(|(ld, _, _)| ld == d);
+        println!(
+            "  {name}: study {}, {} tasks, array job {}, merge job {}: {}",
+            s.study,
+            s.tasks,
+            s.array_job.as_deref().unwrap_or("-"),
+            s.merge_job.as_deref().unwrap_or("-"),
+            if queued.is_some() {
+                "in the queue"
+            } else {
+                "no longer queued (`fbpack merge` folds it in)"
+            }
+        );
+        if let Some((_, _, q)) = queued {
+            println!(
+                "    {:<10}  {:<6}  {:<11}  {:>10}  {:>10}  nodes / reason",
+                "job", "task", "state", "time", "limit"
+            );
+            for t in q {
+                println!(
+                    "    {:<10}  {:<6}  {:<11}  {:>10}  {:>10}  {}",
+                    t.job,
+                    t.task.as_deref().unwrap_or("-"),
+                    t.state,
+                    t.time,
+                    t.limit,
+                    t.reason
+                );
+            }
+        }
+    }
+}
