@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cost;
 mod export;
 mod figure;
 mod pack;
@@ -39,8 +40,13 @@ enum Command {
     Export(export::ExportArgs),
     /// Requeue failed jobs (then `fbpack run` the sweep file again).
     Retry(status::RetryArgs),
-    /// Draw one of the paper's figures (fig2 … fig5) as SVG or PNG from aggregated rows.
+    /// Draw one of the paper's figures (fig2 … fig5), or `cost` (error against CPU time),
+    /// as SVG or PNG from aggregated rows.
     Plot(plot::PlotArgs),
+    /// What accuracy costs in time: phi ± se, bias against the slowest setting, CPU
+    /// seconds per packing and the front, per (N, n_tau); with --target-se and
+    /// --target-bias, the cheapest (N, n_tau, replicas) that meets them.
+    Cost(cost::CostArgs),
     /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed.
     Render(render::RenderArgs),
     /// Run a study on a Slurm cluster: the jobs not done become a job array, one SQLite
@@ -67,6 +73,7 @@ fn main() -> ExitCode {
         Command::Submit(args) => submit::submit(args),
         Command::Worker(args) => submit::worker(args),
         Command::Merge(args) => submit::merge(args),
+        Command::Cost(args) => cost::run(args),
     };
     match result {
         Ok(code) => code,
