@@ -368,7 +368,7 @@ pub enum ParamError {
     #[error("the scene has no particles: give at least one species")]
     NoSpecies,
     /// A parameter is NaN or infinite.
-    #[error("{param} = {value} is not a finite number")]
+    #[error("{param} = {value:?} is not a finite number")]
     NonFinite {
         /// Parameter name.
         param: String,
@@ -376,7 +376,7 @@ pub enum ParamError {
         value: f64,
     },
     /// A parameter lies outside its range.
-    #[error("{param} = {value} is out of range: it must be {expected}")]
+    #[error("{param} = {value:?} is out of range: it must be {expected}")]
     OutOfRange {
         /// Parameter name.
         param: String,

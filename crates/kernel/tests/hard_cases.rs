@@ -1061,10 +1061,10 @@ fn absurd_input_is_refused_with_a_message() {
             Box::new(|p| p.species[0].gamma = 1e3),
             "shorter than half the box",
         ),
-        // the volume overflows: refused (as a box too small), not stored as an infinite box
+        // the volume overflows: refused by name, not stored as an infinite box
         (
             Box::new(|p| p.species[0].diameter = 1e300),
-            "shorter than half the box",
+            "species diameters = 1e300 is out of range",
         ),
     ];
     for (edit, want) in cases {
