@@ -432,10 +432,8 @@ fn plot_and_render_read_a_study_from_the_database() {
         "{texts:?}"
     );
     assert!(texts.iter().any(|t| t.contains("N = 200")), "{texts:?}");
-    assert_eq!(
-        filled_circles(&std::fs::read_to_string(&svg).unwrap()) >= 2,
-        true
-    );
+    let markers = filled_circles(&std::fs::read_to_string(&svg).unwrap());
+    assert!(markers >= 2, "{markers} point markers");
     // a study that is not there: refused, naming the ones that are
     let out = fbpack(&[
         "plot",
