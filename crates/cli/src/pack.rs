@@ -48,7 +48,11 @@ pub struct PackArgs {
     #[arg(long = "growth-iter", default_value_t = 200)]
     pub growth_iter: u64,
     /// Growth phase: stop when the growth factor falls below this.
-    #[arg(long = "growth-tol", default_value_t = 1e-4, allow_hyphen_values = true)]
+    #[arg(
+        long = "growth-tol",
+        default_value_t = 1e-4,
+        allow_hyphen_values = true
+    )]
     pub growth_tol: f64,
     /// Write the final packing as JSON: {"box", "phi", "nematic_s", "particles": [{"center", "axis", "diameter", "length"}]}.
     #[arg(long)]
@@ -70,12 +74,18 @@ pub fn params(a: &PackArgs) -> Params {
     p.eps = a.eps;
     p.eps_r = a.eps_r;
     p.n_tau = a.n_tau;
-    p.growth = Growth { g0: a.growth_g0, max_iter: a.growth_iter, tol: a.growth_tol };
+    p.growth = Growth {
+        g0: a.growth_g0,
+        max_iter: a.growth_iter,
+        tol: a.growth_tol,
+    };
     p.eta0 = match a.eta0 {
         Some(e) => e,
         None => fbpack_kernel::scene::auto_eta0(&p.species),
     };
-    p.max_iter = a.max_iter.unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(a.n_tau));
+    p.max_iter = a
+        .max_iter
+        .unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(a.n_tau));
     p
 }
 
@@ -90,7 +100,10 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     let progress = loop {
         let pr = packer.step(500);
         if interactive {
-            eprint!("\riteration {:>9}  eta_nom {:.5}  eta_act {:.5}  {:?}   ", pr.iteration, pr.eta_nom, pr.eta_act, pr.state);
+            eprint!(
+                "\riteration {:>9}  eta_nom {:.5}  eta_act {:.5}  {:?}   ",
+                pr.iteration, pr.eta_nom, pr.eta_act, pr.state
+            );
         }
         if pr.state.is_finished() {
             break pr;
@@ -110,7 +123,10 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     println!("wall_seconds {wall:.3}");
     let Some(packing) = packer.packing() else {
         println!("phi         -");
-        eprintln!("error: no packing: the run stopped at the iteration limit ({}) before converging", progress.iteration);
+        eprintln!(
+            "error: no packing: the run stopped at the iteration limit ({}) before converging",
+            progress.iteration
+        );
         return Ok(ExitCode::from(2));
     };
     println!("phi         {:.6}", packing.phi);
@@ -125,10 +141,12 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         println!("check       no overlaps (all pairs)");
     }
     if let Some(path) = &a.out {
-        write_atomic(path, &packing_json(&packing)?).with_context(|| format!("writing {}", path.display()))?;
+        write_atomic(path, &packing_json(&packing)?)
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some(path) = &a.xyz {
-        write_atomic(path, packing_xyz(&packing).as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+        write_atomic(path, packing_xyz(&packing).as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -177,7 +195,19 @@ pub fn packing_xyz(p: &Packing) -> String {
         };
         s.push_str(&format!(
             "S{} {} {} {} {} {} {} {} {} {} {} {} {}\n",
-            q.species, q.center[0], q.center[1], q.center[2], x, y, z, q.diameter, q.length, qx, qy, qz, qw
+            q.species,
+            q.center[0],
+            q.center[1],
+            q.center[2],
+            x,
+            y,
+            z,
+            q.diameter,
+            q.length,
+            qx,
+            qy,
+            qz,
+            qw
         ));
     }
     s
@@ -185,7 +215,10 @@ pub fn packing_xyz(p: &Packing) -> String {
 
 /// Writes a file through a temporary sibling and a rename: never half-written.
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
     {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;

@@ -164,7 +164,11 @@ pub fn run(
     let abort = AtomicBool::new(false);
     let workers = opts.workers.max(1);
     let busy = AtomicUsize::new(0);
-    let tail = Tail { workers, busy: &busy, enabled: opts.tail_threads };
+    let tail = Tail {
+        workers,
+        busy: &busy,
+        enabled: opts.tail_threads,
+    };
     let result = std::thread::scope(|s| {
         let (job_tx, job_rx) = unbounded::<Claim>();
         let (msg_tx, msg_rx) = unbounded::<Msg>();
@@ -398,12 +402,13 @@ fn worker(
         tail.busy.fetch_add(1, Ordering::SeqCst);
         let id = claim.job.id.clone();
         let stopped = || stop.load(Ordering::SeqCst) || abort.load(Ordering::SeqCst);
-        let msg =
-            std::panic::catch_unwind(AssertUnwindSafe(|| run_job(&claim, &msgs, &stopped, every, tail)))
-                .unwrap_or_else(|payload| Msg::Failed {
-                    id,
-                    error: format!("panicked: {}", panic_message(&*payload)),
-                });
+        let msg = std::panic::catch_unwind(AssertUnwindSafe(|| {
+            run_job(&claim, &msgs, &stopped, every, tail)
+        }))
+        .unwrap_or_else(|payload| Msg::Failed {
+            id,
+            error: format!("panicked: {}", panic_message(&*payload)),
+        });
         tail.busy.fetch_sub(1, Ordering::SeqCst);
         if msgs.send(msg).is_err() {
             return;
