@@ -37,12 +37,12 @@ pub struct RunArgs {
     /// No progress bar and no final table (errors and failures are still printed).
     #[arg(long, short)]
     pub quiet: bool,
-    /// Keep every job on one thread, also on the tail of a study. By default, when fewer
-    /// jobs run than there are workers, a job uses the idle workers' threads inside its
-    /// iterations (results are bit-identical either way; CPU seconds then count the job's
-    /// main thread only).
+    /// On the tail of a study (fewer jobs running than workers), let a job use the idle
+    /// workers' threads inside its iterations. Results are bit-identical either way; CPU
+    /// seconds then count the job's main thread only. Off by default: on 2 cores it was
+    /// measured slower than one thread (docs/PERFORMANCE.md).
     #[arg(long)]
-    pub no_tail_threads: bool,
+    pub tail_threads: bool,
 }
 
 static STOP: AtomicBool = AtomicBool::new(false);
@@ -137,7 +137,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let opts = PoolOptions {
         workers,
         checkpoint_every: Duration::from_secs_f64(a.checkpoint_every),
-        tail_threads: !a.no_tail_threads,
+        tail_threads: a.tail_threads,
         ..PoolOptions::default()
     };
     let t0 = Instant::now();

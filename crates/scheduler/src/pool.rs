@@ -38,7 +38,8 @@ pub struct PoolOptions {
     pub stale_after: Duration,
     /// When fewer jobs run than there are workers (the tail of a study), a job uses the
     /// idle workers' share of threads inside its iterations. Results are bit-identical
-    /// for any number of threads (`Packer::set_threads`).
+    /// for any number of threads (`Packer::set_threads`). Off by default: on 2 cores the
+    /// parallel pair loop was measured slower than one thread (docs/PERFORMANCE.md).
     pub tail_threads: bool,
 }
 
@@ -49,7 +50,7 @@ impl Default for PoolOptions {
             checkpoint_every: Duration::from_secs(30),
             heartbeat_every: Duration::from_secs(2),
             stale_after: Duration::from_secs(120),
-            tail_threads: true,
+            tail_threads: false,
         }
     }
 }
