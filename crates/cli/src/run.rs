@@ -43,6 +43,10 @@ pub struct RunArgs {
     /// measured slower than one thread (docs/PERFORMANCE.md).
     #[arg(long)]
     pub tail_threads: bool,
+    /// Check every finished packing over all N(N-1)/2 pairs as well (O(N^2): slow for
+    /// large N), besides the neighbour-list check every packing gets before it is stored.
+    #[arg(long)]
+    pub check_all_pairs: bool,
 }
 
 static STOP: AtomicBool = AtomicBool::new(false);
@@ -138,6 +142,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         workers,
         checkpoint_every: Duration::from_secs_f64(a.checkpoint_every),
         tail_threads: a.tail_threads,
+        all_pairs_check: a.check_all_pairs,
         ..PoolOptions::default()
     };
     let t0 = Instant::now();

@@ -41,6 +41,9 @@ pub struct PoolOptions {
     /// for any number of threads (`Packer::set_threads`). Off by default: on 2 cores the
     /// parallel pair loop was measured slower than one thread (docs/PERFORMANCE.md).
     pub tail_threads: bool,
+    /// Also check every finished packing over all N(N−1)/2 pairs (O(N²)), besides the
+    /// neighbour-list check every packing gets. Always on in debug builds.
+    pub all_pairs_check: bool,
 }
 
 impl Default for PoolOptions {
@@ -51,6 +54,7 @@ impl Default for PoolOptions {
             heartbeat_every: Duration::from_secs(2),
             stale_after: Duration::from_secs(120),
             tail_threads: false,
+            all_pairs_check: false,
         }
     }
 }
@@ -178,9 +182,12 @@ pub fn run(
             let msg_tx = msg_tx.clone();
             let (stop, abort) = (&*stop, &abort);
             let every = opts.checkpoint_every;
+            let all_pairs = opts.all_pairs_check || cfg!(debug_assertions);
             std::thread::Builder::new()
                 .name(format!("fbpack-worker-{k}"))
-                .spawn_scoped(s, move || worker(job_rx, msg_tx, stop, abort, every, tail))
+                .spawn_scoped(s, move || {
+                    worker(job_rx, msg_tx, stop, abort, every, tail, all_pairs)
+                })
                 .expect("spawning a worker thread");
         }
         drop(msg_tx);
@@ -398,13 +405,14 @@ fn worker(
     abort: &AtomicBool,
     every: Duration,
     tail: Tail,
+    all_pairs: bool,
 ) {
     for claim in jobs {
         tail.busy.fetch_add(1, Ordering::SeqCst);
         let id = claim.job.id.clone();
         let stopped = || stop.load(Ordering::SeqCst) || abort.load(Ordering::SeqCst);
         let msg = std::panic::catch_unwind(AssertUnwindSafe(|| {
-            run_job(&claim, &msgs, &stopped, every, tail)
+            run_job(&claim, &msgs, &stopped, every, tail, all_pairs)
         }))
         .unwrap_or_else(|payload| Msg::Failed {
             id,
@@ -439,6 +447,7 @@ fn run_job(
     stopped: &dyn Fn() -> bool,
     every: Duration,
     tail: Tail,
+    all_pairs: bool,
 ) -> Msg {
     let id = claim.job.id.clone();
     let params = &claim.job.params;
@@ -535,6 +544,13 @@ fn run_job(
     }
     if let Some(o) = fbpack_kernel::check::find_overlap(&packing, 1e-9) {
         return fail(format!("the final packing has an overlap: {o}"));
+    }
+    if all_pairs {
+        if let Some(o) = fbpack_kernel::check::find_overlap_brute_force(&packing, 1e-9) {
+            return fail(format!(
+                "the final packing has an overlap (all-pairs check): {o}"
+            ));
+        }
     }
     Msg::Finished {
         id,
