@@ -183,7 +183,20 @@ pub struct Packer {
     du: Vec<Vector3<f64>>,
     threads: usize,
     pool: Option<ThreadPool>,
-    pair_out: Vec<Option<PairOut>>,
+    pair_buf: PairBuf,
+}
+
+/// Flags of [`PairBuf::flags`].
+const PAIR_HIT: u8 = 1;
+const PAIR_TI: u8 = 2;
+const PAIR_TJ: u8 = 4;
+
+/// Per-pair contributions of the parallel pair loop.
+#[derive(Clone, Debug, Default)]
+struct PairBuf {
+    flags: Vec<u8>,
+    push: Vec<[Vector3<f64>; 2]>,
+    turn: Vec<[Vector3<f64>; 2]>,
 }
 
 /// Which effects a pair loop simulates (see [`Packer::loop_kind`]).
@@ -377,7 +390,7 @@ impl Packer {
             du: Vec::new(),
             threads: 1,
             pool: None,
-            pair_out: Vec::new(),
+            pair_buf: PairBuf::default(),
         }
     }
 
@@ -881,67 +894,108 @@ impl Packer {
         k: &PairConsts,
     ) -> (f64, bool) {
         use rayon::prelude::*;
-        const CHUNK: usize = 1024;
+        const CHUNK: usize = 2048;
         let threads = self.threads;
         let pool =
             std::sync::Arc::clone(&self.pool.get_or_insert_with(|| ThreadPool::new(threads)).0);
         self.list.ensure_transpose(self.pos.len());
         let npairs = self.list.pairs.len();
-        let mut outs = std::mem::take(&mut self.pair_out);
-        outs.clear();
-        outs.resize(npairs, None);
+        // Compact per-pair buffers, overwritten every iteration where they matter: the
+        // flags always, the vectors when flagged (no clearing pass).
+        let mut buf = std::mem::take(&mut self.pair_buf);
+        buf.flags.resize(npairs, 0);
+        buf.push.resize(npairs, [Vector3::zeros(); 2]);
+        if ROT {
+            buf.turn.resize(npairs, [Vector3::zeros(); 2]);
+        }
         let this = &*self;
         let rho = k.rho;
-        let (rho_min, any) = pool.install(|| {
-            outs.par_chunks_mut(CHUNK)
-                .zip(this.list.pairs.par_chunks(CHUNK))
-                .map(|(o, p)| {
-                    let mut m = rho;
-                    let mut any = false;
-                    for (slot, &(i, j)) in o.iter_mut().zip(p) {
-                        *slot = this.pair::<RODS, POLY, ROT>(k, i as usize, j as usize, m);
-                        if let Some(x) = slot {
-                            any = true;
-                            m = m.min(x.scale);
+        let fill = |fl: &mut [u8],
+                    pu: &mut [[Vector3<f64>; 2]],
+                    mut tu: Option<&mut [[Vector3<f64>; 2]]>,
+                    pa: &[(u32, u32)]| {
+            let mut m = rho;
+            let mut any = false;
+            for (q, &(i, j)) in pa.iter().enumerate() {
+                match this.pair::<RODS, POLY, ROT>(k, i as usize, j as usize, m) {
+                    None => fl[q] = 0,
+                    Some(o) => {
+                        any = true;
+                        m = m.min(o.scale);
+                        pu[q] = [o.fi, o.fj];
+                        let mut f = PAIR_HIT;
+                        if let Some(tu) = tu.as_deref_mut() {
+                            if let Some(t) = o.ti {
+                                tu[q][0] = t;
+                                f |= PAIR_TI;
+                            }
+                            if let Some(t) = o.tj {
+                                tu[q][1] = t;
+                                f |= PAIR_TJ;
+                            }
                         }
+                        fl[q] = f;
                     }
-                    (m, any)
-                })
-                .reduce(|| (rho, false), |a, b| (a.0.min(b.0), a.1 || b.1))
-        });
+                }
+            }
+            (m, any)
+        };
+        let (rho_min, any) = {
+            let PairBuf { flags, push, turn } = &mut buf;
+            let pairs = &this.list.pairs;
+            pool.install(|| {
+                let reduce = |a: (f64, bool), b: (f64, bool)| (a.0.min(b.0), a.1 || b.1);
+                if ROT {
+                    flags
+                        .par_chunks_mut(CHUNK)
+                        .zip(push.par_chunks_mut(CHUNK))
+                        .zip(turn.par_chunks_mut(CHUNK))
+                        .zip(pairs.par_chunks(CHUNK))
+                        .map(|(((fl, pu), tu), pa)| fill(fl, pu, Some(tu), pa))
+                        .reduce(|| (rho, false), reduce)
+                } else {
+                    flags
+                        .par_chunks_mut(CHUNK)
+                        .zip(push.par_chunks_mut(CHUNK))
+                        .zip(pairs.par_chunks(CHUNK))
+                        .map(|((fl, pu), pa)| fill(fl, pu, None, pa))
+                        .reduce(|| (rho, false), reduce)
+                }
+            })
+        };
         let list = &self.list;
-        let outs_ref = &outs;
+        let b = &buf;
         let dr = &mut self.dr;
         let du = &mut self.du;
         pool.install(|| {
             dr.par_iter_mut().enumerate().for_each(|(p, dr)| {
                 for &q in list.as_second(p) {
-                    if let Some(o) = &outs_ref[q as usize] {
-                        *dr += o.fj;
+                    if b.flags[q as usize] & PAIR_HIT != 0 {
+                        *dr += b.push[q as usize][1];
                     }
                 }
                 for q in list.first_range(p) {
-                    if let Some(o) = &outs_ref[q] {
-                        *dr += o.fi;
+                    if b.flags[q] & PAIR_HIT != 0 {
+                        *dr += b.push[q][0];
                     }
                 }
             });
             if ROT {
                 du.par_iter_mut().enumerate().for_each(|(p, du)| {
                     for &q in list.as_second(p) {
-                        if let Some(Some(t)) = outs_ref[q as usize].as_ref().map(|o| o.tj) {
-                            *du += t;
+                        if b.flags[q as usize] & PAIR_TJ != 0 {
+                            *du += b.turn[q as usize][1];
                         }
                     }
                     for q in list.first_range(p) {
-                        if let Some(Some(t)) = outs_ref[q].as_ref().map(|o| o.ti) {
-                            *du += t;
+                        if b.flags[q] & PAIR_TI != 0 {
+                            *du += b.turn[q][0];
                         }
                     }
                 });
             }
         });
-        self.pair_out = outs;
+        self.pair_buf = buf;
         (rho_min, any)
     }
 
