@@ -69,17 +69,20 @@ pub fn describe(j: &JobSpec) -> String {
     s
 }
 
+/// `--checkpoint-every` must be a positive, finite number of seconds (run and worker).
+pub fn check_checkpoint_every(seconds: f64) -> Result<()> {
+    if !(seconds.is_finite() && seconds > 0.0) {
+        bail!("--checkpoint-every must be a positive number of seconds, not {seconds}");
+    }
+    Ok(())
+}
+
 /// Runs `fbpack run`.
 pub fn run(a: RunArgs) -> Result<ExitCode> {
     if a.jobs == Some(0) {
         bail!("--jobs must be at least 1");
     }
-    if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
-        bail!(
-            "--checkpoint-every must be a positive number of seconds, not {}",
-            a.checkpoint_every
-        );
-    }
+    check_checkpoint_every(a.checkpoint_every)?;
     // everything about the file is checked before the database is touched
     let study = Study::load(&a.sweep)?;
     let jobs = study.expand()?;

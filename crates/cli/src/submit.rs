@@ -162,12 +162,7 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
     if a.tasks == Some(0) || a.array_limit == Some(0) || a.cpus_per_task == 0 {
         bail!("--tasks, --array-limit and --cpus-per-task must be at least 1");
     }
-    if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
-        bail!(
-            "--checkpoint-every must be a positive number of seconds, not {}",
-            a.checkpoint_every
-        );
-    }
+    crate::run::check_checkpoint_every(a.checkpoint_every)?;
     let study = Study::load(&a.sweep)?;
     let jobs = study.expand()?;
     let db = absolute(&a.db)?;
@@ -399,12 +394,7 @@ pub fn worker(a: WorkerArgs) -> Result<ExitCode> {
             a.shard
         );
     }
-    if !(a.checkpoint_every.is_finite() && a.checkpoint_every > 0.0) {
-        bail!(
-            "--checkpoint-every must be a positive number of seconds, not {}",
-            a.checkpoint_every
-        );
-    }
+    crate::run::check_checkpoint_every(a.checkpoint_every)?;
     let sub = Submission::load(&a.shard_dir)?;
     if sub.tasks != m {
         bail!(

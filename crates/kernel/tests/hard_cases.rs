@@ -17,7 +17,7 @@
 //! parry's is therefore a kernel error; a case where parry's exceeds the kernel's is checked
 //! against the brute-force minimum instead.
 //!
-//! The γ = 80, N = 15 000 packing is `#[ignore]`d (long): `scripts/long-tests` runs it.
+//! The γ = 80, N = 15 000 packing is ignored by default (long): `scripts/long-tests` runs it.
 
 use fbpack_kernel::check::{all_finite, find_overlap, find_overlap_brute_force};
 use fbpack_kernel::distance::shaft_shaft;
