@@ -163,6 +163,8 @@ pub struct Packer {
     seed: u64,
     d_ref: Vec<f64>,
     l_ref: Vec<f64>,
+    /// `d/l = 1/γ` per particle (0 for spheres): the torque arm `s/l` times `d`.
+    d_over_l: Vec<f64>,
     species: Vec<usize>,
     vfrac: f64,
     pos: Vec<Vector3<f64>>,
@@ -184,6 +186,40 @@ pub struct Packer {
     threads: usize,
     pool: Option<ThreadPool>,
     pair_buf: PairBuf,
+    /// Overlapping rod pairs whose contact scale may set `ρ_in` (see [`Packer::rho_in_of`]).
+    cands: Vec<Candidate>,
+}
+
+/// An overlapping rod pair: its squared shaft distance and contact diameter `σ` at
+/// `ρ_out`, from which [`Packer::rho_in_of`] forms the bracket of its contact scale.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    dist2: f64,
+    sigma: f64,
+    i: u32,
+    j: u32,
+}
+
+impl Candidate {
+    /// `dist²/σ²`: orders the pairs by their contact-scale bound `lo = ρ √q` (up to
+    /// rounding, which [`Packer::rho_in_of`] allows for).
+    #[inline]
+    fn q(&self) -> f64 {
+        self.dist2 / (self.sigma * self.sigma)
+    }
+
+    /// The proven non-overlapping scale `lo = dist / σ_ref`, `σ_ref = σ/ρ`.
+    #[inline]
+    fn lo(&self, rho: f64) -> f64 {
+        self.dist2.sqrt() / (self.sigma / rho)
+    }
+
+    /// A value [`Packer::contact_scale`] never goes below (it may step one part in 10¹²
+    /// under `lo` when rounding puts `lo` itself inside the overlap).
+    #[inline]
+    fn floor(&self, rho: f64) -> f64 {
+        self.lo(rho) * (1.0 - 1e-12)
+    }
 }
 
 /// Flags of [`PairBuf::flags`].
@@ -264,10 +300,12 @@ impl PairConsts {
 }
 
 /// One overlapping pair's contribution: pushes on `i` and `j`, axis changes, and the
-/// scale at which it just touches (∞ when the search was pruned).
+/// scale at which it just touches: exact for spheres; for rods ∞, with the pair's
+/// bracket in `cand` (searched after the loop, see [`Packer::rho_in_of`]).
 #[derive(Clone, Copy, Debug)]
 struct PairOut {
     scale: f64,
+    cand: Option<(f64, f64)>,
     fi: Vector3<f64>,
     fj: Vector3<f64>,
     ti: Option<Vector3<f64>>,
@@ -353,12 +391,14 @@ impl Packer {
         let n = scene.n;
         let mut d_ref = Vec::with_capacity(n);
         let mut l_ref = Vec::with_capacity(n);
+        let mut d_over_l = Vec::with_capacity(n);
         let mut species = Vec::with_capacity(n);
         let mut volume = 0.0;
         for (k, s) in scene.params.species.iter().enumerate() {
             for _ in 0..s.count {
                 d_ref.push(s.diameter);
                 l_ref.push(s.gamma * s.diameter);
+                d_over_l.push(if s.gamma > 0.0 { 1.0 / s.gamma } else { 0.0 });
                 species.push(k);
             }
             volume += s.count as f64 * s.volume();
@@ -371,6 +411,7 @@ impl Packer {
             seed,
             d_ref,
             l_ref,
+            d_over_l,
             species,
             vfrac,
             pos,
@@ -391,6 +432,7 @@ impl Packer {
             threads: 1,
             pool: None,
             pair_buf: PairBuf::default(),
+            cands: Vec::new(),
         }
     }
 
@@ -731,11 +773,21 @@ impl Packer {
             // path reproduces particle by particle.
             let mut rho_min = rho;
             let mut any = false;
+            let mut cands = std::mem::take(&mut self.cands);
+            cands.clear();
             for &(i, j) in &self.list.pairs {
                 let (i, j) = (i as usize, j as usize);
-                if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j, rho_min) {
+                if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j) {
                     any = true;
                     rho_min = rho_min.min(o.scale);
+                    if let Some((dist2, sigma)) = o.cand {
+                        cands.push(Candidate {
+                            dist2,
+                            sigma,
+                            i: i as u32,
+                            j: j as u32,
+                        });
+                    }
                     self.dr[i] += o.fi;
                     self.dr[j] += o.fj;
                     if ROT {
@@ -748,6 +800,10 @@ impl Packer {
                     }
                 }
             }
+            if RODS {
+                rho_min = self.rho_in_of(&mut cands, rho_min);
+            }
+            self.cands = cands;
             (rho_min, any)
         };
         self.rho_in = rho_min;
@@ -772,18 +828,18 @@ impl Packer {
         false
     }
 
-    /// The push, torques and contact scale of one pair, `None` when it does not overlap
-    /// at `ρ_out`. `rho_min` only prunes the contact-scale search (a pair whose lower
-    /// bound is already above it cannot lower the minimum), so the minimum over pairs
-    /// does not depend on the order they are visited.
+    /// The push, torques and contact scale (spheres) or contact-scale bracket (rods) of
+    /// one pair, `None` when it does not overlap at `ρ_out`.
     #[inline(always)]
     fn pair<const RODS: bool, const POLY: bool, const ROT: bool>(
         &self,
         k: &PairConsts,
         i: usize,
         j: usize,
-        rho_min: f64,
     ) -> Option<PairOut> {
+        if RODS {
+            return self.rod_pair::<POLY, ROT>(k, i, j);
+        }
         let rho = k.rho;
         let r = minimum_image_inside(self.pos[j] - self.pos[i], k.box_len);
         let (sigma, sigma2) = if POLY {
@@ -792,58 +848,16 @@ impl Packer {
         } else {
             (k.d_mono, k.d_mono2)
         };
-        let dist2;
-        let dir;
-        let mut arms = (0.0, 0.0);
-        let mut scale = f64::INFINITY;
-        if RODS {
-            let ext = 0.5 * (self.len[i] + self.len[j]) + sigma;
-            if r.norm_squared() >= ext * ext {
-                return None;
-            }
-            let c = shaft_shaft(
-                r,
-                self.axis[i],
-                0.5 * self.len[i],
-                self.axis[j],
-                0.5 * self.len[j],
-            );
-            if c.dist2 >= sigma2 {
-                return None;
-            }
-            dist2 = c.dist2;
-            let n2 = c.delta.norm_squared();
-            dir = if n2 > 1e-24 * sigma2 {
-                c.delta / n2.sqrt()
-            } else {
-                let w = self.axis[i].cross(&self.axis[j]);
-                let w2 = w.norm_squared();
-                if w2 > 1e-20 {
-                    w / w2.sqrt()
-                } else {
-                    pair_direction(i, j)
-                }
-            };
-            arms = (c.s, c.t);
-            let sref = sigma / rho;
-            let lo = dist2.sqrt() / sref;
-            if lo < rho_min {
-                // The root is searched on the pair's own bracket [lo, ρ]: its value
-                // depends on the pair only.
-                scale = self.contact_scale(r, i, j, sref, lo, rho, dist2.sqrt() - sigma);
-            }
-        } else {
-            dist2 = r.norm_squared();
-            if dist2 >= sigma2 {
-                return None;
-            }
-            dir = if dist2 > 1e-24 * sigma2 {
-                r / dist2.sqrt()
-            } else {
-                pair_direction(i, j)
-            };
-            scale = rho * dist2.sqrt() / sigma;
+        let dist2 = r.norm_squared();
+        if dist2 >= sigma2 {
+            return None;
         }
+        let dir = if dist2 > 1e-24 * sigma2 {
+            r / dist2.sqrt()
+        } else {
+            pair_direction(i, j)
+        };
+        let scale = rho * dist2.sqrt() / sigma;
         let overlap = 1.0 - dist2 / sigma2;
         let (pi, pj) = if POLY {
             let (di, dj) = (self.diam[i], self.diam[j]);
@@ -851,34 +865,87 @@ impl Packer {
         } else {
             (k.d_mono * overlap, k.d_mono * overlap)
         };
-        let mut out = PairOut {
+        Some(PairOut {
             scale,
+            cand: None,
+            fi: -(dir * (k.eps * pi)),
+            fj: dir * (k.eps * pj),
+            ti: None,
+            tj: None,
+        })
+    }
+
+    /// [`Packer::pair`] for rods. Written for a short chain of dependent operations (the
+    /// loop is latency-bound): one reciprocal square root for the direction, torques
+    /// from the unnormalised contact vector (the same vector as from the unit direction),
+    /// the torque arm as `s · (d/l)` with `d/l` per particle, and the contact-scale
+    /// bracket left to [`Packer::rho_in_of`].
+    #[inline(always)]
+    fn rod_pair<const POLY: bool, const ROT: bool>(
+        &self,
+        k: &PairConsts,
+        i: usize,
+        j: usize,
+    ) -> Option<PairOut> {
+        let r = minimum_image_inside(self.pos[j] - self.pos[i], k.box_len);
+        let (sigma, sigma2) = if POLY {
+            let s = 0.5 * (self.diam[i] + self.diam[j]);
+            (s, s * s)
+        } else {
+            (k.d_mono, k.d_mono2)
+        };
+        let (li, lj) = (self.len[i], self.len[j]);
+        let (ui, uj) = (self.axis[i], self.axis[j]);
+        let c = shaft_shaft(r, ui, 0.5 * li, uj, 0.5 * lj);
+        if c.dist2 >= sigma2 {
+            return None;
+        }
+        let overlap = 1.0 - c.dist2 / sigma2;
+        let n2 = c.delta.norm_squared();
+        // `base` points along the push; `base2` is its squared length.
+        let (dir, base, base2) = if n2 > 1e-24 * sigma2 {
+            (c.delta * (1.0 / n2.sqrt()), c.delta, n2)
+        } else {
+            let w = ui.cross(&uj);
+            let w2 = w.norm_squared();
+            let d = if w2 > 1e-20 {
+                w / w2.sqrt()
+            } else {
+                pair_direction(i, j)
+            };
+            (d, d, 1.0)
+        };
+        let (pi, pj) = if POLY {
+            let (di, dj) = (self.diam[i], self.diam[j]);
+            (k.d1 * (dj / di) * overlap, k.d1 * (di / dj) * overlap)
+        } else {
+            (k.d_mono * overlap, k.d_mono * overlap)
+        };
+        let mut out = PairOut {
+            scale: f64::INFINITY,
+            cand: Some((c.dist2, sigma)),
             fi: -(dir * (k.eps * pi)),
             fj: dir * (k.eps * pj),
             ti: None,
             tj: None,
         };
         if ROT {
-            let (s, t) = arms;
-            if self.len[i] > 0.0 {
-                let ui = self.axis[i];
-                let nr = dir - ui * dir.dot(&ui);
+            // The push on i is along −base; its part normal to u_i turns i by eq. (12).
+            let tiny = 1e-24 * base2;
+            if li > 0.0 {
+                let nr = base - ui * base.dot(&ui);
                 let nr2 = nr.norm_squared();
-                if nr2 > 1e-24 {
-                    out.ti = Some(
-                        -(nr * (k.eps_r * self.diam[i] * overlap * (s / self.len[i]) / nr2.sqrt())),
-                    );
+                if nr2 > tiny {
+                    let m = k.eps_r * overlap * c.s * self.d_over_l[i];
+                    out.ti = Some(nr * (-m / nr2.sqrt()));
                 }
             }
-            if self.len[j] > 0.0 {
-                let uj = self.axis[j];
-                let back = -dir;
-                let nr = back - uj * back.dot(&uj);
+            if lj > 0.0 {
+                let nr = base - uj * base.dot(&uj);
                 let nr2 = nr.norm_squared();
-                if nr2 > 1e-24 {
-                    out.tj = Some(
-                        -(nr * (k.eps_r * self.diam[j] * overlap * (t / self.len[j]) / nr2.sqrt())),
-                    );
+                if nr2 > tiny {
+                    let m = k.eps_r * overlap * c.t * self.d_over_l[j];
+                    out.tj = Some(nr * (m / nr2.sqrt()));
                 }
             }
         }
@@ -916,12 +983,16 @@ impl Packer {
                     pa: &[(u32, u32)]| {
             let mut m = rho;
             let mut any = false;
+            let mut cands = Vec::new();
             for (q, &(i, j)) in pa.iter().enumerate() {
-                match this.pair::<RODS, POLY, ROT>(k, i as usize, j as usize, m) {
+                match this.pair::<RODS, POLY, ROT>(k, i as usize, j as usize) {
                     None => fl[q] = 0,
                     Some(o) => {
                         any = true;
                         m = m.min(o.scale);
+                        if let Some((dist2, sigma)) = o.cand {
+                            cands.push(Candidate { dist2, sigma, i, j });
+                        }
                         pu[q] = [o.fi, o.fj];
                         let mut f = PAIR_HIT;
                         if let Some(tu) = tu.as_deref_mut() {
@@ -938,13 +1009,17 @@ impl Packer {
                     }
                 }
             }
-            (m, any)
+            (m, any, cands)
         };
-        let (rho_min, any) = {
+        let (rho_min, any, mut cands) = {
             let PairBuf { flags, push, turn } = &mut buf;
             let pairs = &this.list.pairs;
             pool.install(|| {
-                let reduce = |a: (f64, bool), b: (f64, bool)| (a.0.min(b.0), a.1 || b.1);
+                let reduce = |mut a: (f64, bool, Vec<Candidate>),
+                              b: (f64, bool, Vec<Candidate>)| {
+                    a.2.extend_from_slice(&b.2);
+                    (a.0.min(b.0), a.1 || b.1, a.2)
+                };
                 if ROT {
                     flags
                         .par_chunks_mut(CHUNK)
@@ -952,14 +1027,14 @@ impl Packer {
                         .zip(turn.par_chunks_mut(CHUNK))
                         .zip(pairs.par_chunks(CHUNK))
                         .map(|(((fl, pu), tu), pa)| fill(fl, pu, Some(tu), pa))
-                        .reduce(|| (rho, false), reduce)
+                        .reduce(|| (rho, false, Vec::new()), reduce)
                 } else {
                     flags
                         .par_chunks_mut(CHUNK)
                         .zip(push.par_chunks_mut(CHUNK))
                         .zip(pairs.par_chunks(CHUNK))
                         .map(|((fl, pu), pa)| fill(fl, pu, None, pa))
-                        .reduce(|| (rho, false), reduce)
+                        .reduce(|| (rho, false, Vec::new()), reduce)
                 }
             })
         };
@@ -996,7 +1071,52 @@ impl Packer {
             }
         });
         self.pair_buf = buf;
+        let rho_min = if RODS {
+            self.rho_in_of(&mut cands, rho_min)
+        } else {
+            rho_min
+        };
         (rho_min, any)
+    }
+
+    /// `ρ_in`: the smallest contact scale over the overlapping rod pairs `cands` and
+    /// `best` (the minimum found so far). Each pair's scale is the root on its own
+    /// bracket, a function of the pair alone, and no pair can go below its
+    /// [`Candidate::floor`]; so searching only the pairs whose floor is under the
+    /// running minimum, nearest pair first, gives exactly the minimum over all pairs,
+    /// whatever order they came in. Usually one or a few roots are searched per
+    /// iteration instead of one per overlapping pair.
+    fn rho_in_of(&self, cands: &mut Vec<Candidate>, mut best: f64) -> f64 {
+        let rho = self.rho_out;
+        let Some(first) = (0..cands.len()).min_by(|&a, &b| cands[a].q().total_cmp(&cands[b].q()))
+        else {
+            return best;
+        };
+        let c = cands.swap_remove(first);
+        if c.floor(rho) < best {
+            best = best.min(self.root_of(&c));
+        }
+        // lo = ρ√q up to a few ulps: a pair with q above this cannot have its floor
+        // under `best` (the margin is far above rounding); the rest are checked exactly.
+        let x = best / rho;
+        let q_max = x * x * (1.0 + 1e-9);
+        cands.retain(|c| c.q() <= q_max && c.floor(rho) < best);
+        cands.sort_unstable_by(|a, b| a.q().total_cmp(&b.q()));
+        for c in cands.iter() {
+            if c.floor(rho) < best {
+                best = best.min(self.root_of(c));
+            }
+        }
+        best
+    }
+
+    /// The contact scale of one candidate pair (see [`Packer::contact_scale`]).
+    fn root_of(&self, c: &Candidate) -> f64 {
+        let (i, j) = (c.i as usize, c.j as usize);
+        let rho = self.rho_out;
+        let r = minimum_image_inside(self.pos[j] - self.pos[i], self.scene.box_len);
+        let dist = c.dist2.sqrt();
+        self.contact_scale(r, i, j, c.sigma / rho, c.lo(rho), rho, dist - c.sigma)
     }
 
     /// `dist(shafts at s) − s σ_ref` for the pair: ≥ 0 when it does not overlap at `s`.

@@ -42,15 +42,62 @@ pub struct Contact {
     pub delta: Vector3<f64>,
 }
 
-#[inline]
+/// `if c { x } else { y }`, compiled without a branch (`c` is random from call to call).
+#[inline(always)]
+fn select(c: bool, x: f64, y: f64) -> f64 {
+    std::hint::select_unpredictable(c, x, y)
+}
+
+/// `x` clamped to `[lo, hi]` (`lo ≤ hi`), written as two comparisons so that each
+/// compiles to one `maxsd`/`minsd` (`f64::max`/`min` add NaN handling; a NaN `x` gives
+/// `lo` here as with them, and NaN does not arise for finite input).
+#[inline(always)]
 fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    x.max(lo).min(hi)
+    let y = if x > lo { x } else { lo };
+    if y < hi {
+        y
+    } else {
+        hi
+    }
 }
 
 /// Closest points of two shafts. Never returns NaN for finite input with unit axes and
 /// non-negative half-lengths (zero lengths, parallel and crossing shafts included).
-#[inline]
+///
+/// The common case (two shafts of positive length, `sin θ ≥ 10⁻⁴`) is a short inlined
+/// path; everything else goes to an out-of-line function. Both give the same bits as
+/// one function would: the fast path is the general path's last branch.
+#[inline(always)]
 pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, b: f64) -> Contact {
+    if a > 0.0 && b > 0.0 {
+        let w = ui.cross(&uj);
+        let w2 = w.norm_squared();
+        if w2 >= BLEND_SIN * BLEND_SIN {
+            let c = ui.dot(&uj);
+            let e = ui.dot(&r);
+            let f = uj.dot(&r);
+            let (s, t, dist2) = exact_closest(r, ui, a, uj, b, w, w2, c, e, f);
+            return Contact {
+                dist2,
+                s,
+                t,
+                delta: r + uj * t - ui * s,
+            };
+        }
+    }
+    shaft_shaft_general(r, ui, a, uj, b)
+}
+
+/// [`shaft_shaft`] for every case: zero lengths, (nearly) parallel shafts.
+#[cold]
+#[inline(never)]
+fn shaft_shaft_general(
+    r: Vector3<f64>,
+    ui: Vector3<f64>,
+    a: f64,
+    uj: Vector3<f64>,
+    b: f64,
+) -> Contact {
     if a == 0.0 && b == 0.0 {
         return Contact {
             dist2: r.norm_squared(),
@@ -141,7 +188,7 @@ pub fn shaft_shaft(r: Vector3<f64>, ui: Vector3<f64>, a: f64, uj: Vector3<f64>, 
 /// `w2 = |w|² > 0`), in Ericson's clamping order with the unconstrained line parameter
 /// `r·(u_j × w) / |w|²`.
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 fn exact_closest(
     r: Vector3<f64>,
     ui: Vector3<f64>,
@@ -155,16 +202,15 @@ fn exact_closest(
     f: f64,
 ) -> (f64, f64, f64) {
     let s0 = r.dot(&uj.cross(&w)) / w2;
-    let mut s = clamp(s0, -a, a);
-    let mut t = s * c - f;
-    if t < -b {
-        t = -b;
-        s = clamp(e - b * c, -a, a);
-    } else if t > b {
-        t = b;
-        s = clamp(e + b * c, -a, a);
-    }
-    (s, t, (r + uj * t - ui * s).norm_squared())
+    let s = clamp(s0, -a, a);
+    let t = s * c - f;
+    // When t leaves [−b, b] it is clamped and s is projected again. Written as selects,
+    // not branches: which case applies is random from pair to pair, and a mispredicted
+    // branch here cost more than the whole distance.
+    let tc = clamp(t, -b, b);
+    let s2 = clamp(e + tc * c, -a, a);
+    let s = select(tc != t, s2, s);
+    (s, tc, (r + uj * tc - ui * s).norm_squared())
 }
 
 /// The smallest of the four distances from an end of one shaft to the other shaft
