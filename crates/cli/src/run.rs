@@ -38,9 +38,10 @@ pub struct RunArgs {
     #[arg(long, short)]
     pub quiet: bool,
     /// On the tail of a study (fewer jobs running than workers), let a job use the idle
-    /// workers' threads inside its iterations. Results are bit-identical either way; CPU
-    /// seconds then count the job's main thread only. Off by default: on 2 cores it was
-    /// measured slower than one thread (docs/PERFORMANCE.md).
+    /// workers' threads inside its iterations. Results are bit-identical either way, but
+    /// CPU seconds then count the job's main thread only. Worth it for long rods (2
+    /// threads: 1.54x at gamma = 80, N = 15000; about 1.1x for short rods and spheres;
+    /// docs/PERFORMANCE.md); off by default so that CPU times stay comparable.
     #[arg(long)]
     pub tail_threads: bool,
     /// Check every finished packing over all N(N-1)/2 pairs as well (O(N^2): slow for

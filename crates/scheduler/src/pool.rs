@@ -38,8 +38,9 @@ pub struct PoolOptions {
     pub stale_after: Duration,
     /// When fewer jobs run than there are workers (the tail of a study), a job uses the
     /// idle workers' share of threads inside its iterations. Results are bit-identical
-    /// for any number of threads (`Packer::set_threads`). Off by default: on 2 cores the
-    /// parallel pair loop was measured slower than one thread (docs/PERFORMANCE.md).
+    /// for any number of threads (`Packer::set_threads`). Off by default: the job's CPU
+    /// seconds are measured on its own thread and would undercount; the speedup is
+    /// 1.54× for γ = 80 on 2 threads, about 1.1× for short rods (docs/PERFORMANCE.md).
     pub tail_threads: bool,
     /// Also check every finished packing over all N(N−1)/2 pairs (O(N²)), besides the
     /// neighbour-list check every packing gets. Always on in debug builds.
