@@ -18,7 +18,7 @@
 use nalgebra::Vector3;
 
 use crate::distance::shaft_shaft;
-use crate::periodic::{minimum_image, wrap_vec};
+use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 
 /// The geometry the neighbour search needs.
 pub struct Geometry<'a> {
@@ -180,8 +180,10 @@ impl PairList {
             }
         }
 
+        // Centres folded into the box once, so that pairs take the cheap minimum image.
+        let centre: Vec<Vector3<f64>> = g.pos.iter().map(|p| wrap_vec(*p, l)).collect();
         let keep = |i: usize, j: usize| -> bool {
-            let r = minimum_image(g.pos[j] - g.pos[i], l);
+            let r = minimum_image_inside(centre[j] - centre[i], l);
             let sigma = 0.5 * (g.diam[i] + g.diam[j]);
             let reach = sigma + skin;
             if rods {
@@ -285,12 +287,14 @@ impl PairList {
                         }
                     }
                 }
-                cand.sort_unstable();
+                // Test first, then sort the few that are kept.
+                let from = out.len();
                 for &j in &cand {
                     if keep(i, j as usize) {
                         out.push((i as u32, j));
                     }
                 }
+                out[from..].sort_unstable();
             }
         };
         if parallel && n >= 2048 {
