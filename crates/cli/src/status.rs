@@ -46,18 +46,19 @@ pub fn run(a: StatusArgs) -> Result<ExitCode> {
         .unwrap_or(5)
         .max(5);
     println!(
-        "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}",
-        "study", "total", "pending", "running", "done", "failed"
+        "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {:>12}",
+        "study", "total", "pending", "running", "done", "failed", "CPU s (done)"
     );
     for s in &studies {
         println!(
-            "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}",
+            "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {:>12.0}",
             s.name,
             s.total(),
             s.pending,
             s.running,
             s.done,
-            s.failed
+            s.failed,
+            s.cpu_seconds_done
         );
     }
     let running = store.running_jobs()?;

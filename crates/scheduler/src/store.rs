@@ -193,6 +193,8 @@ pub struct StudyStatus {
     pub done: u64,
     /// Failed.
     pub failed: u64,
+    /// CPU seconds of the finished jobs (each over all its attempts).
+    pub cpu_seconds_done: f64,
 }
 
 impl StudyStatus {
@@ -1001,8 +1003,9 @@ impl Store {
         let mut stmt = self
             .conn
             .prepare(
-                "SELECT s.name, s.description, j.status, count(*) FROM studies s
+                "SELECT s.name, s.description, j.status, count(*), total(r.cpu_seconds) FROM studies s
                  JOIN study_jobs sj ON sj.study_id = s.id JOIN jobs j INDEXED BY jobs_key_status ON j.key = sj.job_key
+                 LEFT JOIN results r ON r.job_key = j.key
                  GROUP BY s.id, j.status ORDER BY s.name",
             )
             .ctx(&self.path, doing)?;
@@ -1013,12 +1016,13 @@ impl Store {
                     r.get::<_, String>(1)?,
                     r.get::<_, String>(2)?,
                     r.get::<_, i64>(3)?,
+                    r.get::<_, f64>(4)?,
                 ))
             })
             .ctx(&self.path, doing)?;
         let mut out: Vec<StudyStatus> = Vec::new();
         for row in rows {
-            let (name, description, status, count) = row.ctx(&self.path, doing)?;
+            let (name, description, status, count, cpu) = row.ctx(&self.path, doing)?;
             if out.last().is_none_or(|s| s.name != name) {
                 out.push(StudyStatus {
                     name,
@@ -1031,7 +1035,10 @@ impl Store {
             match JobStatus::parse(&status) {
                 JobStatus::Pending => s.pending += c,
                 JobStatus::Running => s.running += c,
-                JobStatus::Done => s.done += c,
+                JobStatus::Done => {
+                    s.done += c;
+                    s.cpu_seconds_done += cpu;
+                }
                 JobStatus::Failed => s.failed += c,
             }
         }

@@ -275,3 +275,39 @@ fn a_failure_is_carried_once_and_a_retry_is_not_undone_by_merging_again() {
     let states = main.job_states(&[jobs[0].id.as_str()]).unwrap();
     assert_eq!(states[&jobs[0].id], JobStatus::Pending, "the retry stands");
 }
+
+#[test]
+fn status_sums_the_cpu_seconds_of_finished_jobs_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let store = local_run(dir.path(), TINY);
+    // A second study over part of the same jobs plus one that never ran.
+    let (wide, wjobs) = study(
+        &TINY
+            .replace("gamma1 = [0.0, 0.4, 1.0]", "gamma1 = [0.4, 2.0]")
+            .replace("\"tiny\"", "\"wide\""),
+    );
+    let mut s = store;
+    s.sync_study(&wide, &wjobs).unwrap();
+    let sum = |name: &str| -> f64 {
+        let sel = Selection {
+            study: Some(name.into()),
+            filters: vec![],
+        };
+        s.results(&sel).unwrap().iter().map(|r| r.cpu_seconds).sum()
+    };
+    let (tiny_sum, wide_sum) = (sum("tiny"), sum("wide"));
+    assert!(tiny_sum > 0.0 && wide_sum > 0.0 && wide_sum < tiny_sum);
+    for st in s.status().unwrap() {
+        let want = if st.name == "tiny" {
+            tiny_sum
+        } else {
+            wide_sum
+        };
+        assert!(
+            (st.cpu_seconds_done - want).abs() <= 1e-9 * want,
+            "{}: {} vs {want}",
+            st.name,
+            st.cpu_seconds_done
+        );
+    }
+}
