@@ -182,15 +182,19 @@ impl PairList {
 
         // Centres folded into the box once, so that pairs take the cheap minimum image.
         let centre: Vec<Vector3<f64>> = g.pos.iter().map(|p| wrap_vec(*p, l)).collect();
+        // Rods: the centres are close enough for the shafts to be within reach.
+        let near = |i: usize, j: usize| -> bool {
+            let r = minimum_image_inside(centre[j] - centre[i], l);
+            let reach = 0.5 * (g.diam[i] + g.diam[j]) + skin;
+            let ext = 0.5 * (g.len[i] + g.len[j]) + reach;
+            r.norm_squared() < ext * ext
+        };
+        // The pair is within contact + skin.
         let keep = |i: usize, j: usize| -> bool {
             let r = minimum_image_inside(centre[j] - centre[i], l);
             let sigma = 0.5 * (g.diam[i] + g.diam[j]);
             let reach = sigma + skin;
             if rods {
-                let ext = 0.5 * (g.len[i] + g.len[j]) + reach;
-                if r.norm_squared() >= ext * ext {
-                    return false;
-                }
                 let c = shaft_shaft(r, g.axis[i], 0.5 * g.len[i], g.axis[j], 0.5 * g.len[j]);
                 c.dist2 < reach * reach
             } else {
@@ -287,13 +291,27 @@ impl PairList {
                         }
                     }
                 }
-                // Test first, then sort the few that are kept.
-                let from = out.len();
-                for &j in &cand {
-                    if keep(i, j as usize) {
-                        out.push((i as u32, j));
+                // Test first, then sort the few that are kept. The tests compact the
+                // candidates in place without branching on the outcome (which is random
+                // from candidate to candidate): for rods, the centre-distance bound
+                // first, then the shaft distance of the survivors.
+                let mut m = 0;
+                if rods {
+                    for q in 0..cand.len() {
+                        let j = cand[q];
+                        cand[m] = j;
+                        m += near(i, j as usize) as usize;
                     }
+                    cand.truncate(m);
+                    m = 0;
                 }
+                for q in 0..cand.len() {
+                    let j = cand[q];
+                    cand[m] = j;
+                    m += keep(i, j as usize) as usize;
+                }
+                let from = out.len();
+                out.extend(cand[..m].iter().map(|&j| (i as u32, j)));
                 out[from..].sort_unstable();
             }
         };

@@ -775,7 +775,12 @@ impl Packer {
             let mut any = false;
             let mut cands = std::mem::take(&mut self.cands);
             cands.clear();
-            for &(i, j) in &self.list.pairs {
+            if RODS {
+                let (r_min, a) = self.rod_pairs_batched::<POLY, ROT>(&k, &mut cands);
+                rho_min = r_min;
+                any = a;
+            }
+            for &(i, j) in if RODS { &[][..] } else { &self.list.pairs[..] } {
                 let (i, j) = (i as usize, j as usize);
                 if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j) {
                     any = true;
@@ -875,6 +880,74 @@ impl Packer {
         })
     }
 
+    /// The one-thread rod pair loop in two passes over batches of listed pairs: first
+    /// every pair's shaft distance (independent work with no unpredictable branch, so
+    /// the CPU overlaps several pairs), kept when it overlaps; then the pushes of the
+    /// kept pairs, added in list order. Same values and order as [`Packer::rod_pair`]
+    /// pair by pair. Returns (the minimum scale so far, whether any pair overlaps) and
+    /// fills `cands`.
+    fn rod_pairs_batched<const POLY: bool, const ROT: bool>(
+        &mut self,
+        k: &PairConsts,
+        cands: &mut Vec<Candidate>,
+    ) -> (f64, bool) {
+        const B: usize = 64;
+        let mut any = false;
+        let zero = crate::distance::Contact {
+            dist2: 0.0,
+            s: 0.0,
+            t: 0.0,
+            delta: Vector3::zeros(),
+        };
+        let mut hit = [(0u32, 0u32, zero, 0.0f64, 0.0f64); B];
+        let pairs = std::mem::take(&mut self.list.pairs);
+        for chunk in pairs.chunks(B) {
+            let mut m = 0;
+            for &(i, j) in chunk {
+                let (iu, ju) = (i as usize, j as usize);
+                let r = minimum_image_inside(self.pos[ju] - self.pos[iu], k.box_len);
+                let (sigma, sigma2) = if POLY {
+                    let s = 0.5 * (self.diam[iu] + self.diam[ju]);
+                    (s, s * s)
+                } else {
+                    (k.d_mono, k.d_mono2)
+                };
+                let c = shaft_shaft(
+                    r,
+                    self.axis[iu],
+                    0.5 * self.len[iu],
+                    self.axis[ju],
+                    0.5 * self.len[ju],
+                );
+                hit[m] = (i, j, c, sigma, sigma2);
+                m += (c.dist2 < sigma2) as usize;
+            }
+            any |= m > 0;
+            for &(i, j, c, sigma, sigma2) in &hit[..m] {
+                let (iu, ju) = (i as usize, j as usize);
+                let o = self.rod_push::<POLY, ROT>(k, iu, ju, &c, sigma, sigma2);
+                cands.push(Candidate {
+                    dist2: c.dist2,
+                    sigma,
+                    i,
+                    j,
+                });
+                self.dr[iu] += o.fi;
+                self.dr[ju] += o.fj;
+                if ROT {
+                    if let Some(t) = o.ti {
+                        self.du[iu] += t;
+                    }
+                    if let Some(t) = o.tj {
+                        self.du[ju] += t;
+                    }
+                }
+            }
+        }
+        self.list.pairs = pairs;
+        (k.rho, any)
+    }
+
     /// [`Packer::pair`] for rods. Written for a short chain of dependent operations (the
     /// loop is latency-bound): one reciprocal square root for the direction, torques
     /// from the unnormalised contact vector (the same vector as from the unit direction),
@@ -894,12 +967,33 @@ impl Packer {
         } else {
             (k.d_mono, k.d_mono2)
         };
-        let (li, lj) = (self.len[i], self.len[j]);
-        let (ui, uj) = (self.axis[i], self.axis[j]);
-        let c = shaft_shaft(r, ui, 0.5 * li, uj, 0.5 * lj);
+        let c = shaft_shaft(
+            r,
+            self.axis[i],
+            0.5 * self.len[i],
+            self.axis[j],
+            0.5 * self.len[j],
+        );
         if c.dist2 >= sigma2 {
             return None;
         }
+        Some(self.rod_push::<POLY, ROT>(k, i, j, &c, sigma, sigma2))
+    }
+
+    /// The push and torques of an overlapping rod pair from its contact `c`
+    /// ([`Packer::rod_pair`] after the overlap test).
+    #[inline(always)]
+    fn rod_push<const POLY: bool, const ROT: bool>(
+        &self,
+        k: &PairConsts,
+        i: usize,
+        j: usize,
+        c: &crate::distance::Contact,
+        sigma: f64,
+        sigma2: f64,
+    ) -> PairOut {
+        let (li, lj) = (self.len[i], self.len[j]);
+        let (ui, uj) = (self.axis[i], self.axis[j]);
         let overlap = 1.0 - c.dist2 / sigma2;
         let n2 = c.delta.norm_squared();
         // `base` points along the push; `base2` is its squared length.
@@ -949,7 +1043,7 @@ impl Packer {
                 }
             }
         }
-        Some(out)
+        out
     }
 
     /// The pair loop on several threads (rayon), bit-identical to one thread: every
