@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod compare;
 mod cost;
 mod export;
 mod figure;
@@ -32,7 +33,8 @@ enum Command {
     /// Run a study: expand its sweep file into jobs, store them, run those not done yet
     /// (running it again resumes), then print phi and S per grid point.
     Run(run::RunArgs),
-    /// Per study, jobs by state; the running jobs with their iteration and eta_act.
+    /// Per study, jobs by state and the CPU seconds of the finished ones; the running jobs
+    /// with their iteration and eta_act.
     Status(status::StatusArgs),
     /// Per grid point (seeds folded): count, mean, std and standard error of phi and S.
     Query(query::QueryArgs),
@@ -47,6 +49,10 @@ enum Command {
     /// seconds per packing and the front, per (N, n_tau); with --target-se and
     /// --target-bias, the cheapest (N, n_tau, replicas) that meets them.
     Cost(cost::CostArgs),
+    /// The paper's numbers beside fbpack's: per claim (gamma_m, phi_max, phi*gamma, S,
+    /// the mixtures' peak) the value with its standard error, the difference and whether
+    /// it lies within the error bars; as a table or a GitHub (markdown) table.
+    Compare(compare::CompareArgs),
     /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed.
     Render(render::RenderArgs),
     /// Run a study on a Slurm cluster: the jobs not done become a job array, one SQLite
@@ -74,6 +80,7 @@ fn main() -> ExitCode {
         Command::Worker(args) => submit::worker(args),
         Command::Merge(args) => submit::merge(args),
         Command::Cost(args) => cost::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(code) => code,

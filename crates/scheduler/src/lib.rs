@@ -3,13 +3,15 @@
 //! Parameter studies of force-biased packings: sweep files ([`sweep`]), their expansion
 //! into jobs ([`grid`], [`job`]), a SQLite store of jobs, checkpoints and results
 //! ([`store`]), a bounded worker pool that runs them ([`pool`]) and per-grid-point
-//! aggregates ([`query`]) with what their accuracy costs in time ([`cost`]).
+//! aggregates ([`query`]) with what their accuracy costs in time ([`cost`]) and how they
+//! compare with the paper's numbers ([`compare`]).
 //!
 //! **Architecture invariant:** this is the only crate that knows about SQLite; it never
 //! touches the terminal (the CLI renders what [`pool::Event`]s and rows it gets).
 
 #![warn(missing_docs)]
 
+pub mod compare;
 pub mod cost;
 pub mod grid;
 pub mod job;

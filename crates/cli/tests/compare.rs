@@ -1,0 +1,188 @@
+//! `fbpack compare` end to end: a tiny database made by the real binary (N = 250,
+//! n_tau = 300, 2 seeds), compared with the paper; claims without data say so; a missing,
+//! empty or result-less database is refused with a message naming the file.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn fbpack(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fbpack"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .output()
+        .expect("fbpack runs")
+}
+
+fn ok(args: &[&str], dir: &Path) -> String {
+    let out = fbpack(args, dir);
+    assert!(
+        out.status.success(),
+        "fbpack {args:?} failed ({:?}):\n{}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("utf-8")
+}
+
+/// Figs. 2/4 in miniature: the three (eps, eps_r) curves at three gammas.
+const FIG2: &str = r#"
+name = "fig2"
+replicas = 2
+n = 250
+n_tau = 300
+[[grid]]
+eps = [0.1]
+eps_r = [0.0, 0.02]
+gamma1 = [0.0, 0.4, 1.0]
+[[grid]]
+eps = [0.4]
+eps_r = [0.02]
+gamma1 = [0.0, 0.4, 1.0]
+"#;
+
+/// Fig. 5 in miniature: two gamma2 curves.
+const FIG5: &str = r#"
+name = "fig5"
+replicas = 2
+n = 250
+n_tau = 300
+eps = 0.1
+eps_r = 0.02
+x1 = 0.5
+[grid]
+gamma2 = [0.0, 0.4]
+gamma1 = [0.0, 0.4, 1.0]
+"#;
+
+/// The markdown rows of claim `k` (`| k | ...`).
+fn rows_of(md: &str, k: u8) -> Vec<&str> {
+    let prefix = format!("| {k} | ");
+    md.lines().filter(|l| l.starts_with(&prefix)).collect()
+}
+
+#[test]
+fn compare_names_every_claim_and_says_no_data_where_it_has_none() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    std::fs::write(dir.join("fig2.toml"), FIG2).unwrap();
+    std::fs::write(dir.join("fig5.toml"), FIG5).unwrap();
+    ok(&["run", "fig2.toml", "--db", "c.sqlite", "--quiet"], dir);
+
+    // only fig2: claims 1, 2, 5 read it in place of fig3; the long rods (fig3 only) and
+    // the mixtures (fig5) fall back to all jobs, which hold none of them
+    let md = ok(
+        &["compare", "--db", "c.sqlite", "--format", "markdown"],
+        dir,
+    );
+    assert!(md.starts_with("| # | claim | paper |"), "{md}");
+    for (k, name) in [
+        (1, "γ_m ≈ 0.4"),
+        (2, "φ_max ≈ 0.705"),
+        (3, "γ_m does not depend on ε_r"),
+        (4, "φ·γ ≈ 4.5"),
+        (5, "φ(γ = 0) ≈ 0.64"),
+        (6, "S < 0.02"),
+        (7, "only slightly higher"),
+        (8, "almost 0.08"),
+        (9, "densest mixture"),
+        (10, "peak of φ(γ1)"),
+    ] {
+        let rows = rows_of(&md, k);
+        assert!(!rows.is_empty(), "claim {k} missing:\n{md}");
+        assert!(rows[0].contains(name), "claim {k}: {rows:?}");
+    }
+    for k in [1, 2, 5] {
+        for r in rows_of(&md, k) {
+            assert!(r.contains("study fig2"), "claim {k} source: {r}");
+            assert!(r.contains("N 250") && r.contains("n_tau 300"), "{r}");
+            assert!(r.contains("2 seeds"), "{r}");
+        }
+    }
+    // the three curves of claim 3, the two sphere rows of claim 5
+    assert_eq!(rows_of(&md, 3).len(), 3, "{md}");
+    assert_eq!(rows_of(&md, 5).len(), 2, "{md}");
+    for k in [3, 6, 7, 8] {
+        for r in rows_of(&md, k) {
+            assert!(r.contains("study fig2"), "claim {k} source: {r}");
+            assert!(!r.contains("no data"), "{r}");
+        }
+    }
+    // claim 6 and its finite-N baseline
+    let six = rows_of(&md, 6);
+    assert_eq!(six.len(), 2, "{six:?}");
+    assert!(
+        six[1].contains("N = 250 random isotropic axes"),
+        "{}",
+        six[1]
+    );
+    for k in [4, 9, 10] {
+        for r in rows_of(&md, k) {
+            assert!(r.contains("| no data |"), "claim {k}: {r}");
+        }
+    }
+    assert!(
+        rows_of(&md, 4)[0].contains("no study fig3 in the database"),
+        "{md}"
+    );
+    assert!(
+        rows_of(&md, 9)[0].contains("no study fig5 in the database"),
+        "{md}"
+    );
+    assert!(md.contains("without error bars"), "{md}");
+
+    // with fig5 the mixtures have data: one row per gamma2
+    ok(&["run", "fig5.toml", "--db", "c.sqlite", "--quiet"], dir);
+    let table = ok(&["compare", "--db", "c.sqlite"], dir);
+    let head: Vec<&str> = table.lines().next().unwrap().split_whitespace().collect();
+    assert_eq!(head[..3], ["#", "claim", "paper"], "{table}");
+    assert!(table.contains("\n(1) The paper gives"), "{table}");
+    let md = ok(
+        &["compare", "--db", "c.sqlite", "--format", "markdown"],
+        dir,
+    );
+    let nine = rows_of(&md, 9);
+    assert!(
+        nine[0].contains("(γ1, γ2) = (") && nine[0].contains("study fig5"),
+        "{nine:?}"
+    );
+    let ten = rows_of(&md, 10);
+    assert_eq!(ten.len(), 2, "{md}");
+    assert!(
+        ten[0].contains("γ2 = 0 |") && ten[1].contains("γ2 = 0.4 |"),
+        "{ten:?}"
+    );
+    for r in ten {
+        assert!(r.contains("agrees") || r.contains("disagrees"), "{r}");
+    }
+    assert!(rows_of(&md, 4)[0].contains("| no data |"), "{md}");
+}
+
+#[test]
+fn compare_refuses_a_missing_empty_or_unfilled_database_naming_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    std::fs::write(dir.join("empty.sqlite"), b"").unwrap();
+    // an fbpack database with its schema but no finished job
+    fbpack_scheduler::Store::open(&dir.join("fresh.sqlite")).unwrap();
+    for (file, why) in [
+        ("missing.sqlite", "no such database"),
+        ("empty.sqlite", "not an fbpack database"),
+        ("fresh.sqlite", "no finished jobs"),
+    ] {
+        let out = fbpack(&["compare", "--db", file], dir);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_ne!(out.status.code(), Some(0), "{file} accepted");
+        assert!(
+            stderr.contains(file) && stderr.contains(why),
+            "{file}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(out.stdout.is_empty(), "{file}: printed a table");
+    }
+    assert!(
+        !dir.join("missing.sqlite").exists(),
+        "compare created the file"
+    );
+}
