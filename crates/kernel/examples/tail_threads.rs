@@ -24,7 +24,12 @@ fn main() {
     println!("threads inside an iteration, N = {n}: best of 3 alternating runs each");
     println!(
         "{:<24} {:>6} {:>10} {:>10} {:>8} {:>10}",
-        "scene", "iters", "1 thread s", format!("{threads} threads s"), "speedup", "identical"
+        "scene",
+        "iters",
+        "1 thread s",
+        format!("{threads} threads s"),
+        "speedup",
+        "identical"
     );
     // (name, gamma, n_tau, iterations)
     for (name, gamma, n_tau, iters) in [
