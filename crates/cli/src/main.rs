@@ -66,6 +66,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    quiet_on_closed_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Pack(args) => pack::run(args),
@@ -89,4 +90,24 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Like other command-line tools, end quietly when the reader of our output goes away
+/// (`fbpack status | head`) instead of printing a panic: `print!` panics with "failed
+/// printing to stdout" on a closed pipe, and this hook turns exactly that panic into exit
+/// status 141 (128 + SIGPIPE, what a shell reports for a tool killed by the signal).
+fn quiet_on_closed_pipe() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let p = info.payload();
+        let msg = p
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| p.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.starts_with("failed printing to std") && msg.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
 }

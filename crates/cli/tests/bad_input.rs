@@ -47,3 +47,22 @@ fn cli_refuses_non_finite_and_absurd_parameters_with_a_message() {
         assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
     }
 }
+
+/// A reader that went away (`fbpack ... | head`) ends the program quietly with 141, the
+/// status of a tool killed by SIGPIPE, instead of a panic message.
+#[test]
+fn a_closed_output_pipe_ends_quietly_with_141() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = concat!(env!("CARGO_MANIFEST_DIR"), "/../../sweeps/quick.toml");
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader); // every write to the pipe now fails with EPIPE
+    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
+        .args(["run", sweep, "--dry-run", "--db"])
+        .arg(dir.path().join("x.sqlite"))
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(141), "stderr: {err}");
+    assert!(!err.contains("panicked"), "stderr: {err}");
+}
