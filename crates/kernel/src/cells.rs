@@ -113,16 +113,24 @@ impl PairList {
         }
         let limit = 0.5 * self.skin;
         let limit2 = limit * limit;
+        // The packer keeps its centres in the box: then the cheap minimum image applies.
+        let image = |d: Vector3<f64>| {
+            if d.amax() < g.box_len {
+                minimum_image_inside(d, g.box_len)
+            } else {
+                minimum_image(d, g.box_len)
+            }
+        };
         if !rods {
             return g
                 .pos
                 .iter()
                 .zip(&self.ref_pos)
-                .all(|(p, q)| minimum_image(p - q, g.box_len).norm_squared() <= limit2);
+                .all(|(p, q)| image(p - q).norm_squared() <= limit2);
         }
         let grow = self.ref_scale / scale;
         for i in 0..g.pos.len() {
-            let dr = minimum_image(g.pos[i] - self.ref_pos[i], g.box_len).norm();
+            let dr = image(g.pos[i] - self.ref_pos[i]).norm();
             let du = (g.axis[i] - self.ref_axis[i]).norm();
             if dr + 0.5 * g.len[i] * grow * du > limit {
                 return false;

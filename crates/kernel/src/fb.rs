@@ -196,18 +196,14 @@ pub struct Packer {
 struct Candidate {
     dist2: f64,
     sigma: f64,
+    /// `dist²/σ²`: orders the pairs by their contact-scale bound `lo = ρ √q` (up to
+    /// rounding, which [`Packer::rho_in_of`] allows for).
+    q: f64,
     i: u32,
     j: u32,
 }
 
 impl Candidate {
-    /// `dist²/σ²`: orders the pairs by their contact-scale bound `lo = ρ √q` (up to
-    /// rounding, which [`Packer::rho_in_of`] allows for).
-    #[inline]
-    fn q(&self) -> f64 {
-        self.dist2 / (self.sigma * self.sigma)
-    }
-
     /// The proven non-overlapping scale `lo = dist / σ_ref`, `σ_ref = σ/ρ`.
     #[inline]
     fn lo(&self, rho: f64) -> f64 {
@@ -305,7 +301,7 @@ impl PairConsts {
 #[derive(Clone, Copy, Debug)]
 struct PairOut {
     scale: f64,
-    cand: Option<(f64, f64)>,
+    cand: Option<(f64, f64, f64)>,
     fi: Vector3<f64>,
     fj: Vector3<f64>,
     ti: Option<Vector3<f64>>,
@@ -785,10 +781,11 @@ impl Packer {
                 if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j) {
                     any = true;
                     rho_min = rho_min.min(o.scale);
-                    if let Some((dist2, sigma)) = o.cand {
+                    if let Some((dist2, sigma, q)) = o.cand {
                         cands.push(Candidate {
                             dist2,
                             sigma,
+                            q,
                             i: i as u32,
                             j: j as u32,
                         });
@@ -926,12 +923,15 @@ impl Packer {
             for &(i, j, c, sigma, sigma2) in &hit[..m] {
                 let (iu, ju) = (i as usize, j as usize);
                 let o = self.rod_push::<POLY, ROT>(k, iu, ju, &c, sigma, sigma2);
-                cands.push(Candidate {
-                    dist2: c.dist2,
-                    sigma,
-                    i,
-                    j,
-                });
+                if let Some((dist2, sigma, q)) = o.cand {
+                    cands.push(Candidate {
+                        dist2,
+                        sigma,
+                        q,
+                        i,
+                        j,
+                    });
+                }
                 self.dr[iu] += o.fi;
                 self.dr[ju] += o.fj;
                 if ROT {
@@ -994,7 +994,8 @@ impl Packer {
     ) -> PairOut {
         let (li, lj) = (self.len[i], self.len[j]);
         let (ui, uj) = (self.axis[i], self.axis[j]);
-        let overlap = 1.0 - c.dist2 / sigma2;
+        let q = c.dist2 / sigma2;
+        let overlap = 1.0 - q;
         let n2 = c.delta.norm_squared();
         // `base` points along the push; `base2` is its squared length.
         let (dir, base, base2) = if n2 > 1e-24 * sigma2 {
@@ -1017,7 +1018,7 @@ impl Packer {
         };
         let mut out = PairOut {
             scale: f64::INFINITY,
-            cand: Some((c.dist2, sigma)),
+            cand: Some((c.dist2, sigma, q)),
             fi: -(dir * (k.eps * pi)),
             fj: dir * (k.eps * pj),
             ti: None,
@@ -1084,8 +1085,14 @@ impl Packer {
                     Some(o) => {
                         any = true;
                         m = m.min(o.scale);
-                        if let Some((dist2, sigma)) = o.cand {
-                            cands.push(Candidate { dist2, sigma, i, j });
+                        if let Some((dist2, sigma, q)) = o.cand {
+                            cands.push(Candidate {
+                                dist2,
+                                sigma,
+                                q,
+                                i,
+                                j,
+                            });
                         }
                         pu[q] = [o.fi, o.fj];
                         let mut f = PAIR_HIT;
@@ -1182,7 +1189,7 @@ impl Packer {
     /// iteration instead of one per overlapping pair.
     fn rho_in_of(&self, cands: &mut Vec<Candidate>, mut best: f64) -> f64 {
         let rho = self.rho_out;
-        let Some(first) = (0..cands.len()).min_by(|&a, &b| cands[a].q().total_cmp(&cands[b].q()))
+        let Some(first) = (0..cands.len()).min_by(|&a, &b| cands[a].q.total_cmp(&cands[b].q))
         else {
             return best;
         };
@@ -1194,8 +1201,8 @@ impl Packer {
         // under `best` (the margin is far above rounding); the rest are checked exactly.
         let x = best / rho;
         let q_max = x * x * (1.0 + 1e-9);
-        cands.retain(|c| c.q() <= q_max && c.floor(rho) < best);
-        cands.sort_unstable_by(|a, b| a.q().total_cmp(&b.q()));
+        cands.retain(|c| c.q <= q_max && c.floor(rho) < best);
+        cands.sort_unstable_by(|a, b| a.q.total_cmp(&b.q));
         for c in cands.iter() {
             if c.floor(rho) < best {
                 best = best.min(self.root_of(c));

@@ -60,6 +60,10 @@ pub fn minimum_image_inside(d: Vector3<f64>, l: f64) -> Vector3<f64> {
 /// ```
 #[inline]
 pub fn wrap(x: f64, l: f64) -> f64 {
+    if (0.0..l).contains(&x) {
+        // what the formula below gives here (floor(x/l) = 0), without the floor call
+        return x;
+    }
     let mut y = x - l * (x / l).floor();
     // floor can leave y == l through rounding (x a tiny negative number).
     if y >= l {
