@@ -901,21 +901,7 @@ impl Packer {
         for chunk in pairs.chunks(B) {
             let mut m = 0;
             for &(i, j) in chunk {
-                let (iu, ju) = (i as usize, j as usize);
-                let r = minimum_image_inside(self.pos[ju] - self.pos[iu], k.box_len);
-                let (sigma, sigma2) = if POLY {
-                    let s = 0.5 * (self.diam[iu] + self.diam[ju]);
-                    (s, s * s)
-                } else {
-                    (k.d_mono, k.d_mono2)
-                };
-                let c = shaft_shaft(
-                    r,
-                    self.axis[iu],
-                    0.5 * self.len[iu],
-                    self.axis[ju],
-                    0.5 * self.len[ju],
-                );
+                let (c, sigma, sigma2) = self.rod_contact::<POLY>(k, i as usize, j as usize);
                 hit[m] = (i, j, c, sigma, sigma2);
                 m += (c.dist2 < sigma2) as usize;
             }
@@ -948,18 +934,14 @@ impl Packer {
         (k.rho, any)
     }
 
-    /// [`Packer::pair`] for rods. Written for a short chain of dependent operations (the
-    /// loop is latency-bound): one reciprocal square root for the direction, torques
-    /// from the unnormalised contact vector (the same vector as from the unit direction),
-    /// the torque arm as `s · (d/l)` with `d/l` per particle, and the contact-scale
-    /// bracket left to [`Packer::rho_in_of`].
+    /// The shaft contact of a listed rod pair and its contact diameter `σ`, `σ²`.
     #[inline(always)]
-    fn rod_pair<const POLY: bool, const ROT: bool>(
+    fn rod_contact<const POLY: bool>(
         &self,
         k: &PairConsts,
         i: usize,
         j: usize,
-    ) -> Option<PairOut> {
+    ) -> (crate::distance::Contact, f64, f64) {
         let r = minimum_image_inside(self.pos[j] - self.pos[i], k.box_len);
         let (sigma, sigma2) = if POLY {
             let s = 0.5 * (self.diam[i] + self.diam[j]);
@@ -974,6 +956,22 @@ impl Packer {
             self.axis[j],
             0.5 * self.len[j],
         );
+        (c, sigma, sigma2)
+    }
+
+    /// [`Packer::pair`] for rods. Written for a short chain of dependent operations (the
+    /// loop is latency-bound): one reciprocal square root for the direction, torques
+    /// from the unnormalised contact vector (the same vector as from the unit direction),
+    /// the torque arm as `s · (d/l)` with `d/l` per particle, and the contact-scale
+    /// bracket left to [`Packer::rho_in_of`].
+    #[inline(always)]
+    fn rod_pair<const POLY: bool, const ROT: bool>(
+        &self,
+        k: &PairConsts,
+        i: usize,
+        j: usize,
+    ) -> Option<PairOut> {
+        let (c, sigma, sigma2) = self.rod_contact::<POLY>(k, i, j);
         if c.dist2 >= sigma2 {
             return None;
         }
@@ -1079,6 +1077,57 @@ impl Packer {
             let mut m = rho;
             let mut any = false;
             let mut cands = Vec::new();
+            if RODS {
+                // The two passes of `rod_pairs_batched`, into the per-pair buffers.
+                const B: usize = 64;
+                let zero = crate::distance::Contact {
+                    dist2: 0.0,
+                    s: 0.0,
+                    t: 0.0,
+                    delta: Vector3::zeros(),
+                };
+                let mut hit = [(0usize, zero, 0.0f64, 0.0f64); B];
+                for (b, chunk) in pa.chunks(B).enumerate() {
+                    let mut n_hit = 0;
+                    for (o, &(i, j)) in chunk.iter().enumerate() {
+                        let q = b * B + o;
+                        fl[q] = 0;
+                        let (c, sigma, sigma2) =
+                            this.rod_contact::<POLY>(k, i as usize, j as usize);
+                        hit[n_hit] = (q, c, sigma, sigma2);
+                        n_hit += (c.dist2 < sigma2) as usize;
+                    }
+                    any |= n_hit > 0;
+                    for &(q, c, sigma, sigma2) in &hit[..n_hit] {
+                        let (i, j) = pa[q];
+                        let o = this
+                            .rod_push::<POLY, ROT>(k, i as usize, j as usize, &c, sigma, sigma2);
+                        if let Some((dist2, sigma, qq)) = o.cand {
+                            cands.push(Candidate {
+                                dist2,
+                                sigma,
+                                q: qq,
+                                i,
+                                j,
+                            });
+                        }
+                        pu[q] = [o.fi, o.fj];
+                        let mut f = PAIR_HIT;
+                        if let Some(tu) = tu.as_deref_mut() {
+                            if let Some(t) = o.ti {
+                                tu[q][0] = t;
+                                f |= PAIR_TI;
+                            }
+                            if let Some(t) = o.tj {
+                                tu[q][1] = t;
+                                f |= PAIR_TJ;
+                            }
+                        }
+                        fl[q] = f;
+                    }
+                }
+                return (m, any, cands);
+            }
             for (q, &(i, j)) in pa.iter().enumerate() {
                 match this.pair::<RODS, POLY, ROT>(k, i as usize, j as usize) {
                     None => fl[q] = 0,
