@@ -40,7 +40,7 @@ pub struct RunArgs {
     /// On the tail of a study (fewer jobs running than workers), let a job use the idle
     /// workers' threads inside its iterations. Results are bit-identical either way, but
     /// CPU seconds then count the job's main thread only. Worth it for long rods (2
-    /// threads: 1.54x at gamma = 80, N = 15000; about 1.1x for short rods and spheres;
+    /// threads: 1.4-1.5x at gamma = 80, N = 15000; no gain for short rods and spheres;
     /// docs/PERFORMANCE.md); off by default so that CPU times stay comparable.
     #[arg(long)]
     pub tail_threads: bool,

@@ -21,25 +21,40 @@ fn mid_run(p: &Params) -> Packer {
     }
 }
 
-fn time(start: &Packer, iters: u64, kind: Option<LoopKind>, threads: usize) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let mut p =
-            Packer::from_snapshot(start.scene().clone(), &start.snapshot()).expect("restore");
-        p.set_threads(threads);
-        p.step(1); // build the neighbour list outside the timing
-        let i0 = p.progress().iteration;
-        let t = std::time::Instant::now();
-        match kind {
-            Some(k) => {
-                p.step_with_loop(iters, k).expect("loop general enough");
-            }
-            None => {
-                p.step(iters);
-            }
+/// Repetitions per row, taken round-robin over the rows (a burst of load on this shared
+/// machine then slows one repetition of every row, not every repetition of one row); the
+/// best of each row is kept.
+const REPS: usize = 7;
+
+/// One timed run: `iters` iterations from `start`'s snapshot, µs per particle-iteration.
+fn once(start: &Packer, iters: u64, kind: Option<LoopKind>, threads: usize) -> f64 {
+    let mut p = Packer::from_snapshot(start.scene().clone(), &start.snapshot()).expect("restore");
+    p.set_threads(threads);
+    p.step(1); // build the neighbour list outside the timing
+    let i0 = p.progress().iteration;
+    let t = std::time::Instant::now();
+    match kind {
+        Some(k) => {
+            p.step_with_loop(iters, k).expect("loop general enough");
         }
-        let done = (p.progress().iteration - i0).max(1);
-        best = best.min(t.elapsed().as_secs_f64() * 1e6 / (done as f64 * start.scene().n() as f64));
+        None => {
+            p.step(iters);
+        }
+    }
+    let done = (p.progress().iteration - i0).max(1);
+    t.elapsed().as_secs_f64() * 1e6 / (done as f64 * start.scene().n() as f64)
+}
+
+/// A row: label, start state, loop (None: the scene's own), threads.
+type Case<'a> = (&'a str, &'a Packer, Option<LoopKind>, usize);
+
+/// The best of [`REPS`] round-robin runs of every case.
+fn best_of(cases: &[Case], iters: u64) -> Vec<f64> {
+    let mut best = vec![f64::INFINITY; cases.len()];
+    for _ in 0..REPS {
+        for (b, &(_, start, kind, threads)) in best.iter_mut().zip(cases) {
+            *b = b.min(once(start, iters, kind, threads));
+        }
     }
     best
 }
@@ -49,6 +64,8 @@ fn main() {
     let n: usize = args.next().map(|s| s.parse().expect("N")).unwrap_or(10_000);
     let iters: u64 = args.next().map(|s| s.parse().expect("ITER")).unwrap_or(200);
     let spheres = mid_run(&Params::monodisperse(n, 0.0));
+    // Warm up (CPU clock, caches, allocator) so that the first row is not the slowest.
+    once(&spheres, iters, None, 1);
     let mut poly = Params::with_species(vec![
         Species {
             count: n / 2,
@@ -69,80 +86,65 @@ fn main() {
     let rods = mid_run(&Params::monodisperse(n, 0.4));
     let mixture = mid_run(&Params::bidisperse_equal_volume(n, 0.0, 0.4, 0.5));
 
-    let base = time(&spheres, iters, None, 1);
-    let rows: Vec<(&str, f64)> = vec![
-        ("spheres, Packer::step (general entry point)", base),
+    let rods_loop = LoopKind {
+        rods: true,
+        ..SPHERE
+    };
+    let rot_loop = LoopKind {
+        rods: true,
+        rotation: true,
+        ..SPHERE
+    };
+    let cases: Vec<Case> = vec![
+        (
+            "spheres, Packer::step (general entry point)",
+            &spheres,
+            None,
+            1,
+        ),
         (
             "spheres, sphere-only loop called directly",
-            time(&spheres, iters, Some(SPHERE), 1),
+            &spheres,
+            Some(SPHERE),
+            1,
         ),
         (
             "spheres through the polydisperse loop",
-            time(
-                &spheres,
-                iters,
-                Some(LoopKind {
-                    polydisperse: true,
-                    ..SPHERE
-                }),
-                1,
-            ),
+            &spheres,
+            Some(LoopKind {
+                polydisperse: true,
+                ..SPHERE
+            }),
+            1,
         ),
-        (
-            "spheres through the rod loop",
-            time(
-                &spheres,
-                iters,
-                Some(LoopKind {
-                    rods: true,
-                    ..SPHERE
-                }),
-                1,
-            ),
-        ),
+        ("spheres through the rod loop", &spheres, Some(rods_loop), 1),
         (
             "spheres through the rod+rotation loop",
-            time(
-                &spheres,
-                iters,
-                Some(LoopKind {
-                    rods: true,
-                    rotation: true,
-                    ..SPHERE
-                }),
-                1,
-            ),
+            &spheres,
+            Some(rot_loop),
+            1,
         ),
-        (
-            "polydisperse spheres (d ratio 1+1e-9)",
-            time(&poly, iters, None, 1),
-        ),
-        (
-            "rods gamma=0.4, eps_r = 0",
-            time(&rods_norot, iters, None, 1),
-        ),
+        ("polydisperse spheres (d ratio 1+1e-9)", &poly, None, 1),
+        ("rods gamma=0.4, eps_r = 0", &rods_norot, None, 1),
         (
             "rods gamma=0.4, eps_r = 0 through the rotation loop",
-            time(
-                &rods_norot,
-                iters,
-                Some(LoopKind {
-                    rods: true,
-                    polydisperse: false,
-                    rotation: true,
-                }),
-                1,
-            ),
+            &rods_norot,
+            Some(rot_loop),
+            1,
         ),
-        ("rods gamma=0.4, eps_r = 0.02", time(&rods, iters, None, 1)),
+        ("rods gamma=0.4, eps_r = 0.02", &rods, None, 1),
         (
             "sphere + gamma=0.4 mixture (poly, rotation)",
-            time(&mixture, iters, None, 1),
+            &mixture,
+            None,
+            1,
         ),
     ];
-    println!("N = {n}, {iters} iterations per row from a late-contraction snapshot, best of 3, one thread");
+    let times = best_of(&cases, iters);
+    let base = times[0];
+    println!("N = {n}, {iters} iterations per row from a late-contraction snapshot, best of {REPS}, one thread");
     println!("{:<54} {:>13} {:>10}", "case", "us/part-iter", "vs first");
-    for (label, t) in &rows {
+    for ((label, ..), t) in cases.iter().zip(&times) {
         println!("{label:<54} {t:>13.4} {:>10.3}", t / base);
     }
     let cores = std::thread::available_parallelism()
@@ -151,16 +153,22 @@ fn main() {
     if cores > 1 {
         println!();
         println!("threads inside one iteration (bit-identical results), rods gamma=0.4:");
-        let one = time(&rods, iters, None, 1);
-        for t in [2usize, cores].into_iter().filter(|&t| t <= cores) {
-            let many = time(&rods, iters, None, t);
+        let mut counts = vec![2usize, cores];
+        counts.dedup();
+        let mut cases: Vec<Case> = vec![("rods", &rods, None, 1), ("spheres", &spheres, None, 1)];
+        for &t in &counts {
+            cases.push(("rods", &rods, None, t));
+        }
+        cases.push(("spheres", &spheres, None, 2));
+        let t = best_of(&cases, iters);
+        for (k, &c) in counts.iter().enumerate() {
             println!(
-                "  {t} threads: {many:.4} us/part-iter, speedup {:.2}x",
-                one / many
+                "  {c} threads: {:.4} us/part-iter, speedup {:.2}x",
+                t[2 + k],
+                t[0] / t[2 + k]
             );
         }
-        let one = time(&spheres, iters, None, 1);
-        let two = time(&spheres, iters, None, 2);
+        let (one, two) = (t[1], t[t.len() - 1]);
         println!("  spheres, 2 threads: speedup {:.2}x", one / two);
     }
 }

@@ -40,7 +40,7 @@ pub struct PoolOptions {
     /// idle workers' share of threads inside its iterations. Results are bit-identical
     /// for any number of threads (`Packer::set_threads`). Off by default: the job's CPU
     /// seconds are measured on its own thread and would undercount; the speedup is
-    /// 1.54× for γ = 80 on 2 threads, about 1.1× for short rods (docs/PERFORMANCE.md).
+    /// 1.4–1.5× for γ = 80 on 2 threads, none for short rods (docs/PERFORMANCE.md).
     pub tail_threads: bool,
     /// Also check every finished packing over all N(N−1)/2 pairs (O(N²)), besides the
     /// neighbour-list check every packing gets. Always on in debug builds.
