@@ -903,7 +903,9 @@ impl Packer {
             for &(i, j) in chunk {
                 let (c, sigma, sigma2) = self.rod_contact::<POLY>(k, i as usize, j as usize);
                 hit[m] = (i, j, c, sigma, sigma2);
-                m += (c.dist2 < sigma2) as usize;
+                // A NaN distance is kept, as the one-pair path keeps it, so that
+                // it shows as NaN downstream instead of vanishing.
+                m += ((c.dist2 < sigma2) | c.dist2.is_nan()) as usize;
             }
             any |= m > 0;
             for &(i, j, c, sigma, sigma2) in &hit[..m] {
@@ -1095,7 +1097,7 @@ impl Packer {
                         let (c, sigma, sigma2) =
                             this.rod_contact::<POLY>(k, i as usize, j as usize);
                         hit[n_hit] = (q, c, sigma, sigma2);
-                        n_hit += (c.dist2 < sigma2) as usize;
+                        n_hit += ((c.dist2 < sigma2) | c.dist2.is_nan()) as usize;
                     }
                     any |= n_hit > 0;
                     for &(q, c, sigma, sigma2) in &hit[..n_hit] {
