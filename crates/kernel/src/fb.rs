@@ -308,6 +308,44 @@ struct PairOut {
     tj: Option<Vector3<f64>>,
 }
 
+impl PairOut {
+    /// The pair's entry for the ρ_in search (rods only).
+    #[inline(always)]
+    fn candidate(&self, i: u32, j: u32) -> Option<Candidate> {
+        self.cand.map(|(dist2, sigma, q)| Candidate {
+            dist2,
+            sigma,
+            q,
+            i,
+            j,
+        })
+    }
+
+    /// Writes this contribution into slot `q` of the parallel loop's per-pair buffers.
+    #[inline(always)]
+    fn store(
+        &self,
+        q: usize,
+        fl: &mut [u8],
+        pu: &mut [[Vector3<f64>; 2]],
+        tu: Option<&mut [[Vector3<f64>; 2]]>,
+    ) {
+        pu[q] = [self.fi, self.fj];
+        let mut f = PAIR_HIT;
+        if let Some(tu) = tu {
+            if let Some(t) = self.ti {
+                tu[q][0] = t;
+                f |= PAIR_TI;
+            }
+            if let Some(t) = self.tj {
+                tu[q][1] = t;
+                f |= PAIR_TJ;
+            }
+        }
+        fl[q] = f;
+    }
+}
+
 impl Packer {
     /// A packer at iteration 0: centres uniform in the box, axes uniform on the sphere,
     /// all drawn from the portable stream of `seed` (centres first, then axes).
@@ -781,15 +819,7 @@ impl Packer {
                 if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j) {
                     any = true;
                     rho_min = rho_min.min(o.scale);
-                    if let Some((dist2, sigma, q)) = o.cand {
-                        cands.push(Candidate {
-                            dist2,
-                            sigma,
-                            q,
-                            i: i as u32,
-                            j: j as u32,
-                        });
-                    }
+                    cands.extend(o.candidate(i as u32, j as u32));
                     self.dr[i] += o.fi;
                     self.dr[j] += o.fj;
                     if ROT {
@@ -911,15 +941,7 @@ impl Packer {
             for &(i, j, c, sigma, sigma2) in &hit[..m] {
                 let (iu, ju) = (i as usize, j as usize);
                 let o = self.rod_push::<POLY, ROT>(k, iu, ju, &c, sigma, sigma2);
-                if let Some((dist2, sigma, q)) = o.cand {
-                    cands.push(Candidate {
-                        dist2,
-                        sigma,
-                        q,
-                        i,
-                        j,
-                    });
-                }
+                cands.extend(o.candidate(i, j));
                 self.dr[iu] += o.fi;
                 self.dr[ju] += o.fj;
                 if ROT {
@@ -1104,28 +1126,8 @@ impl Packer {
                         let (i, j) = pa[q];
                         let o = this
                             .rod_push::<POLY, ROT>(k, i as usize, j as usize, &c, sigma, sigma2);
-                        if let Some((dist2, sigma, qq)) = o.cand {
-                            cands.push(Candidate {
-                                dist2,
-                                sigma,
-                                q: qq,
-                                i,
-                                j,
-                            });
-                        }
-                        pu[q] = [o.fi, o.fj];
-                        let mut f = PAIR_HIT;
-                        if let Some(tu) = tu.as_deref_mut() {
-                            if let Some(t) = o.ti {
-                                tu[q][0] = t;
-                                f |= PAIR_TI;
-                            }
-                            if let Some(t) = o.tj {
-                                tu[q][1] = t;
-                                f |= PAIR_TJ;
-                            }
-                        }
-                        fl[q] = f;
+                        cands.extend(o.candidate(i, j));
+                        o.store(q, fl, pu, tu.as_deref_mut());
                     }
                 }
                 return (m, any, cands);
@@ -1136,28 +1138,7 @@ impl Packer {
                     Some(o) => {
                         any = true;
                         m = m.min(o.scale);
-                        if let Some((dist2, sigma, q)) = o.cand {
-                            cands.push(Candidate {
-                                dist2,
-                                sigma,
-                                q,
-                                i,
-                                j,
-                            });
-                        }
-                        pu[q] = [o.fi, o.fj];
-                        let mut f = PAIR_HIT;
-                        if let Some(tu) = tu.as_deref_mut() {
-                            if let Some(t) = o.ti {
-                                tu[q][0] = t;
-                                f |= PAIR_TI;
-                            }
-                            if let Some(t) = o.tj {
-                                tu[q][1] = t;
-                                f |= PAIR_TJ;
-                            }
-                        }
-                        fl[q] = f;
+                        o.store(q, fl, pu, tu.as_deref_mut());
                     }
                 }
             }
