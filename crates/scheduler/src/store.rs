@@ -394,10 +394,28 @@ impl Store {
         self.conn
             .busy_timeout(BUSY_TIMEOUT)
             .ctx(p, "setting the busy timeout")?;
-        let mode: String = self
-            .conn
-            .query_row("PRAGMA journal_mode = WAL", [], |r| r.get(0))
-            .ctx(p, "enabling WAL mode")?;
+        // Switching a new database to WAL needs an exclusive lock. When two processes
+        // open the same new file at once, SQLite can answer SQLITE_BUSY at once, without
+        // waiting in the busy handler (it would deadlock otherwise), so retry here, with
+        // the same overall patience as the busy timeout.
+        let start = std::time::Instant::now();
+        let mut pause = Duration::from_millis(5);
+        let mode: String = loop {
+            match self
+                .conn
+                .query_row("PRAGMA journal_mode = WAL", [], |r| r.get(0))
+            {
+                Ok(m) => break m,
+                Err(rusqlite::Error::SqliteFailure(e, _))
+                    if e.code == rusqlite::ErrorCode::DatabaseBusy
+                        && start.elapsed() < BUSY_TIMEOUT =>
+                {
+                    std::thread::sleep(pause);
+                    pause = (pause * 2).min(Duration::from_millis(200));
+                }
+                Err(e) => return Err(e).ctx(p, "enabling WAL mode"),
+            }
+        };
         if !mode.eq_ignore_ascii_case("wal") {
             return Err(StoreError::Corrupt {
                 path: p.clone(),
