@@ -321,6 +321,28 @@ impl PairOut {
         })
     }
 
+    /// Adds this contribution of pair `(i, j)` to the pushes `dr` and axis changes `du`
+    /// (the one-thread loops).
+    #[inline(always)]
+    fn add_to<const ROT: bool>(
+        &self,
+        dr: &mut [Vector3<f64>],
+        du: &mut [Vector3<f64>],
+        i: usize,
+        j: usize,
+    ) {
+        dr[i] += self.fi;
+        dr[j] += self.fj;
+        if ROT {
+            if let Some(t) = self.ti {
+                du[i] += t;
+            }
+            if let Some(t) = self.tj {
+                du[j] += t;
+            }
+        }
+    }
+
     /// Writes this contribution into slot `q` of the parallel loop's per-pair buffers.
     #[inline(always)]
     fn store(
@@ -814,21 +836,13 @@ impl Packer {
                 rho_min = r_min;
                 any = a;
             }
-            for &(i, j) in if RODS { &[][..] } else { &self.list.pairs[..] } {
-                let (i, j) = (i as usize, j as usize);
-                if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j) {
-                    any = true;
-                    rho_min = rho_min.min(o.scale);
-                    cands.extend(o.candidate(i as u32, j as u32));
-                    self.dr[i] += o.fi;
-                    self.dr[j] += o.fj;
-                    if ROT {
-                        if let Some(t) = o.ti {
-                            self.du[i] += t;
-                        }
-                        if let Some(t) = o.tj {
-                            self.du[j] += t;
-                        }
+            if !RODS {
+                for &(i, j) in &self.list.pairs {
+                    let (i, j) = (i as usize, j as usize);
+                    if let Some(o) = self.pair::<RODS, POLY, ROT>(&k, i, j) {
+                        any = true;
+                        rho_min = rho_min.min(o.scale);
+                        o.add_to::<ROT>(&mut self.dr, &mut self.du, i, j);
                     }
                 }
             }
@@ -942,16 +956,7 @@ impl Packer {
                 let (iu, ju) = (i as usize, j as usize);
                 let o = self.rod_push::<POLY, ROT>(k, iu, ju, &c, sigma, sigma2);
                 cands.extend(o.candidate(i, j));
-                self.dr[iu] += o.fi;
-                self.dr[ju] += o.fj;
-                if ROT {
-                    if let Some(t) = o.ti {
-                        self.du[iu] += t;
-                    }
-                    if let Some(t) = o.tj {
-                        self.du[ju] += t;
-                    }
-                }
+                o.add_to::<ROT>(&mut self.dr, &mut self.du, iu, ju);
             }
         }
         self.list.pairs = pairs;
