@@ -16,8 +16,19 @@ use crate::snapshot::{Phase, Snapshot, SNAPSHOT_VERSION};
 /// bit-portable between platforms).
 const GAP_THRESHOLDS: [f64; 8] = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
 
-/// Verlet skin, as a fraction of the largest (current) diameter.
+/// Verlet skin: this fraction of the largest (current) diameter, plus
+/// [`SKIN_PER_LENGTH`] times the largest shaft length.
 const SKIN: f64 = 0.3;
+
+/// The part of the Verlet skin that grows with the shaft length. A list expires when a
+/// shaft has moved by half the skin, and a turn by `Δu` moves a shaft's ends by
+/// `(l/2)|Δu|`: with the skin a fixed fraction of `d`, long rods rebuilt their list
+/// nearly every iteration. The list is exact whatever the skin (every pair within
+/// contact + skin is listed, in sorted order), so the skin changes the cost, never a
+/// result. 0.1 came from timing `fbpack pack --n 2000 --n-tau 1000 --seed 1` with skins
+/// from 0.3 d to 8 d at γ = 2, 5, 10, 20 (the best skins were 0.3–1 d, 0.6 d, 1.5–2 d and
+/// 2 d) and at γ = 20 with `--n-tau 10000`; docs/PERFORMANCE.md has the numbers.
+const SKIN_PER_LENGTH: f64 = 0.1;
 
 /// One point of the convergence history.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -188,6 +199,9 @@ pub struct Packer {
     pair_buf: PairBuf,
     /// Overlapping rod pairs whose contact scale may set `ρ_in` (see [`Packer::rho_in_of`]).
     cands: Vec<Candidate>,
+    /// The Verlet skin per diameter and per shaft length ([`SKIN`], [`SKIN_PER_LENGTH`]
+    /// unless [`Packer::set_skin`] changed them).
+    skin: (f64, f64),
 }
 
 /// An overlapping rod pair: its squared shaft distance and contact diameter `σ` at
@@ -489,6 +503,7 @@ impl Packer {
             pool: None,
             pair_buf: PairBuf::default(),
             cands: Vec::new(),
+            skin: (SKIN, SKIN_PER_LENGTH),
         }
     }
 
@@ -500,6 +515,17 @@ impl Packer {
             self.threads = threads;
             self.pool = None;
         }
+    }
+
+    /// Sets the neighbour list's Verlet skin to `per_diameter · d_max + per_length ·
+    /// l_max` at the current scale (largest diameter and shaft length; defaults 0.3 and
+    /// 0.1). The list is exact for any skin ≥ 0, so this changes the speed and never a
+    /// result; it is not part of the state. For tests and tuning.
+    #[doc(hidden)]
+    pub fn set_skin(&mut self, per_diameter: f64, per_length: f64) {
+        assert!(per_diameter >= 0.0 && per_length >= 0.0, "skin must be ≥ 0");
+        self.skin = (per_diameter, per_length);
+        self.list = PairList::new();
     }
 
     /// Threads used inside one iteration.
@@ -798,7 +824,7 @@ impl Packer {
                 diam: &self.diam,
                 len: &self.len,
             };
-            let d_max = rho * self.scene.d_max;
+            let skin = rho * (self.skin.0 * self.scene.d_max + self.skin.1 * self.scene.l_max);
             if !self.list.is_valid(&g, rho, RODS) {
                 if self.threads > 1 {
                     let threads = self.threads;
@@ -806,9 +832,9 @@ impl Packer {
                         &self.pool.get_or_insert_with(|| ThreadPool::new(threads)).0,
                     );
                     let list = &mut self.list;
-                    pool.install(|| list.build_with(&g, rho, SKIN * d_max, RODS, true));
+                    pool.install(|| list.build_with(&g, rho, skin, RODS, true));
                 } else {
-                    self.list.build(&g, rho, SKIN * d_max, RODS);
+                    self.list.build(&g, rho, skin, RODS);
                 }
             }
         }

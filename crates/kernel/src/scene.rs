@@ -258,6 +258,11 @@ impl Params {
             .map(|s| s.diameter)
             .fold(f64::INFINITY, f64::min);
         let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
+        let l_max = self
+            .species
+            .iter()
+            .map(|s| s.gamma * s.diameter)
+            .fold(0.0, f64::max);
         Ok(Scene {
             params: self.clone(),
             box_len,
@@ -266,6 +271,7 @@ impl Params {
             polydisperse: d_min != d_max,
             d_min,
             d_max,
+            l_max,
         })
     }
 }
@@ -432,6 +438,8 @@ pub struct Scene {
     pub(crate) polydisperse: bool,
     pub(crate) d_min: f64,
     pub(crate) d_max: f64,
+    /// Largest shaft length `γ d` over the species (0 for spheres).
+    pub(crate) l_max: f64,
 }
 
 impl Scene {

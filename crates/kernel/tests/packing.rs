@@ -245,6 +245,37 @@ fn history_is_coarse_and_monotone_in_iteration() {
     assert!(p.history.iter().all(|h| h.eta_act <= h.eta_nom));
 }
 
+/// The neighbour list's skin changes the speed, never a result: packings with skins
+/// from 0 (a rebuild every iteration) to several diameters and lengths are bit-identical,
+/// for spheres, short and long rods, and a sphere–rod mixture. The list builds show that
+/// the skins really differ.
+#[test]
+fn the_verlet_skin_changes_no_result() {
+    let mut mix = Params::bidisperse_equal_volume(300, 0.0, 3.0, 0.5);
+    mix.n_tau = 1000.0;
+    for (k, p) in [quick(300, 0.0), quick(300, 0.4), quick(300, 8.0), mix]
+        .into_iter()
+        .enumerate()
+    {
+        let one = pack(&p, 5);
+        let mut builds = Vec::new();
+        for (per_d, per_l) in [(0.0, 0.0), (0.3, 0.0), (2.0, 0.5)] {
+            let mut packer = Packer::new(p.validate().unwrap(), 5);
+            packer.set_skin(per_d, per_l);
+            packer.run_to_end();
+            builds.push(packer.list_builds());
+            let other = packer.packing().expect("converged");
+            assert_eq!(
+                bits(&other),
+                bits(&one),
+                "case {k}, skin ({per_d}, {per_l})"
+            );
+            assert_eq!(other.history, one.history);
+        }
+        assert!(builds[0] > builds[2], "case {k}: builds {builds:?}");
+    }
+}
+
 /// Threads inside an iteration change nothing: bit-identical to one thread, for
 /// spheres, polydisperse spheres, rods with and without rotation, and a mixture.
 #[test]
