@@ -383,6 +383,37 @@ fn failures_are_recorded_and_retry_requeues_them() {
     assert_eq!((st.pending, st.failed), (1, 0));
 }
 
+/// A job whose contraction ends too close to its start (spheres from eta0 = 0.63, just
+/// above the predicted bound, end near 0.59 > 0.92 eta0) is not a packing: it ends
+/// `failed` with the reason, `status` shows it, and nothing is stored as its result.
+#[test]
+fn a_run_that_packed_nothing_is_failed_never_done() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write(
+        dir,
+        "s.toml",
+        "name = \"s\"\nn = 300\nn_tau = 10000\neta0 = 0.63\nseeds = [1, 2]\n",
+    );
+    let out = run(&["run", "s.toml", "--db", "s.sqlite", "--jobs", "2"], dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    let store = Store::open_existing(&dir.join("s.sqlite")).unwrap();
+    let st = &store.status().unwrap()[0];
+    assert_eq!((st.done, st.failed), (0, 2), "{err}");
+    for f in store.failed_jobs(Some("s")).unwrap() {
+        assert!(
+            f.error.contains("not a packing") && f.error.contains("raise eta0"),
+            "{f:?}"
+        );
+    }
+    assert!(results(&dir.join("s.sqlite"), "s").is_empty());
+    drop(store);
+    let status =
+        String::from_utf8_lossy(&ok(&["status", "--db", "s.sqlite"], dir).stdout).to_string();
+    assert!(status.contains("not a packing"), "{status}");
+}
+
 fn mean_std_sem(x: &[f64]) -> (f64, f64, f64) {
     let n = x.len() as f64;
     let m = x.iter().sum::<f64>() / n;

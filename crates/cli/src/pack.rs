@@ -11,43 +11,55 @@ use fbpack_kernel::{Growth, Packer, Packing, Params, RunState};
 /// Flags of `fbpack pack`.
 #[derive(Args, Debug)]
 pub struct PackArgs {
-    /// Number of particles N (eq. 17 sets a minimum that grows with gamma).
+    /// Number of particles N: an integer in [2, 50000000], and within this machine's
+    /// memory (refused before any work otherwise). Eq. (17) sets a minimum that grows
+    /// with gamma.
     #[arg(long, default_value_t = 2000)]
     pub n: usize,
-    /// Aspect ratio gamma = l/d of species 1 (0 = spheres).
+    /// Aspect ratio gamma = l/d of species 1, in [0, 100] (0 = spheres).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub gamma: f64,
-    /// Aspect ratio of species 2 (makes a bidisperse mixture with equal particle volumes).
+    /// Aspect ratio of species 2, in [0, 100] (makes a bidisperse mixture with equal
+    /// particle volumes).
     #[arg(long, allow_hyphen_values = true)]
     pub gamma2: Option<f64>,
-    /// Number fraction of species 1 in a mixture (with --gamma2).
+    /// Number fraction of species 1 in a mixture (with --gamma2), in [0, 1] (0: species 2
+    /// only, 1: species 1 only); strictly between, round(x1 * n) must leave both species a
+    /// particle.
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     pub x1: f64,
-    /// Translation factor epsilon (eq. 1), > 0.
+    /// Translation factor epsilon (eq. 1), in (0, 0.5]: above 0.5 the pushes overshoot and
+    /// the packings fall apart.
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub eps: f64,
-    /// Rotation factor epsilon_r (eq. 11), >= 0; 0 disables rotation.
+    /// Rotation factor epsilon_r (eq. 11), in [0, 1] (0: no rotation).
     #[arg(long = "eps-r", default_value_t = 0.02, allow_hyphen_values = true)]
     pub eps_r: f64,
-    /// Contraction parameter N_tau: the first step is 1/(2 N_tau); larger is slower and denser.
+    /// Contraction parameter N_tau, in [100, 1e9]: the first step is 1/(2 N_tau); larger
+    /// is slower and denser.
     #[arg(long = "n-tau", default_value_t = 10000.0, allow_hyphen_values = true)]
     pub n_tau: f64,
-    /// Nominal (initial) density eta_0 in (0, 1]; default 0.8, or lower where eq. (17) needs it.
+    /// Nominal (initial) density eta_0, in (0, 1], dense enough that the start overlaps
+    /// (see docs/PARAMETERS.md): at least the density a random packing of the scene
+    /// reaches (0.625 for spheres). Default 0.8, or lower where eq. (17) needs it. A run
+    /// whose contraction ends above 0.92 eta_0 has packed nothing and exits with code 2.
     #[arg(long, allow_hyphen_values = true)]
     pub eta0: Option<f64>,
-    /// Seed of the initial configuration (same seed, same packing, bit for bit).
+    /// Seed of the initial configuration, an integer in [0, 9223372036854775807] (same
+    /// seed, same packing, bit for bit).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Iteration limit (default 64 N_tau + 10000); a run that reaches it has not converged.
+    /// Iteration limit, an integer in [1, 1e15] (default 64 N_tau + 10000); a run that
+    /// reaches it has not converged.
     #[arg(long = "max-iter")]
     pub max_iter: Option<u64>,
-    /// Growth phase for rods: first growth factor g_0 (0 = no growth phase).
+    /// Growth phase for rods: first growth factor g_0, in [0, 1] (0: no growth phase).
     #[arg(long = "growth-g0", default_value_t = 0.0, allow_hyphen_values = true)]
     pub growth_g0: f64,
-    /// Growth phase: iterations allowed to one growth attempt.
+    /// Growth phase: iterations allowed to one growth attempt, an integer in [1, 1000000].
     #[arg(long = "growth-iter", default_value_t = 200)]
     pub growth_iter: u64,
-    /// Growth phase: stop when the growth factor falls below this.
+    /// Growth phase: stop when the growth factor falls below this, in (0, 1].
     #[arg(
         long = "growth-tol",
         default_value_t = 1e-4,
@@ -92,7 +104,9 @@ pub fn params(a: &PackArgs) -> Params {
 /// Runs `fbpack pack`.
 pub fn run(a: PackArgs) -> Result<ExitCode> {
     let p = params(&a);
+    fbpack_kernel::domain::check_seed(a.seed).context("invalid parameters")?;
     let scene = p.validate().context("invalid parameters")?;
+    fbpack_scheduler::memory::check_machine(&scene)?;
     let start = cpu_time::ProcessTime::now();
     let wall = std::time::Instant::now();
     let mut packer = Packer::new(scene, a.seed);
@@ -114,14 +128,20 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     }
     let cpu = start.elapsed().as_secs_f64();
     let wall = wall.elapsed().as_secs_f64();
-    let converged = progress.state == RunState::Converged;
+    // a run that converged without contracting has packed nothing (docs/PARAMETERS.md)
+    let (packing, not_packed) = match packer.packed() {
+        None => (None, None),
+        Some(Ok(pk)) => (Some(pk), None),
+        Some(Err(why)) => (packer.packing(), Some(why)),
+    };
+    let converged = progress.state == RunState::Converged && not_packed.is_none();
     println!("n           {}", p.n());
     println!("eta0        {}", p.eta0);
     println!("converged   {converged}");
     println!("iterations  {}", progress.iteration);
     println!("cpu_seconds {cpu:.3}");
     println!("wall_seconds {wall:.3}");
-    let Some(packing) = packer.packing() else {
+    let Some(packing) = packing else {
         println!("phi         -");
         eprintln!(
             "error: no packing: the run stopped at the iteration limit ({}) before converging",
@@ -129,6 +149,11 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         );
         return Ok(ExitCode::from(2));
     };
+    if let Some(why) = not_packed {
+        println!("phi         -");
+        eprintln!("error: {why}");
+        return Ok(ExitCode::from(2));
+    }
     println!("phi         {:.6}", packing.phi);
     match packing.nematic_s {
         Some(s) => println!("nematic_s   {s:.6}"),

@@ -91,6 +91,19 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     // everything about the file is checked before the database is touched
     let study = Study::load(&a.sweep)?;
     let jobs = study.expand()?;
+    // every job must fit this machine before anything is stored
+    for j in &jobs {
+        if let Ok(scene) = j.params.to_kernel().validate() {
+            fbpack_scheduler::memory::check_machine(&scene).with_context(|| {
+                format!(
+                    "{}: job {} ({})",
+                    a.sweep.display(),
+                    &j.id[..12],
+                    describe(j)
+                )
+            })?;
+        }
+    }
     let workers = a.jobs.unwrap_or_else(pool::default_workers);
     if a.dry_run {
         return dry_run(&a, &study, &jobs, workers);

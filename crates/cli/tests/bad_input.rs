@@ -35,7 +35,7 @@ fn cli_refuses_non_finite_and_absurd_parameters_with_a_message() {
             &["--n", "50", "--gamma", "40", "--eta0", "0.5"],
             "smallest valid n",
         ),
-        (&["--growth-g0", "nan"], "growth.g0 = NaN"),
+        (&["--growth-g0", "nan"], "growth_g0 = NaN"),
     ];
     for (args, want) in cases {
         let (code, stderr) = pack(args);

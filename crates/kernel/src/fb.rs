@@ -1406,7 +1406,17 @@ impl Packer {
         a
     }
 
-    /// The finished packing (`None` until the packer has converged).
+    /// The finished packing if the run has packed by the contraction rule
+    /// ([`crate::domain::check_contracted`]): `None` while running or after the iteration
+    /// limit, `Some(Err)` when the run converged without packing anything. What `fbpack
+    /// pack` and study jobs report.
+    pub fn packed(&self) -> Option<Result<Packing, crate::NotPacked>> {
+        let packing = self.packing()?;
+        Some(crate::domain::check_packing(&packing, self.scene.params.eta0).map(|()| packing))
+    }
+
+    /// The finished packing (`None` until the packer has converged), whether or not it
+    /// passes the contraction rule: see [`Packer::packed`].
     pub fn packing(&self) -> Option<Packing> {
         let Phase::Done {
             converged: true,

@@ -25,6 +25,7 @@
 pub mod cells;
 pub mod check;
 pub mod distance;
+pub mod domain;
 pub mod fb;
 pub mod order;
 pub mod periodic;
@@ -32,6 +33,7 @@ pub mod rng;
 pub mod scene;
 pub mod snapshot;
 
+pub use domain::{Knob, NotPacked};
 pub use fb::{
     ConfigError, HistoryPoint, LoopKind, Packer, Packing, Particle, Progress, RunState,
     SnapshotError,

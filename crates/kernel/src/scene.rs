@@ -9,8 +9,8 @@ use std::f64::consts::PI;
 
 use thiserror::Error;
 
-/// Most particles a scene may hold (indices are stored as `u32`).
-pub const MAX_PARTICLES: usize = 50_000_000;
+pub use crate::domain::MAX_PARTICLES;
+use crate::domain::{check, Knob};
 
 /// One species of a mixture.
 #[derive(Clone, Debug, PartialEq)]
@@ -89,6 +89,10 @@ pub struct Params {
     pub growth: Growth,
     /// A history point `(iteration, η_nom, η_act)` is kept every this many iterations.
     pub history_stride: u64,
+    /// The number fraction of species 1 a two-species mixture was made from
+    /// ([`Params::bidisperse_equal_volume`]), checked by [`Params::validate`]; `None` for
+    /// scenes given species by species.
+    pub x1: Option<f64>,
 }
 
 /// Default nominal density `η_0` where eq. (17) allows it.
@@ -107,6 +111,7 @@ impl Params {
             max_iter: 0,
             growth: Growth::default(),
             history_stride: 50,
+            x1: None,
         }
         .with_default_max_iter()
     }
@@ -124,8 +129,15 @@ impl Params {
     /// fraction `x1` of species 1 (aspect ratio `gamma1`, diameter 1) and the rest of
     /// species 2 (aspect ratio `gamma2`, the diameter that gives the same volume).
     /// The count of species 1 is `round(x1 n)`; an empty species is left out.
+    ///
+    /// `x1 = 1` is species 1 alone and `x1 = 0` species 2 alone (at its equal-volume
+    /// diameter); strictly between, [`Params::validate`] refuses an `x1` that leaves a
+    /// species without particles, and any `x1` outside `[0, 1]`.
     pub fn bidisperse_equal_volume(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Params {
-        Params::with_species(equal_volume_species(n, gamma1, gamma2, x1))
+        Params {
+            x1: Some(x1),
+            ..Params::with_species(equal_volume_species(n, gamma1, gamma2, x1))
+        }
     }
 
     /// Sets `max_iter` to the default for the current `n_tau`: `64 N_τ + 10⁴`
@@ -140,92 +152,62 @@ impl Params {
         self.species.iter().map(|s| s.count).sum()
     }
 
-    /// Checks every parameter and returns the validated scene.
+    /// Checks every parameter against its domain ([`crate::domain::DOMAINS`]), then the
+    /// rules that tie them together (eq. 17, an overlapped start), and returns the
+    /// validated scene.
     pub fn validate(&self) -> Result<Scene, ParamError> {
+        self.validate_start(true)
+    }
+
+    /// [`Params::validate`] for a scene started from a given configuration
+    /// ([`crate::Packer::with_configuration`]) rather than a random one: the rule that the
+    /// random start be dense enough to overlap does not apply. The contraction rule at the
+    /// end ([`crate::Packer::packed`]) still does.
+    pub fn validate_for_configuration(&self) -> Result<Scene, ParamError> {
+        self.validate_start(false)
+    }
+
+    fn validate_start(&self, random_start: bool) -> Result<Scene, ParamError> {
         if self.species.is_empty() {
             return Err(ParamError::NoSpecies);
         }
-        finite("eta0", self.eta0)?;
-        finite("eps", self.eps)?;
-        finite("eps_r", self.eps_r)?;
-        finite("n_tau", self.n_tau)?;
-        finite("growth.g0", self.growth.g0)?;
-        finite("growth.tol", self.growth.tol)?;
-        if !(self.eta0 > 0.0 && self.eta0 <= 1.0) {
-            return Err(range("eta0", self.eta0, "in (0, 1]"));
-        }
-        if self.eps <= 0.0 {
-            return Err(range("eps", self.eps, "> 0"));
-        }
-        if self.eps_r < 0.0 {
-            return Err(range("eps_r", self.eps_r, ">= 0"));
-        }
-        if self.n_tau < 1.0 {
-            return Err(range("n_tau", self.n_tau, ">= 1"));
-        }
-        if self.max_iter == 0 {
-            return Err(range("max_iter", 0.0, ">= 1"));
-        }
-        if self.history_stride == 0 {
-            return Err(range("history_stride", 0.0, ">= 1"));
-        }
-        if self.growth.g0 < 0.0 {
-            return Err(range("growth.g0", self.growth.g0, ">= 0"));
-        }
-        if self.growth.g0 > 0.0 {
-            if self.growth.tol <= 0.0 {
-                return Err(range("growth.tol", self.growth.tol, "> 0"));
-            }
-            if self.growth.max_iter == 0 {
-                return Err(range("growth.max_iter", 0.0, ">= 1"));
+        check(Knob::Eps, None, self.eps)?;
+        check(Knob::EpsR, None, self.eps_r)?;
+        check(Knob::NTau, None, self.n_tau)?;
+        check(Knob::Eta0, None, self.eta0)?;
+        check(Knob::MaxIter, None, self.max_iter as f64)?;
+        check(Knob::HistoryStride, None, self.history_stride as f64)?;
+        check(Knob::GrowthG0, None, self.growth.g0)?;
+        check(Knob::GrowthTol, None, self.growth.tol)?;
+        check(Knob::GrowthIter, None, self.growth.max_iter as f64)?;
+        if let Some(x1) = self.x1 {
+            check(Knob::X1, None, x1)?;
+            if x1 > 0.0 && x1 < 1.0 && self.species.len() < 2 {
+                let n = self.n();
+                let n1 = (x1 * n as f64).round() as usize;
+                return Err(ParamError::EmptySpecies {
+                    x1,
+                    n,
+                    n1,
+                    empty: if n1 == 0 { 1 } else { 2 },
+                });
             }
         }
         for (k, s) in self.species.iter().enumerate() {
-            let name = |p: &str| format!("species[{k}].{p}");
-            if !s.gamma.is_finite() {
-                return Err(ParamError::NonFinite {
-                    param: name("gamma"),
-                    value: s.gamma,
-                });
-            }
-            if !s.diameter.is_finite() {
-                return Err(ParamError::NonFinite {
-                    param: name("diameter"),
-                    value: s.diameter,
-                });
-            }
-            if s.gamma < 0.0 {
-                return Err(ParamError::OutOfRange {
-                    param: name("gamma"),
-                    value: s.gamma,
-                    expected: ">= 0",
-                });
-            }
-            if s.diameter <= 0.0 {
-                return Err(ParamError::OutOfRange {
-                    param: name("diameter"),
-                    value: s.diameter,
-                    expected: "> 0",
-                });
-            }
+            let gamma = if k == 1 { Knob::Gamma2 } else { Knob::Gamma1 };
+            check(gamma, Some(k), s.gamma)?;
+            check(Knob::Diameter, Some(k), s.diameter)?;
             if s.count == 0 {
                 return Err(ParamError::OutOfRange {
-                    param: name("count"),
+                    param: Knob::Count,
+                    species: Some(k),
                     value: 0.0,
                     expected: ">= 1",
                 });
             }
         }
         let n = self.n();
-        if n < 2 {
-            return Err(ParamError::TooFew { n });
-        }
-        if n > MAX_PARTICLES {
-            return Err(ParamError::TooMany {
-                n,
-                max: MAX_PARTICLES,
-            });
-        }
+        check(Knob::N, None, n as f64)?;
         let volume: f64 = self
             .species
             .iter()
@@ -234,7 +216,8 @@ impl Params {
         if !volume.is_finite() {
             let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
             return Err(ParamError::OutOfRange {
-                param: "species diameters".into(),
+                param: Knob::Diameter,
+                species: None,
                 value: d_max,
                 expected: "small enough that the particles' total volume is a finite number",
             });
@@ -249,6 +232,20 @@ impl Params {
                 eta0: self.eta0,
                 longest,
                 box_len,
+                min_n,
+            });
+        }
+        let need = crate::domain::min_eta0(&self.species);
+        if random_start && self.eta0 < need {
+            let overlaps = crate::domain::start_overlaps(&self.species, self.eta0);
+            let (gamma, min_n) = min_n_eq17(&self.species, need / 0.95);
+            return Err(ParamError::StartTooDilute {
+                n,
+                gamma,
+                eta0: self.eta0,
+                overlaps,
+                eta0_needed: need,
+                eta0_allowed: max_eta0(&self.species),
                 min_n,
             });
         }
@@ -348,25 +345,6 @@ pub fn max_eta0(species: &[Species]) -> f64 {
     volume / (8.0 * longest.powi(3))
 }
 
-fn finite(param: &str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError::NonFinite {
-            param: param.to_string(),
-            value,
-        })
-    }
-}
-
-fn range(param: &str, value: f64, expected: &'static str) -> ParamError {
-    ParamError::OutOfRange {
-        param: param.to_string(),
-        value,
-        expected,
-    }
-}
-
 /// Why a parameter set is refused.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ParamError {
@@ -374,36 +352,73 @@ pub enum ParamError {
     #[error("the scene has no particles: give at least one species")]
     NoSpecies,
     /// A parameter is NaN or infinite.
-    #[error("{param} = {value:?} is not a finite number")]
+    #[error("{} = {value:?} is not a finite number", named(*param, *species))]
     NonFinite {
-        /// Parameter name.
-        param: String,
+        /// The parameter.
+        param: Knob,
+        /// The species a per-species value belongs to.
+        species: Option<usize>,
         /// Its value.
         value: f64,
     },
-    /// A parameter lies outside its range.
-    #[error("{param} = {value:?} is out of range: it must be {expected}")]
+    /// A parameter lies outside its domain.
+    #[error("{} = {value:?} is out of range: it must be {expected}", named(*param, *species))]
     OutOfRange {
-        /// Parameter name.
-        param: String,
+        /// The parameter.
+        param: Knob,
+        /// The species a per-species value belongs to.
+        species: Option<usize>,
         /// Its value.
         value: f64,
         /// The valid range, in words.
         expected: &'static str,
     },
-    /// Fewer than two particles.
-    #[error("n = {n} is too small: a packing needs at least 2 particles")]
-    TooFew {
-        /// The number of particles asked for.
+    /// A mixture whose number fraction leaves a species without particles.
+    #[error(
+        "x1 = {x1:?} at n = {n} gives species {empty} no particle (round(x1 * n) = {n1}): \
+         use x1 = 0 or 1 for one species, or a larger n"
+    )]
+    EmptySpecies {
+        /// The number fraction of species 1.
+        x1: f64,
+        /// The number of particles.
         n: usize,
+        /// `round(x1 n)`.
+        n1: usize,
+        /// The species left empty (1 or 2).
+        empty: usize,
     },
-    /// More particles than indices can address.
-    #[error("n = {n} is too large: at most {max} particles")]
-    TooMany {
-        /// The number of particles asked for.
+    /// The random start would hardly overlap: the contraction would pack nothing.
+    #[error(
+        "eta0 = {eta0} is too dilute for n = {n}, gamma = {gamma}: a random packing of this \
+         scene reaches at least phi = {eta0_needed:.5} (the random contact equation), and \
+         the contraction only lowers the density from eta0, so the start ({overlaps:.3} \
+         expected overlapping neighbours per particle) would be reported as the packing; {}",
+        if *eta0_allowed > *eta0_needed {
+            format!("give eta0 >= {eta0_needed:.5}")
+        } else {
+            format!(
+                "eq. (17) allows eta0 only up to {eta0_allowed:.5} at n = {n}: the smallest n \
+                 at which the automatic eta0 reaches {eta0_needed:.5} is {min_n}"
+            )
+        }
+    )]
+    StartTooDilute {
+        /// The number of particles.
         n: usize,
-        /// The limit.
-        max: usize,
+        /// Aspect ratio of the longest species.
+        gamma: f64,
+        /// The nominal density asked for.
+        eta0: f64,
+        /// Expected overlapping neighbours per particle at the start.
+        overlaps: f64,
+        /// The smallest eta0 allowed ([`crate::domain::min_eta0`]).
+        eta0_needed: f64,
+        /// The largest eta0 eq. (17) allows at this n.
+        eta0_allowed: f64,
+        /// The smallest n at which the automatic eta0 (95 % of eq. 17's bound) reaches
+        /// `eta0_needed`.
+        min_n: usize,
     },
     /// Eq. (17): the longest particle must be shorter than half the box.
     #[error(
@@ -426,6 +441,36 @@ pub enum ParamError {
         /// The smallest `n` eq. (17) allows.
         min_n: usize,
     },
+}
+
+fn named(param: Knob, species: Option<usize>) -> String {
+    match (param, species) {
+        (Knob::Gamma1 | Knob::Gamma2 | Knob::Diameter | Knob::Count, Some(k)) => {
+            format!(
+                "species[{k}].{}",
+                if param == Knob::Diameter {
+                    "diameter"
+                } else if param == Knob::Count {
+                    "count"
+                } else {
+                    "gamma"
+                }
+            )
+        }
+        _ => param.name().to_string(),
+    }
+}
+
+impl ParamError {
+    /// The parameter the refusal is about.
+    pub fn param(&self) -> Knob {
+        match self {
+            ParamError::NoSpecies | ParamError::BoxTooSmall { .. } => Knob::N,
+            ParamError::NonFinite { param, .. } | ParamError::OutOfRange { param, .. } => *param,
+            ParamError::EmptySpecies { .. } => Knob::X1,
+            ParamError::StartTooDilute { .. } => Knob::Eta0,
+        }
+    }
 }
 
 /// A validated scene: parameters plus what follows from them.

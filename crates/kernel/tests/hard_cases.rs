@@ -599,9 +599,9 @@ fn coincident_centres_and_identical_particles_get_a_finite_deterministic_push() 
             diameter: 1.0,
         }],
         0.3,
-        50.0,
+        100.0,
     )
-    .validate()
+    .validate_for_configuration()
     .unwrap();
     let l = scene.box_len();
     let c = vec![[0.5 * l; 3]; 8];
@@ -641,9 +641,9 @@ fn coincident_centres_and_identical_particles_get_a_finite_deterministic_push() 
             diameter: 1.0,
         }],
         0.2,
-        50.0,
+        100.0,
     )
-    .validate()
+    .validate_for_configuration()
     .unwrap();
     let l = scene.box_len();
     let c = vec![[0.25 * l; 3]; 40];
@@ -684,7 +684,7 @@ fn coincident_centres_and_identical_particles_get_a_finite_deterministic_push() 
 #[test]
 fn sphere_rod_mixture_spheres_never_rotate() {
     let mut p = Params::bidisperse_equal_volume(600, 0.0, 2.0, 0.5);
-    p.eta0 = 0.5;
+    p.eta0 = 0.7;
     p.n_tau = 300.0;
     p.eps_r = 0.05;
     let p = p.with_default_max_iter();
@@ -727,12 +727,13 @@ fn sphere_rod_mixture_spheres_never_rotate() {
     }
 }
 
-/// γ = 80 rods in a box that eq. (17) allows at a small N: converges, passes the O(N²)
-/// check. (The full N = 15 000 case is the ignored test below.)
+/// γ = 80 rods at about the smallest N whose start eq. (17) lets be dense enough
+/// (docs/PARAMETERS.md): converges, passes the O(N²) check. (The full N = 15 000 case is
+/// the ignored test below.)
 #[test]
 fn long_rods_gamma80_small_n_pack_without_overlap() {
     let species = vec![Species {
-        count: 1500,
+        count: 4300,
         gamma: 80.0,
         diameter: 1.0,
     }];
@@ -745,7 +746,7 @@ fn long_rods_gamma80_small_n_pack_without_overlap() {
     let packing = packer.packing().unwrap();
     assert_valid(&packing);
     println!(
-        "γ = 80, N = 1500: η0 {eta0:.4} φ {:.5} iterations {}",
+        "γ = 80, N = 4300: η0 {eta0:.4} φ {:.5} iterations {}",
         packing.phi, packing.iterations
     );
 }
@@ -811,7 +812,7 @@ fn polydisperse_spheres_size_ratio_1_to_10() {
             diameter: 1.0,
         },
     ];
-    let p = params(species, 0.6, 200.0);
+    let p = params(species, 0.7, 200.0);
     let scene = p.validate().unwrap();
     assert!(scene.polydisperse());
     let mut packer = Packer::new(scene, 2);
@@ -835,10 +836,10 @@ fn centres_displaced_by_many_box_lengths() {
             gamma: 0.5,
             diameter: 1.0,
         }],
-        0.5,
+        0.7,
         200.0,
     )
-    .validate()
+    .validate_for_configuration()
     .unwrap();
     let l = scene.box_len();
     let mut rng = PortableRng::new(8);
@@ -931,7 +932,7 @@ fn schedule_gap_zero_or_negative_is_finite() {
             eta0,
             100.0,
         )
-        .validate()
+        .validate_for_configuration()
         .unwrap();
         let l = scene.box_len();
         let a = l / k as f64;
@@ -1052,19 +1053,19 @@ fn absurd_input_is_refused_with_a_message() {
         (Box::new(|p| p.n_tau = f64::NEG_INFINITY), "n_tau = -inf"),
         (Box::new(|p| p.n_tau = 0.0), "n_tau = 0"),
         (Box::new(|p| p.max_iter = 0), "max_iter"),
-        (Box::new(|p| p.growth.g0 = f64::NAN), "growth.g0 = NaN"),
+        (Box::new(|p| p.growth.g0 = f64::NAN), "growth_g0 = NaN"),
         (Box::new(|p| p.species.clear()), "no particles"),
         (Box::new(|p| p.species[0].count = 0), "species[0].count"),
         (Box::new(|p| p.species[0].count = 1), "n = 1"),
         // a box smaller than a particle: one long rod among few
         (
             Box::new(|p| p.species[0].gamma = 1e3),
-            "shorter than half the box",
+            "species[0].gamma = 1000.0 is out of range: it must be in [0, 100]",
         ),
         // the volume overflows: refused by name, not stored as an infinite box
         (
             Box::new(|p| p.species[0].diameter = 1e300),
-            "species diameters = 1e300 is out of range",
+            "species[0].diameter = 1e300 is out of range",
         ),
     ];
     for (edit, want) in cases {
@@ -1081,7 +1082,7 @@ fn absurd_input_is_refused_with_a_message() {
         other => panic!("{other:?}"),
     }
     // Start configurations.
-    let scene = base().validate().unwrap();
+    let scene = base().validate_for_configuration().unwrap();
     let good_c = vec![[1.0, 1.0, 1.0]; 100];
     let good_a = vec![[0.0, 0.0, 1.0]; 100];
     let mut c = good_c.clone();

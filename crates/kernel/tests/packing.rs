@@ -55,7 +55,7 @@ fn final_rods_gamma_0_4_have_no_overlap() {
 
 #[test]
 fn final_rods_gamma_10_have_no_overlap() {
-    let p = pack(&quick(300, 10.0), 3);
+    let p = pack(&quick(500, 10.0), 3);
     assert!(p.phi > 0.1, "{}", p.phi);
     assert_valid(&p);
 }
@@ -253,7 +253,7 @@ fn history_is_coarse_and_monotone_in_iteration() {
 fn the_verlet_skin_changes_no_result() {
     let mut mix = Params::bidisperse_equal_volume(300, 0.0, 3.0, 0.5);
     mix.n_tau = 1000.0;
-    for (k, p) in [quick(300, 0.0), quick(300, 0.4), quick(300, 8.0), mix]
+    for (k, p) in [quick(300, 0.0), quick(300, 0.4), quick(400, 8.0), mix]
         .into_iter()
         .enumerate()
     {

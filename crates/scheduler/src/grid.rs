@@ -177,26 +177,14 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
 
 /// Maps a kernel refusal to the key responsible for it.
 fn invalid(origin: &str, pt: &Point, params: &JobParams, e: ParamError) -> SweepError {
-    let param = match &e {
-        ParamError::BoxTooSmall { .. } | ParamError::TooFew { .. } | ParamError::TooMany { .. } => {
-            Param::N
-        }
-        ParamError::NonFinite { param, .. } | ParamError::OutOfRange { param, .. } => {
-            match param.as_str() {
-                "eta0" => Param::Eta0,
-                "eps" => Param::Eps,
-                "eps_r" => Param::EpsR,
-                "n_tau" => Param::NTau,
-                "max_iter" => Param::MaxIter,
-                "growth.g0" => Param::GrowthG0,
-                "growth.tol" => Param::GrowthTol,
-                "growth.max_iter" => Param::GrowthIter,
-                p if p.starts_with("species[1]") => Param::Gamma2,
-                _ => Param::Gamma1,
-            }
-        }
-        ParamError::NoSpecies => Param::N,
-    };
+    // the kernel names the parameter; species-level values map to gamma1/gamma2
+    let mut param = Param::from_knob(e.param()).unwrap_or(Param::N);
+    // a start too dilute for an automatic eta0 is the fault of n (eq. 17 caps eta0)
+    if matches!(e, ParamError::StartTooDilute { .. })
+        && pt.get(&Param::Eta0).is_none_or(|(v, _)| *v == Value::Auto)
+    {
+        param = Param::N;
+    }
     let (key, value) = match pt.get(&param) {
         Some((v, key)) => (key.clone(), v.to_string()),
         None => (param.name().to_string(), resolved_value(params, param)),
@@ -206,7 +194,7 @@ fn invalid(origin: &str, pt: &Point, params: &JobParams, e: ParamError) -> Sweep
         key,
         value,
         point: describe(pt),
-        source: Box::new(e),
+        cause: Box::new(e),
     }
 }
 

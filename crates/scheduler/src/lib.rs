@@ -15,6 +15,7 @@ pub mod compare;
 pub mod cost;
 pub mod grid;
 pub mod job;
+pub mod memory;
 pub mod pool;
 pub mod query;
 pub mod shard;

@@ -460,6 +460,9 @@ fn run_job(
         Ok(s) => s,
         Err(e) => return fail(format!("invalid parameters: {e}")),
     };
+    if let Err(e) = crate::memory::check_machine(&scene) {
+        return fail(e.to_string());
+    }
     let resumed = claim.checkpoint.as_ref().and_then(|cp| {
         let snap: Snapshot = postcard::from_bytes(&cp.snapshot).ok()?;
         if snap.seed != params.seed {
@@ -534,11 +537,16 @@ fn run_job(
             params.max_iter, progress.eta_nom, progress.eta_act
         ));
     }
-    let Some(packing) = packer.packing() else {
-        return fail(format!(
-            "the packer stopped in state {:?} without a packing",
-            progress.state
-        ));
+    let packing = match packer.packed() {
+        None => {
+            return fail(format!(
+                "the packer stopped in state {:?} without a packing",
+                progress.state
+            ))
+        }
+        // converged without contracting: nothing was packed (docs/PARAMETERS.md)
+        Some(Err(why)) => return fail(why.to_string()),
+        Some(Ok(p)) => p,
     };
     if !fbpack_kernel::check::all_finite(&packing) {
         return fail("the final packing holds a non-finite number".into());

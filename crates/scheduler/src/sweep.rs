@@ -22,6 +22,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
 
+use fbpack_kernel::Knob;
 use thiserror::Error;
 
 /// A parameter a sweep file may set, at top level or in a grid.
@@ -133,31 +134,41 @@ impl Param {
         }
     }
 
-    /// Checks the range of a value; `Err` holds the valid range in words.
+    /// The kernel's name for the parameter, whose row of the domain table
+    /// ([`fbpack_kernel::domain::DOMAINS`]) checks its values.
+    pub fn knob(self) -> Knob {
+        match self {
+            Param::N => Knob::N,
+            Param::Gamma1 => Knob::Gamma1,
+            Param::Gamma2 => Knob::Gamma2,
+            Param::X1 => Knob::X1,
+            Param::Eps => Knob::Eps,
+            Param::EpsR => Knob::EpsR,
+            Param::NTau => Knob::NTau,
+            Param::Eta0 => Knob::Eta0,
+            Param::Seed => Knob::Seed,
+            Param::MaxIter => Knob::MaxIter,
+            Param::GrowthG0 => Knob::GrowthG0,
+            Param::GrowthIter => Knob::GrowthIter,
+            Param::GrowthTol => Knob::GrowthTol,
+        }
+    }
+
+    /// The sweep-file parameter of a kernel parameter, where it has one.
+    pub fn from_knob(k: Knob) -> Option<Param> {
+        Param::ALL.into_iter().find(|p| p.knob() == k)
+    }
+
+    /// Checks a value against the kernel's domain table; `Err` holds the domain in words.
     fn check(self, v: Value) -> Result<(), &'static str> {
-        const MAX_N: u64 = fbpack_kernel::scene::MAX_PARTICLES as u64;
-        let (ok, expected) = match (self, v) {
-            (_, Value::Auto) => (true, ""),
-            (Param::N, Value::Int(n)) => ((2..=MAX_N).contains(&n), "in 2..=50000000"),
-            (Param::Gamma1 | Param::Gamma2 | Param::EpsR | Param::GrowthG0, Value::Float(x)) => {
-                (x.is_finite() && x >= 0.0, "a finite number >= 0")
-            }
-            (Param::X1, Value::Float(x)) => ((0.0..=1.0).contains(&x), "in [0, 1]"),
-            (Param::Eps | Param::GrowthTol, Value::Float(x)) => {
-                (x.is_finite() && x > 0.0, "a finite number > 0")
-            }
-            (Param::NTau, Value::Float(x)) => (x.is_finite() && x >= 1.0, "a finite number >= 1"),
-            (Param::Eta0, Value::Float(x)) => (x > 0.0 && x <= 1.0, "in (0, 1]"),
-            (Param::Seed, Value::Int(n)) => (n <= i64::MAX as u64, "<= 9223372036854775807"),
-            (Param::MaxIter | Param::GrowthIter, Value::Int(n)) => {
-                ((1..=i64::MAX as u64).contains(&n), ">= 1")
-            }
-            _ => (false, "of the right type"),
+        let x = match v {
+            Value::Auto => return Ok(()),
+            Value::Int(n) => n as f64,
+            Value::Float(x) => x,
         };
-        if ok {
-            Ok(())
-        } else {
-            Err(expected)
+        match fbpack_kernel::domain::domain(self.knob()) {
+            Some(d) if !d.contains(x) => Err(d.text),
+            _ => Ok(()),
         }
     }
 }
@@ -243,11 +254,16 @@ pub enum SweepError {
         source: std::io::Error,
     },
     /// The text is not TOML.
-    #[error("{origin}: not a valid TOML file: {message}")]
+    #[error("{origin}: line {line}{}: not valid TOML: {message}", key.as_ref().map(|k| format!(", key `{k}`")).unwrap_or_default())]
     Toml {
         /// The path.
         origin: String,
-        /// The parser's message (with line and column).
+        /// The line (from 1) of the mistake: where the parser stopped, or the line of a
+        /// list it found unclosed.
+        line: usize,
+        /// The key whose value holds the mistake, where it can be known.
+        key: Option<String>,
+        /// The parser's message.
         message: String,
     },
     /// A key the format does not know.
@@ -329,7 +345,7 @@ pub enum SweepError {
         max: u64,
     },
     /// A grid point the kernel refuses (e.g. an `n` that breaks eq. 17).
-    #[error("{origin}: key `{key}` = {value}: {source} (at grid point {point})")]
+    #[error("{origin}: key `{key}` = {value}: {cause} (at grid point {point})")]
     Invalid {
         /// The path.
         origin: String,
@@ -339,8 +355,9 @@ pub enum SweepError {
         value: String,
         /// The grid point, as `name = value` pairs.
         point: String,
-        /// The kernel's message.
-        source: Box<fbpack_kernel::ParamError>,
+        /// The kernel's refusal (in the message, not a separate error source, so that a
+        /// chain printer shows it once).
+        cause: Box<fbpack_kernel::ParamError>,
     },
 }
 
@@ -348,7 +365,8 @@ impl SweepError {
     /// The key the error is about, if any.
     pub fn key(&self) -> Option<&str> {
         match self {
-            SweepError::Io { .. } | SweepError::Toml { .. } => None,
+            SweepError::Io { .. } => None,
+            SweepError::Toml { key, .. } => key.as_deref(),
             SweepError::TooManyJobs { .. } => Some("grid"),
             SweepError::UnknownKey { key, .. }
             | SweepError::Missing { key, .. }
@@ -359,6 +377,96 @@ impl SweepError {
             | SweepError::Invalid { key, .. } => Some(key),
         }
     }
+}
+
+/// Where a TOML parse error lies, as (line from 1, key): the parser reports the byte at
+/// which it stopped, which for an unclosed list is the start of the next statement. So:
+/// the statement (`key = value`) that holds the offset names the key; when the offset
+/// lies outside any statement's line but the last statement before it left a `[` open,
+/// the mistake is that statement's, at its own line.
+fn locate_toml_error(text: &str, offset: usize) -> (usize, Option<String>) {
+    let mut table = String::new();
+    // (line number, full key, bracket depth of its value so far)
+    let mut last: Option<(usize, String, i64)> = None;
+    let mut pos = 0;
+    for (i, raw) in text.split_inclusive('\n').enumerate() {
+        let line_no = i + 1;
+        let start = pos;
+        pos += raw.len();
+        let line = strip_comment(raw);
+        let t = line.trim();
+        let continues = last.as_ref().is_some_and(|(_, _, depth)| *depth > 0);
+        let at_error = offset >= start && offset < pos.max(start + 1);
+        if !continues && t.starts_with('[') {
+            if at_error {
+                return (line_no, None);
+            }
+            table = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            last = None;
+        } else if !continues && t.contains('=') {
+            let k = t.split('=').next().unwrap_or("").trim().trim_matches('"');
+            let full = if table.is_empty() {
+                k.to_string()
+            } else {
+                format!("{table}.{k}")
+            };
+            let value = t.split_once('=').map_or("", |(_, v)| v);
+            last = Some((line_no, full, depth(value)));
+        } else if continues {
+            if let Some((_, _, d)) = last.as_mut() {
+                *d += depth(t);
+            }
+        }
+        if at_error || pos > offset {
+            return match &last {
+                Some((l, k, d)) if *d > 0 && !t.contains('=') => (*l, Some(k.clone())),
+                Some((l, k, _)) if *l == line_no => (line_no, Some(k.clone())),
+                Some((l, k, d)) if *d > 0 => (*l, Some(k.clone())),
+                _ => (line_no, None),
+            };
+        }
+    }
+    let l = text.lines().count().max(1);
+    match last {
+        Some((line, k, d)) if d > 0 => (line, Some(k)),
+        _ => (l, None),
+    }
+}
+
+/// The net number of `[` over `]` in a value, outside strings.
+fn depth(v: &str) -> i64 {
+    let mut d = 0;
+    let mut quote: Option<char> = None;
+    for c in v.chars() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '[') => d += 1,
+            (None, ']') => d -= 1,
+            _ => {}
+        }
+    }
+    d
+}
+
+/// A line without its comment (a `#` outside a string).
+fn strip_comment(line: &str) -> &str {
+    let mut quote: Option<char> = None;
+    for (i, c) in line.char_indices() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '#') => return &line[..i],
+            _ => {}
+        }
+    }
+    line
+}
+
+fn replicas_domain() -> &'static fbpack_kernel::domain::Domain {
+    fbpack_kernel::domain::domain(Knob::Replicas).expect("the table has a row for replicas")
 }
 
 const TOP_KEYS: [&str; 5] = ["name", "description", "replicas", "seeds", "grid"];
@@ -518,9 +626,15 @@ impl Study {
     /// I/O. Does not resolve grid points: [`Study::expand`] does, and reports the points
     /// the kernel refuses.
     pub fn parse(text: &str, origin: &str) -> Result<Study, SweepError> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| SweepError::Toml {
-            origin: origin.into(),
-            message: e.to_string().trim_end().to_string(),
+        let table: toml::Table = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(text.len(), |s| s.start);
+            let (line, key) = locate_toml_error(text, offset);
+            SweepError::Toml {
+                origin: origin.into(),
+                line,
+                key,
+                message: e.message().trim_end().to_string(),
+            }
         })?;
         let mut name = None;
         let mut description = String::new();
@@ -544,7 +658,7 @@ impl Study {
                 }
                 "description" => description = string(origin, k, v)?,
                 "replicas" => match v {
-                    toml::Value::Integer(r) if (1..=MAX_JOBS as i64).contains(r) => {
+                    toml::Value::Integer(r) if replicas_domain().contains(*r as f64) => {
                         replicas = Some(*r as u64)
                     }
                     toml::Value::Integer(r) => {
@@ -552,7 +666,7 @@ impl Study {
                             origin: origin.into(),
                             key: k.clone(),
                             value: r.to_string(),
-                            expected: format!("in 1..={MAX_JOBS}"),
+                            expected: replicas_domain().text.into(),
                         })
                     }
                     other => {
@@ -798,7 +912,7 @@ mod tests {
             .unwrap();
         assert_eq!(s.job_count_bound(), (4 + 1) * 3);
         let e = Study::parse(
-            "name = \"x\"\nreplicas = 2000000\n[grid]\ngamma1 = [0, 1]\n",
+            "name = \"x\"\nreplicas = 100000\n[grid]\ngamma1 = [0, 1]\neps = [0.1, 0.2]\nn = [500, 600, 700, 800, 900, 1000]\n",
             "t",
         )
         .unwrap_err();
@@ -806,7 +920,7 @@ mod tests {
             matches!(
                 e,
                 SweepError::TooManyJobs {
-                    count: 4_000_000,
+                    count: 2_400_000,
                     ..
                 }
             ),

@@ -1,0 +1,233 @@
+//! Every row of the kernel's domain table, at both edges, through `fbpack pack` flags and
+//! through sweep files: a value on the edge (inside) is not refused for its domain, a value
+//! just beyond it is refused before any work with a message naming the parameter, and
+//! every `pack` flag's `--help` states the table's domain. docs/PARAMETERS.md prints the
+//! same table (checked here too).
+
+use std::process::Command;
+
+use fbpack_kernel::domain::{domain, Domain, Knob, DOMAINS};
+
+fn fbpack(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
+        .args(args)
+        .output()
+        .expect("run fbpack");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The flags of `pack` and the parameter each sets.
+const FLAGS: [(&str, Knob); 13] = [
+    ("--n", Knob::N),
+    ("--gamma", Knob::Gamma1),
+    ("--gamma2", Knob::Gamma2),
+    ("--x1", Knob::X1),
+    ("--eps", Knob::Eps),
+    ("--eps-r", Knob::EpsR),
+    ("--n-tau", Knob::NTau),
+    ("--eta0", Knob::Eta0),
+    ("--seed", Knob::Seed),
+    ("--max-iter", Knob::MaxIter),
+    ("--growth-g0", Knob::GrowthG0),
+    ("--growth-iter", Knob::GrowthIter),
+    ("--growth-tol", Knob::GrowthTol),
+];
+
+fn fmt(d: &Domain, x: f64) -> String {
+    // 2⁶³ − 1 and 2⁶³ are the same f64: write the seed's edges exactly
+    if d.knob == Knob::Seed && x >= 9.2e18 {
+        return if x > d.hi {
+            "9223372036854775808".into()
+        } else {
+            "9223372036854775807".into()
+        };
+    }
+    if d.integer {
+        format!("{}", x as u64)
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// The two edges of a row and the values just beyond them (`None` where beyond is not
+/// expressible, such as an integer below 0).
+fn edges(d: &Domain) -> [(f64, Option<f64>); 2] {
+    let eps_lo = if d.integer {
+        1.0
+    } else {
+        1e-6 * d.lo.abs().max(1e-3)
+    };
+    let eps_hi = if d.integer {
+        1.0
+    } else {
+        1e-6 * d.hi.abs().max(1e-3)
+    };
+    let inside_lo = if d.lo_open { d.lo + eps_lo } else { d.lo };
+    let inside_hi = if d.hi_open { d.hi - eps_hi } else { d.hi };
+    let beyond_lo = if d.lo_open { d.lo } else { d.lo - eps_lo };
+    let beyond_hi = if d.hi_open {
+        d.hi
+    } else if d.knob == Knob::Seed {
+        f64::INFINITY // written as 2⁶³ by `fmt`
+    } else {
+        d.hi + eps_hi
+    };
+    [
+        (
+            inside_lo,
+            (beyond_lo >= 0.0 || !d.integer).then_some(beyond_lo),
+        ),
+        (inside_hi, Some(beyond_hi)),
+    ]
+}
+
+/// Whether a message is a domain refusal of `name`.
+fn refuses(msg: &str, name: &str) -> bool {
+    msg.contains("is out of range") && msg.contains(name)
+}
+
+fn pack_with(flag: &str, value: &str) -> (i32, String) {
+    // small and stopped after one iteration: only validation is tested
+    let mut args = vec!["pack", "--n", "100", "--n-tau", "100", "--max-iter", "1"];
+    let mut own = vec![flag.to_string(), value.to_string()];
+    if flag == "--x1" {
+        own.extend(["--gamma2".into(), "0.4".into()]);
+    }
+    if flag == "--max-iter" {
+        args.truncate(5);
+    }
+    if flag == "--n" || flag == "--n-tau" {
+        args = vec!["pack", "--max-iter", "1"];
+    }
+    let own: Vec<&str> = own.iter().map(String::as_str).collect();
+    args.extend(own);
+    let (code, _, err) = fbpack(&args);
+    (code, err)
+}
+
+#[test]
+fn every_pack_flag_is_refused_beyond_its_domain_and_not_at_its_edge() {
+    for (flag, knob) in FLAGS {
+        let d = domain(knob).unwrap();
+        let name = if knob == Knob::Gamma1 || knob == Knob::Gamma2 {
+            "gamma"
+        } else {
+            knob.name()
+        };
+        for (inside, beyond) in edges(d) {
+            // 5e7 particles would be allocated on a machine with the memory for them
+            if !(knob == Knob::N && inside == d.hi) {
+                let (_, err) = pack_with(flag, &fmt(d, inside));
+                assert!(
+                    !refuses(&err, name) && !err.contains("panicked"),
+                    "{flag} {inside} (on the edge) was refused: {err}"
+                );
+            }
+            if let Some(b) = beyond {
+                let (code, err) = pack_with(flag, &fmt(d, b));
+                assert_eq!(code, 1, "{flag} {b}: {err}");
+                assert!(refuses(&err, name), "{flag} {b}: {err}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_sweep_key_is_refused_beyond_its_domain_and_not_at_its_edge() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("db.sqlite");
+    let keys: Vec<(&str, Knob)> = FLAGS
+        .iter()
+        .map(|(_, k)| (k.name(), *k))
+        .chain([("replicas", Knob::Replicas)])
+        .collect();
+    for (key, knob) in keys {
+        let d = domain(knob).unwrap();
+        for (inside, beyond) in edges(d) {
+            for (x, should_refuse) in [(Some(inside), false), (beyond, true)] {
+                let Some(x) = x else { continue };
+                // an integer beyond i64 cannot be written in TOML at all
+                if d.knob == Knob::Seed && x > d.hi {
+                    continue;
+                }
+                let mut text = String::from("name = \"edge\"\n");
+                if key != "n" {
+                    text.push_str("n = 100\n");
+                }
+                if key != "n_tau" {
+                    text.push_str("n_tau = 100\n");
+                }
+                if key == "x1" {
+                    text.push_str("gamma2 = 0.4\n");
+                }
+                text.push_str(&format!("{key} = {}\n", fmt(d, x)));
+                let path = dir.path().join("edge.toml");
+                std::fs::write(&path, &text).unwrap();
+                let (code, _, err) = fbpack(&[
+                    "run",
+                    path.to_str().unwrap(),
+                    "--dry-run",
+                    "--db",
+                    db.to_str().unwrap(),
+                ]);
+                let domain_refusal =
+                    err.contains("is out of range") && err.contains(&format!("`{key}`"));
+                if should_refuse {
+                    assert_eq!(code, 1, "{text}: {err}");
+                    assert!(domain_refusal, "{text}: {err}");
+                } else {
+                    assert!(
+                        !domain_refusal && !err.contains("panicked"),
+                        "{text}: {err}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(!db.exists(), "a dry run wrote a database");
+}
+
+#[test]
+fn every_pack_flag_help_states_its_domain_and_the_docs_print_the_table() {
+    let (_, help, _) = fbpack(&["pack", "--help"]);
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    for (flag, knob) in FLAGS {
+        let d = domain(knob).unwrap();
+        // the first words of the domain, e.g. "in [0, 100]" or "an integer in [1, 1000000]"
+        let core = d
+            .text
+            .split(" (")
+            .next()
+            .unwrap()
+            .split(", dense")
+            .next()
+            .unwrap();
+        let at = help
+            .find(&format!("{flag} <"))
+            .unwrap_or_else(|| panic!("{flag} not in --help"));
+        let next = FLAGS
+            .iter()
+            .filter_map(|(f, _)| help[at + 2..].find(&format!(" {f} <")).map(|i| at + 2 + i))
+            .chain(help[at + 2..].find(" --out <").map(|i| at + 2 + i))
+            .min()
+            .unwrap_or(help.len());
+        assert!(
+            help[at..next].contains(core),
+            "--help of {flag} lacks its domain {core:?}: {}",
+            &help[at..next]
+        );
+    }
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/PARAMETERS.md"
+    ))
+    .unwrap();
+    for d in DOMAINS {
+        let row = format!("| `{}` | {} |", d.knob.name(), d.text);
+        assert!(doc.contains(&row), "docs/PARAMETERS.md lacks the row {row}");
+    }
+}
