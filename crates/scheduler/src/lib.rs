@@ -11,6 +11,7 @@
 
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod compare;
 pub mod cost;
 pub mod grid;

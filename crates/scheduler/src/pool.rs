@@ -137,6 +137,7 @@ enum Msg {
         packing: Box<Packing>,
         cpu: f64,
         wall: f64,
+        analysis: Box<crate::analysis::StoredAnalysis>,
     },
     Failed {
         id: String,
@@ -330,6 +331,7 @@ impl Coordinator<'_, '_> {
                 packing,
                 cpu,
                 wall,
+                analysis,
             } => {
                 let r = self.running.remove(&id).expect("a running job");
                 let f = Finished {
@@ -341,6 +343,7 @@ impl Coordinator<'_, '_> {
                     started_at: r.claim.started_at,
                 };
                 if self.store.finish(&id, self.runner, &f)? {
+                    self.store.put_analysis(&id, &analysis)?;
                     self.summary.finished += 1;
                     (self.on_event)(Event::Finished {
                         job: r.claim.job,
@@ -553,10 +556,15 @@ fn run_job(
             ));
         }
     }
+    // the job's CPU seconds end here; the analysis (docs/ANALYSIS.md: a few per cent of
+    // the packing's time) is timed on its own
+    let (cpu, wall) = (cpu(), wall());
+    let analysis = Box::new(crate::analysis::analyse(&packing));
     Msg::Finished {
         id,
         packing: Box::new(packing),
-        cpu: cpu(),
-        wall: wall(),
+        cpu,
+        wall,
+        analysis,
     }
 }

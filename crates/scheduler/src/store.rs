@@ -23,10 +23,16 @@ use crate::job::{setting_key, JobParams, JobSpec};
 use crate::sweep::{Param, Study};
 
 /// The schema migrations, in order. Never remove or edit an entry: append.
-pub const MIGRATIONS: &[(&str, &str)] = &[(
-    "0001_init",
-    include_str!("../../../migrations/0001_init.sql"),
-)];
+pub const MIGRATIONS: &[(&str, &str)] = &[
+    (
+        "0001_init",
+        include_str!("../../../migrations/0001_init.sql"),
+    ),
+    (
+        "0003_analysis",
+        include_str!("../../../migrations/0003_analysis.sql"),
+    ),
+];
 
 /// The schema version this build writes (`PRAGMA user_version`).
 pub const SCHEMA_VERSION: u32 = MIGRATIONS.len() as u32;

@@ -1,0 +1,390 @@
+//! Stored analyses of finished packings (migration `0003_analysis`): the contacts at
+//! [`fbpack_analysis::DEFAULT_GAPS`] and the crystallinity, one row set per job.
+//!
+//! A job that finishes in the pool is analysed by its worker ([`analyse`], outside any
+//! transaction) and stored by the coordinator right after its result
+//! ([`Store::put_analysis`]); `fbpack analyze --db` fills in the jobs that finished
+//! before, or under an older [`fbpack_analysis::ANALYSIS_VERSION`]
+//! ([`Store::jobs_to_analyse`]). [`query_contacts`] folds the seeds of each grid point
+//! like [`crate::query::query`] folds φ.
+
+use std::collections::{BTreeMap, HashMap};
+
+use fbpack_analysis::{Summary, ANALYSIS_VERSION};
+use fbpack_kernel::Packing;
+use rusqlite::{params, OptionalExtension, TransactionBehavior};
+
+use crate::query::{Selection, Stats};
+use crate::store::{now, Store, StoreError};
+use crate::sweep::Param;
+
+/// The contacts of one job at one gap tolerance, as stored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoredContacts {
+    /// The gap tolerance δ.
+    pub gap: f64,
+    /// Mean contact number.
+    pub z_mean: f64,
+    /// Mean contact number of the non-rattlers among themselves.
+    pub z_backbone: Option<f64>,
+    /// Share of rattlers.
+    pub rattlers: f64,
+    /// Shares of cap–cap, cap–side, side–side contacts (rods, with contacts).
+    pub kinds: Option<[f64; 3]>,
+}
+
+/// The stored analysis of one job.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoredAnalysis {
+    /// [`fbpack_analysis::ANALYSIS_VERSION`] that wrote it.
+    pub version: u32,
+    /// Crystal-like share (γ ≤ 2).
+    pub crystal_share: Option<f64>,
+    /// Mean q6 (γ ≤ 2).
+    pub q6_mean: Option<f64>,
+    /// Thread CPU seconds the analysis took.
+    pub cpu_seconds: f64,
+    /// One entry per stored δ, in increasing δ.
+    pub contacts: Vec<StoredContacts>,
+}
+
+impl StoredAnalysis {
+    /// The stored form of a [`Summary`] that took `cpu_seconds`.
+    pub fn from_summary(s: &Summary, cpu_seconds: f64) -> StoredAnalysis {
+        StoredAnalysis {
+            version: ANALYSIS_VERSION,
+            crystal_share: s.crystal_share,
+            q6_mean: s.q6_mean,
+            cpu_seconds,
+            contacts: s
+                .contacts
+                .iter()
+                .map(|c| StoredContacts {
+                    gap: c.gap,
+                    z_mean: c.z_mean,
+                    z_backbone: c.z_backbone,
+                    rattlers: c.rattler_share,
+                    kinds: c.kinds.and_then(|k| k.shares()),
+                })
+                .collect(),
+        }
+    }
+
+    /// The contacts at δ = `gap`, if stored.
+    pub fn at(&self, gap: f64) -> Option<&StoredContacts> {
+        self.contacts.iter().find(|c| c.gap == gap)
+    }
+}
+
+/// Analyses a packing for storage, timing it on this thread.
+pub fn analyse(p: &Packing) -> StoredAnalysis {
+    let t = cpu_time::ThreadTime::now();
+    let s = fbpack_analysis::summary(p);
+    StoredAnalysis::from_summary(&s, t.elapsed().as_secs_f64())
+}
+
+fn sql_err(store: &Store, doing: &str) -> impl Fn(rusqlite::Error) -> StoreError {
+    let path = store.path().to_string();
+    let doing = doing.to_string();
+    move |source| StoreError::Sqlite {
+        path: path.clone(),
+        doing: doing.clone(),
+        source,
+    }
+}
+
+impl Store {
+    /// Stores (or replaces) the analysis of a finished job, in one transaction.
+    pub fn put_analysis(&mut self, job: &str, a: &StoredAnalysis) -> Result<(), StoreError> {
+        let e = sql_err(self, &format!("storing the analysis of job {job}"));
+        let tx = rusqlite::Transaction::new_unchecked(self.conn(), TransactionBehavior::Immediate)
+            .map_err(&e)?;
+        let key: Option<i64> = tx
+            .query_row("SELECT key FROM jobs WHERE id = ?1", [job], |r| r.get(0))
+            .optional()
+            .map_err(&e)?;
+        let Some(key) = key else {
+            return Err(StoreError::JobId {
+                path: self.path().to_string(),
+                prefix: job.into(),
+                what: "no",
+            });
+        };
+        tx.execute(
+            "INSERT OR REPLACE INTO analyses (job_key, analysis_version, crystal_share, q6_mean, cpu_seconds, analysed_at)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+            params![key, a.version, a.crystal_share, a.q6_mean, a.cpu_seconds, now()],
+        )
+        .map_err(&e)?;
+        tx.execute("DELETE FROM contacts WHERE job_key = ?1", [key])
+            .map_err(&e)?;
+        {
+            let mut stmt = tx
+                .prepare_cached(
+                    "INSERT INTO contacts (job_key, gap, z_mean, z_backbone, rattlers, cap_cap, cap_side, side_side)
+                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                )
+                .map_err(&e)?;
+            for c in &a.contacts {
+                let k = c.kinds;
+                stmt.execute(params![
+                    key,
+                    c.gap,
+                    c.z_mean,
+                    c.z_backbone,
+                    c.rattlers,
+                    k.map(|k| k[0]),
+                    k.map(|k| k[1]),
+                    k.map(|k| k[2]),
+                ])
+                .map_err(&e)?;
+            }
+        }
+        tx.commit().map_err(&e)?;
+        Ok(())
+    }
+
+    /// The stored analysis of a job (by full id), if any.
+    pub fn analysis(&self, job: &str) -> Result<Option<StoredAnalysis>, StoreError> {
+        let id = rusqlite::types::Value::Text(job.to_string());
+        Ok(self.analyses_where("j.id = ?", &[id])?.remove(job))
+    }
+
+    /// The stored analyses of the selected finished jobs, by job id.
+    pub fn analyses(&self, sel: &Selection) -> Result<HashMap<String, StoredAnalysis>, StoreError> {
+        let (clause, args) = sel.sql(self)?;
+        self.analyses_where(&clause, &args)
+    }
+
+    fn analyses_where(
+        &self,
+        clause: &str,
+        args: &[rusqlite::types::Value],
+    ) -> Result<HashMap<String, StoredAnalysis>, StoreError> {
+        let e = sql_err(self, "reading stored analyses");
+        let sql = format!(
+            "SELECT j.id, a.analysis_version, a.crystal_share, a.q6_mean, a.cpu_seconds,
+                    c.gap, c.z_mean, c.z_backbone, c.rattlers, c.cap_cap, c.cap_side, c.side_side
+             FROM analyses a JOIN jobs j ON j.key = a.job_key
+             LEFT JOIN contacts c ON c.job_key = a.job_key
+             WHERE {clause} ORDER BY j.id, c.gap"
+        );
+        let mut stmt = self.conn().prepare(&sql).map_err(&e)?;
+        let mut rows = stmt
+            .query(rusqlite::params_from_iter(args.iter()))
+            .map_err(&e)?;
+        let mut out: HashMap<String, StoredAnalysis> = HashMap::new();
+        while let Some(r) = rows.next().map_err(&e)? {
+            let id: String = r.get(0).map_err(&e)?;
+            let entry = match out.entry(id) {
+                std::collections::hash_map::Entry::Occupied(o) => o.into_mut(),
+                std::collections::hash_map::Entry::Vacant(v) => v.insert(StoredAnalysis {
+                    version: r.get(1).map_err(&e)?,
+                    crystal_share: r.get(2).map_err(&e)?,
+                    q6_mean: r.get(3).map_err(&e)?,
+                    cpu_seconds: r.get(4).map_err(&e)?,
+                    contacts: Vec::new(),
+                }),
+            };
+            let gap: Option<f64> = r.get(5).map_err(&e)?;
+            if let Some(gap) = gap {
+                let cc: Option<f64> = r.get(9).map_err(&e)?;
+                let cs: Option<f64> = r.get(10).map_err(&e)?;
+                let ss: Option<f64> = r.get(11).map_err(&e)?;
+                entry.contacts.push(StoredContacts {
+                    gap,
+                    z_mean: r.get(6).map_err(&e)?,
+                    z_backbone: r.get(7).map_err(&e)?,
+                    rattlers: r.get(8).map_err(&e)?,
+                    kinds: match (cc, cs, ss) {
+                        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+                        _ => None,
+                    },
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    /// Finished jobs (optionally of one study) whose analysis is missing or of an older
+    /// [`fbpack_analysis::ANALYSIS_VERSION`]; every finished job with `all`. In id order.
+    pub fn jobs_to_analyse(
+        &self,
+        study: Option<&str>,
+        all: bool,
+    ) -> Result<Vec<String>, StoreError> {
+        let sel = Selection {
+            study: study.map(str::to_string),
+            filters: Vec::new(),
+        };
+        let (clause, args) = sel.sql(self)?;
+        let e = sql_err(self, "listing jobs to analyse");
+        let missing = if all {
+            "1"
+        } else {
+            "(a.job_key IS NULL OR a.analysis_version < ?)"
+        };
+        let sql = format!(
+            "SELECT j.id FROM results r JOIN jobs j ON j.key = r.job_key
+             JOIN packings p ON p.job_key = j.key
+             LEFT JOIN analyses a ON a.job_key = j.key
+             WHERE {clause} AND {missing} ORDER BY j.id"
+        );
+        let mut args = args;
+        if !all {
+            args.push(rusqlite::types::Value::Integer(ANALYSIS_VERSION as i64));
+        }
+        let mut stmt = self.conn().prepare(&sql).map_err(&e)?;
+        let ids = stmt
+            .query_map(rusqlite::params_from_iter(args.iter()), |r| r.get(0))
+            .map_err(&e)?
+            .collect::<Result<Vec<String>, _>>()
+            .map_err(&e)?;
+        Ok(ids)
+    }
+
+    /// The ids of the jobs that start with `prefix` (hex digits, any case), at most
+    /// `limit`, in id order: for an error that lists the candidates of an ambiguous prefix.
+    pub fn jobs_matching(&self, prefix: &str, limit: usize) -> Result<Vec<String>, StoreError> {
+        let clean = prefix.to_ascii_lowercase();
+        if clean.is_empty() || !clean.chars().all(|c| c.is_ascii_hexdigit()) {
+            return Ok(Vec::new());
+        }
+        let e = sql_err(self, "looking up a job");
+        let hi = format!("{clean}g");
+        let mut stmt = self
+            .conn()
+            .prepare("SELECT id FROM jobs WHERE id >= ?1 AND id < ?2 ORDER BY id LIMIT ?3")
+            .map_err(&e)?;
+        let ids = stmt
+            .query_map(params![clean, hi, limit as i64], |r| r.get(0))
+            .map_err(&e)?
+            .collect::<Result<Vec<String>, _>>()
+            .map_err(&e)?;
+        Ok(ids)
+    }
+}
+
+/// The stored contacts of one grid point, seeds folded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactGroup {
+    /// The values of the grouping parameters, as in [`crate::query::GroupRow::key`].
+    pub key: Vec<Option<f64>>,
+    /// Analysed jobs folded.
+    pub count: u64,
+    /// Per stored δ (increasing): `⟨z⟩` over seeds.
+    pub z: Vec<(f64, Stats)>,
+    /// Per stored δ: `⟨z⟩` of the non-rattlers over the seeds that have some.
+    pub z_backbone: Vec<(f64, Option<Stats>)>,
+    /// Per stored δ: the rattler share over seeds.
+    pub rattlers: Vec<(f64, Stats)>,
+    /// Per stored δ: the side–side share over the seeds with rod contacts.
+    pub side_side: Vec<(f64, Option<Stats>)>,
+    /// Crystal-like share over the seeds that have one.
+    pub crystal_share: Option<Stats>,
+}
+
+impl ContactGroup {
+    /// `⟨z⟩` at δ = `gap`, if stored.
+    pub fn z_at(&self, gap: f64) -> Option<&Stats> {
+        self.z.iter().find(|(g, _)| *g == gap).map(|(_, s)| s)
+    }
+}
+
+/// Folds the stored analyses of the selected finished jobs per distinct value of `by`
+/// (rows in the order of [`crate::query::query`]'s, only the points with analyses).
+pub fn query_contacts(
+    store: &Store,
+    sel: &Selection,
+    by: &[Param],
+) -> Result<Vec<ContactGroup>, StoreError> {
+    let (clause, args) = sel.sql(store)?;
+    let cols: Vec<String> = by.iter().map(|p| format!("j.{}", p.name())).collect();
+    let select = cols.iter().map(|c| format!("{c}, ")).collect::<String>();
+    let order = cols.iter().map(|c| format!("{c}, ")).collect::<String>();
+    let sql = format!(
+        "SELECT {select}j.id, a.crystal_share, c.gap, c.z_mean, c.z_backbone, c.rattlers, c.side_side
+         FROM results r JOIN jobs j ON j.key = r.job_key
+         JOIN analyses a ON a.job_key = j.key JOIN contacts c ON c.job_key = j.key
+         WHERE {clause} ORDER BY {order}j.id, c.gap"
+    );
+    let e = sql_err(store, "querying stored contacts");
+    let mut stmt = store.conn().prepare(&sql).map_err(&e)?;
+    let mut rows = stmt
+        .query(rusqlite::params_from_iter(args.iter()))
+        .map_err(&e)?;
+    let k = by.len();
+    struct Acc {
+        key: Vec<Option<f64>>,
+        jobs: Vec<String>,
+        crystal: Vec<f64>,
+        // per gap (bits): z, backbone, rattlers, side_side
+        per_gap: BTreeMap<u64, [Vec<f64>; 4]>,
+    }
+    let finish = |a: Acc| {
+        let mut gaps: Vec<f64> = a.per_gap.keys().map(|&b| f64::from_bits(b)).collect();
+        gaps.sort_by(f64::total_cmp);
+        let at = |g: f64, i: usize| &a.per_gap[&g.to_bits()][i];
+        ContactGroup {
+            count: a.jobs.len() as u64,
+            z: gaps
+                .iter()
+                .filter_map(|&g| Stats::of(at(g, 0)).map(|s| (g, s)))
+                .collect(),
+            z_backbone: gaps.iter().map(|&g| (g, Stats::of(at(g, 1)))).collect(),
+            rattlers: gaps
+                .iter()
+                .filter_map(|&g| Stats::of(at(g, 2)).map(|s| (g, s)))
+                .collect(),
+            side_side: gaps.iter().map(|&g| (g, Stats::of(at(g, 3)))).collect(),
+            crystal_share: Stats::of(&a.crystal),
+            key: a.key,
+        }
+    };
+    let mut out = Vec::new();
+    let mut acc: Option<Acc> = None;
+    while let Some(r) = rows.next().map_err(&e)? {
+        let key: Vec<Option<f64>> = (0..k)
+            .map(|i| r.get::<_, Option<f64>>(i))
+            .collect::<Result<_, _>>()
+            .map_err(&e)?;
+        let id: String = r.get(k).map_err(&e)?;
+        let crystal: Option<f64> = r.get(k + 1).map_err(&e)?;
+        let gap: f64 = r.get(k + 2).map_err(&e)?;
+        let z: f64 = r.get(k + 3).map_err(&e)?;
+        let zb: Option<f64> = r.get(k + 4).map_err(&e)?;
+        let rat: f64 = r.get(k + 5).map_err(&e)?;
+        let ss: Option<f64> = r.get(k + 6).map_err(&e)?;
+        let same = acc.as_ref().is_some_and(|a| {
+            a.key
+                .iter()
+                .zip(&key)
+                .all(|(x, y)| x.map(f64::to_bits) == y.map(f64::to_bits))
+        });
+        if !same {
+            if let Some(a) = acc.take() {
+                out.push(finish(a));
+            }
+            acc = Some(Acc {
+                key,
+                jobs: Vec::new(),
+                crystal: Vec::new(),
+                per_gap: BTreeMap::new(),
+            });
+        }
+        let a = acc.as_mut().expect("set above");
+        if a.jobs.last() != Some(&id) {
+            a.jobs.push(id);
+            a.crystal.extend(crystal);
+        }
+        let v = a.per_gap.entry(gap.to_bits()).or_default();
+        v[0].push(z);
+        v[1].extend(zb);
+        v[2].push(rat);
+        v[3].extend(ss);
+    }
+    if let Some(a) = acc.take() {
+        out.push(finish(a));
+    }
+    Ok(out)
+}
