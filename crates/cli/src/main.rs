@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod analyze;
 mod compare;
 mod cost;
 mod export;
@@ -53,6 +54,11 @@ enum Command {
     /// the mixtures' peak) the value with its standard error, the difference and whether
     /// it lies within the error bars; as a table or a GitHub (markdown) table.
     Compare(compare::CompareArgs),
+    /// The geometry of a final packing (file or stored job): contacts at a gap tolerance
+    /// and P(z), rattlers, contact types, the random contact equation, g(r), g2(r), local
+    /// nematic order, q6 crystallinity; without a target, store the analysis of the
+    /// finished jobs in --db that lack one.
+    Analyze(analyze::AnalyzeArgs),
     /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed.
     Render(render::RenderArgs),
     /// Run a study on a Slurm cluster: the jobs not done become a job array, one SQLite
@@ -77,6 +83,7 @@ fn main() -> ExitCode {
         Command::Retry(args) => status::retry(args),
         Command::Plot(args) => plot::run(args),
         Command::Render(args) => render::run(args),
+        Command::Analyze(args) => analyze::run(args),
         Command::Submit(args) => submit::submit(args),
         Command::Worker(args) => submit::worker(args),
         Command::Merge(args) => submit::merge(args),

@@ -1,0 +1,688 @@
+//! `fbpack analyze`: the geometry of a final packing (contacts, the random contact
+//! equation, g(r), g₂(r), local nematic order, crystallinity; crate fbpack-analysis),
+//! from a packing file or a stored job; and, without a target, the stored analyses of
+//! the finished jobs that lack one.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use fbpack_analysis::{Options, Report};
+use fbpack_kernel::{Packing, Particle};
+use fbpack_scheduler::query::Selection;
+use fbpack_scheduler::Store;
+use serde_json::Value;
+
+/// Output format of `fbpack analyze`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AnalyzeFormat {
+    /// A report for people.
+    Text,
+    /// Everything, as one JSON object (every g(r) bin, P(z) at every delta).
+    Json,
+}
+
+/// Flags of `fbpack analyze`.
+#[derive(Args, Debug)]
+#[command(after_help = "\
+Definitions (docs/ANALYSIS.md): a pair is in contact when dist/sigma <= 1 + delta, dist \
+the centre (spheres) or shaft-shaft distance, sigma the mean of the two diameters. A \
+rattler has fewer than f + 1 contacts with non-rattlers (f = 3 for a sphere, 5 for a \
+rod), found by repeated removal. Crystallinity: q6 over the 12 nearest centres, a bond is \
+solid-like when the normalised q6(i).q6(j) > 0.7, a particle crystal-like with >= 7 such \
+bonds (ten Wolde), for gamma <= 2.
+
+Examples:
+  fbpack analyze p.json                      a packing file
+  fbpack analyze 3f9a1c --db fbpack.sqlite   a stored job, by id prefix
+  fbpack analyze p.json --gap 1e-3 --gap 0.03 --format json
+  fbpack analyze --db fbpack.sqlite          store the analysis of finished jobs that lack one")]
+pub struct AnalyzeArgs {
+    /// A packing JSON file (the `fbpack pack --out` format), or the id (or a unique
+    /// prefix of the id) of a finished job in --db. Without it, fill in the stored
+    /// analyses of the finished jobs in --db that have none (as --fill).
+    pub target: Option<String>,
+    /// Results database, for a job id and for --fill.
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+    /// Gap tolerance delta of the contact rule dist/sigma <= 1 + delta (0 <= delta <= 1);
+    /// repeat for several. Default: 1e-6 to 0.1, two values a decade (1, 3).
+    #[arg(long = "gap", value_name = "DELTA", value_parser = parse_gap, allow_hyphen_values = true)]
+    pub gaps: Vec<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = AnalyzeFormat::Text)]
+    pub format: AnalyzeFormat,
+    /// g(r) and g2(r) up to this centre distance, in diameters (default 4 (l + d), at
+    /// most half the box).
+    #[arg(long = "r-max", value_name = "R", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub r_max: Option<f64>,
+    /// Bins of g(r) and g2(r) (the text report shows them merged into about 25 rows).
+    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub bins: u32,
+    /// Radius of the spheres of the local nematic order (default l + d, the centre
+    /// distance within which two rods can touch).
+    #[arg(long = "nematic-radius", value_name = "R", value_parser = parse_positive, allow_hyphen_values = true)]
+    pub nematic_radius: Option<f64>,
+    /// Store the analysis of every finished job in --db that lacks one (or has one of
+    /// an older analysis version); what a target-less call does.
+    #[arg(long, conflicts_with = "target")]
+    pub fill: bool,
+    /// With --fill (or no target): recompute the stored analysis of every finished job.
+    #[arg(long)]
+    pub all: bool,
+    /// With --fill (or no target): only the jobs of this study.
+    #[arg(long)]
+    pub study: Option<String>,
+}
+
+fn parse_gap(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    fbpack_analysis::check_gap(v).map_err(|e| e.to_string())
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not a positive finite number"))
+    }
+}
+
+/// Runs `fbpack analyze`.
+pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
+    let Some(target) = &a.target else {
+        return fill(&a);
+    };
+    let (packing, source) = load(target, &a.db)?;
+    let mut opts = Options {
+        bins: a.bins as usize,
+        r_max: a.r_max,
+        nematic_radius: a.nematic_radius,
+        ..Options::default()
+    };
+    if !a.gaps.is_empty() {
+        opts.gaps = a.gaps.clone();
+    }
+    let report = fbpack_analysis::analyze(&packing, &opts);
+    match a.format {
+        AnalyzeFormat::Text => print!("{}", text(&report, &source)),
+        AnalyzeFormat::Json => {
+            let mut v = serde_json::to_value(&report)?;
+            v["source"] = Value::String(source);
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The packing a target names, and words for where it came from.
+fn load(target: &str, db: &Path) -> Result<(Packing, String)> {
+    let path = Path::new(target);
+    if path.exists() {
+        return Ok((read_packing_file(path)?, path.display().to_string()));
+    }
+    let hex = !target.is_empty() && target.chars().all(|c| c.is_ascii_hexdigit());
+    if !hex {
+        bail!("{target}: no such file, and not a job id (hex digits) either");
+    }
+    if !db.exists() {
+        bail!(
+            "{target}: no such file; as a job id it needs a database, and {} does not exist (--db)",
+            db.display()
+        );
+    }
+    let store = Store::open_read_only(db)?
+        .with_context(|| format!("{}: no such database", db.display()))?;
+    let id = find_job(&store, target)?;
+    let packing = store.packing(&id)?;
+    Ok((packing, format!("job {id} in {}", db.display())))
+}
+
+/// The one job whose id starts with `prefix`; an ambiguous prefix lists its matches.
+pub fn find_job(store: &Store, prefix: &str) -> Result<String> {
+    const SHOW: usize = 10;
+    let ids = store.jobs_matching(prefix, SHOW + 1)?;
+    match ids.as_slice() {
+        [] => bail!("{}: no job id starts with `{prefix}`", store.path()),
+        [one] => Ok(one.clone()),
+        many => {
+            let mut list: Vec<String> = many.iter().take(SHOW).cloned().collect();
+            if many.len() > SHOW {
+                list.push("...".into());
+            }
+            bail!(
+                "{}: job id prefix `{prefix}` matches several jobs; give more digits:\n  {}",
+                store.path(),
+                list.join("\n  ")
+            )
+        }
+    }
+}
+
+/// Stores the analysis of the finished jobs that lack one.
+fn fill(a: &AnalyzeArgs) -> Result<ExitCode> {
+    let mut store = Store::open_existing(&a.db)?;
+    if let Some(s) = &a.study {
+        store.study_id(s)?;
+    }
+    let ids = store.jobs_to_analyse(a.study.as_deref(), a.all)?;
+    let sel = Selection {
+        study: a.study.clone(),
+        filters: vec![],
+    };
+    let job_cpu: std::collections::HashMap<String, f64> = store
+        .results(&sel)?
+        .into_iter()
+        .map(|r| (r.id, r.cpu_seconds))
+        .collect();
+    let (mut analysis_cpu, mut packing_cpu) = (0.0, 0.0);
+    let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    for (k, id) in ids.iter().enumerate() {
+        let packing = store.packing(id)?;
+        let stored = fbpack_scheduler::analysis::analyse(&packing);
+        store.put_analysis(id, &stored)?;
+        analysis_cpu += stored.cpu_seconds;
+        packing_cpu += job_cpu.get(id).copied().unwrap_or(0.0);
+        if interactive {
+            eprint!("\ranalysed {}/{}   ", k + 1, ids.len());
+        }
+    }
+    if interactive && !ids.is_empty() {
+        eprintln!();
+    }
+    let ratio = if packing_cpu > 0.0 {
+        format!(
+            " ({:.2} % of the {packing_cpu:.1} CPU s their packings took)",
+            100.0 * analysis_cpu / packing_cpu
+        )
+    } else {
+        String::new()
+    };
+    println!(
+        "analysed {} finished jobs in {}: {analysis_cpu:.2} CPU s{ratio}",
+        ids.len(),
+        a.db.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Reads a packing JSON file, refusing what is not a valid packing with a message that
+/// names the particle and the field.
+pub fn read_packing_file(path: &Path) -> Result<Packing> {
+    let text = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    parse_packing(&text).with_context(|| format!("{} is not a valid packing", path.display()))
+}
+
+/// `NaN`, `Infinity` and `-Infinity` outside strings (as Python's json writes them) turned
+/// into strings, so that the field check can name them instead of a parse error.
+fn quote_non_finite(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let (mut i, mut start, mut in_str, mut esc) = (0, 0, false, false);
+    while i < b.len() {
+        let c = b[i];
+        if in_str {
+            if esc {
+                esc = false;
+            } else if c == b'\\' {
+                esc = true;
+            } else if c == b'"' {
+                in_str = false;
+            }
+            i += 1;
+            continue;
+        }
+        if c == b'"' {
+            in_str = true;
+            i += 1;
+            continue;
+        }
+        let word = ["-Infinity", "Infinity", "NaN"]
+            .into_iter()
+            .find(|w| b[i..].starts_with(w.as_bytes()));
+        if let Some(w) = word {
+            out.push_str(&text[start..i]);
+            out.push('"');
+            out.push_str(w);
+            out.push('"');
+            i += w.len();
+            start = i;
+            continue;
+        }
+        i += 1;
+    }
+    out.push_str(&text[start..]);
+    out
+}
+
+/// A number field: finite, or an error naming `what`.
+fn number(v: Option<&Value>, what: &str) -> Result<f64> {
+    match v {
+        None => bail!("{what} is missing"),
+        Some(Value::Number(n)) => n
+            .as_f64()
+            .filter(|x| x.is_finite())
+            .with_context(|| format!("{what} = {n} is not a finite number")),
+        Some(Value::String(s)) if ["NaN", "Infinity", "-Infinity"].contains(&s.as_str()) => {
+            bail!("{what} = {s} is not a finite number")
+        }
+        Some(other) => bail!("{what} = {other} is not a number"),
+    }
+}
+
+fn vec3(v: Option<&Value>, what: &str) -> Result<[f64; 3]> {
+    let arr = match v {
+        None => bail!("{what} is missing"),
+        Some(Value::Array(a)) if a.len() == 3 => a,
+        Some(other) => bail!("{what} = {other} is not an array of three numbers"),
+    };
+    let mut out = [0.0; 3];
+    for (k, x) in arr.iter().enumerate() {
+        out[k] = number(Some(x), &format!("{what}[{k}]"))?;
+    }
+    Ok(out)
+}
+
+/// Parses and checks a packing JSON document.
+pub fn parse_packing(bytes: &[u8]) -> Result<Packing> {
+    let text = std::str::from_utf8(bytes).context("not UTF-8 text")?;
+    let doc: Value = serde_json::from_str(&quote_non_finite(text)).context("not JSON")?;
+    let Value::Object(top) = &doc else {
+        bail!("not a JSON object with `box` and `particles`");
+    };
+    let box_len = number(top.get("box"), "field `box`")?;
+    if box_len <= 0.0 {
+        bail!("field `box` = {box_len} is not positive");
+    }
+    let parts = match top.get("particles") {
+        None => bail!("field `particles` is missing"),
+        Some(Value::Array(a)) => a,
+        Some(_) => bail!("field `particles` is not an array"),
+    };
+    if parts.is_empty() {
+        bail!("field `particles` is empty");
+    }
+    let mut particles = Vec::with_capacity(parts.len());
+    for (i, p) in parts.iter().enumerate() {
+        let Value::Object(o) = p else {
+            bail!("particle {i} is not an object");
+        };
+        let field = |name: &str| format!("particle {i}: field `{name}`");
+        let center = vec3(o.get("center"), &field("center"))?;
+        for (k, c) in center.iter().enumerate() {
+            if *c < -box_len || *c >= 2.0 * box_len {
+                bail!(
+                    "particle {i}: field `center`[{k}] = {c} lies outside the box [0, {box_len}) \
+                     by more than one box length"
+                );
+            }
+        }
+        let axis = vec3(o.get("axis"), &field("axis"))?;
+        let diameter = number(o.get("diameter"), &field("diameter"))?;
+        if diameter <= 0.0 {
+            bail!("particle {i}: field `diameter` = {diameter} is not positive");
+        }
+        let length = number(o.get("length"), &field("length"))?;
+        if length < 0.0 {
+            bail!("particle {i}: field `length` = {length} is negative");
+        }
+        let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        if length > 0.0 && !(norm > 1e-9) {
+            bail!("particle {i}: field `axis` = {axis:?} is zero for a rod (length {length})");
+        }
+        let species = match o.get("species") {
+            None | Some(Value::Null) => 0,
+            Some(v) => v.as_u64().with_context(|| {
+                format!("particle {i}: field `species` = {v} is not a whole number")
+            })? as usize,
+        };
+        particles.push(Particle {
+            center,
+            axis,
+            diameter,
+            length,
+            species,
+        });
+    }
+    let mut p = Packing {
+        box_len,
+        phi: 0.0,
+        nematic_s: None,
+        iterations: top.get("iterations").and_then(Value::as_u64).unwrap_or(0),
+        contraction_iterations: 0,
+        phi_contraction: 0.0,
+        particles,
+        history: Vec::new(),
+    };
+    p.phi = fbpack_analysis::phi_of(&p);
+    Ok(p)
+}
+
+fn gap_text(d: f64) -> String {
+    if d == 0.0 {
+        "0".into()
+    } else {
+        let e = d.log10().floor();
+        let m = d / 10f64.powf(e);
+        if (m - m.round()).abs() < 1e-9 {
+            format!("{}e{}", m.round(), e)
+        } else {
+            format!("{d}")
+        }
+    }
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+/// Aligned columns (right-aligned), each row a list of cells.
+fn columns(rows: &[Vec<String>], indent: &str) -> String {
+    let w: Vec<usize> = (0..rows[0].len())
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut s = String::new();
+    for r in rows {
+        let line: Vec<String> = r
+            .iter()
+            .zip(&w)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect();
+        let _ = writeln!(s, "{indent}{}", line.join("  ").trim_end());
+    }
+    s
+}
+
+/// The text report.
+pub fn text(r: &Report, source: &str) -> String {
+    let mut s = String::new();
+    let rods = r.contact_equation.is_some();
+    let _ = writeln!(s, "packing   {source}");
+    let _ = writeln!(
+        s,
+        "          {} particles ({}), box {:.4}, phi {:.6}",
+        r.particles,
+        if rods {
+            format!("rods up to gamma {}", r.gamma_max)
+        } else {
+            "spheres".into()
+        },
+        r.box_len,
+        r.phi
+    );
+    let _ = writeln!(
+        s,
+        "\ncontacts  dist/sigma <= 1 + delta; rattler: < f+1 contacts with non-rattlers (f = 3 sphere, 5 rod)"
+    );
+    let mut head = vec!["delta", "<z>", "<z> non-rattlers", "rattlers"];
+    if rods {
+        head.extend(["cap-cap", "cap-side", "side-side"]);
+    }
+    let mut rows = vec![head.iter().map(|h| h.to_string()).collect::<Vec<_>>()];
+    for c in &r.contacts {
+        let mut row = vec![
+            gap_text(c.gap),
+            format!("{:.3}", c.z_mean),
+            c.z_backbone.map_or("-".into(), |z| format!("{z:.3}")),
+            pct(c.rattler_share),
+        ];
+        if rods {
+            match c.kinds.and_then(|k| k.shares()) {
+                Some(sh) => row.extend(sh.iter().map(|x| pct(*x))),
+                None => row.extend(["-".to_string(), "-".into(), "-".into()]),
+            }
+        }
+        rows.push(row);
+    }
+    s.push_str(&columns(&rows, "  "));
+    // P(z)
+    let z_max = r
+        .contacts
+        .iter()
+        .map(|c| c.z_hist.len())
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    let _ = writeln!(s, "\nP(z)      share of particles with z contacts");
+    let mut rows = vec![std::iter::once("delta".to_string())
+        .chain((0..z_max).map(|z| format!("z={z}")))
+        .collect::<Vec<_>>()];
+    for c in &r.contacts {
+        let n = c.particles.max(1) as f64;
+        rows.push(
+            std::iter::once(gap_text(c.gap))
+                .chain((0..z_max).map(|z| {
+                    let k = c.z_hist.get(z).copied().unwrap_or(0);
+                    if k == 0 {
+                        ".".into()
+                    } else {
+                        format!("{:.3}", k as f64 / n)
+                    }
+                }))
+                .collect(),
+        );
+    }
+    s.push_str(&columns(&rows, "  "));
+    if let Some(ce) = &r.contact_equation {
+        let _ = writeln!(
+            s,
+            "\nrandom contact equation  <c> = phi <V_ex> / <v> (Philipse 1996)"
+        );
+        let _ = writeln!(
+            s,
+            "  phi*gamma {:.4}: <c> = 2 phi gamma = {:.3} in the thin-rod limit",
+            ce.phi_gamma, ce.c_thin
+        );
+        let _ = writeln!(
+            s,
+            "  at finite gamma: <c> = {:.3} (isotropic, <|sin|> = pi/4), {:.3} (this packing's axes, <|sin|> = {:.4})",
+            ce.c_isotropic, ce.c_measured_angles, ce.mean_abs_sin
+        );
+        let measured: Vec<String> = r
+            .contacts
+            .iter()
+            .filter(|c| c.gap >= 1e-4)
+            .map(|c| format!("{:.3} (delta {})", c.z_mean, gap_text(c.gap)))
+            .collect();
+        if !measured.is_empty() {
+            let _ = writeln!(s, "  measured <z>: {}", measured.join(", "));
+        }
+    }
+    let g = &r.nearest_gap;
+    let _ = writeln!(
+        s,
+        "\nnearest gap  each particle's min over neighbours of dist/sigma - 1; median {}",
+        g.median.map_or("-".into(), |m| format!("{m:.3e}"))
+    );
+    let mut rows = vec![vec!["gap <=".to_string(), "particles".to_string()]];
+    let mut lo = "0".to_string();
+    for (e, c) in g.edges.iter().zip(&g.counts) {
+        rows.push(vec![format!("({lo}, {}]", gap_text(*e)), c.to_string()]);
+        lo = gap_text(*e);
+    }
+    rows[1][0] = format!("<= {}", gap_text(g.edges[0]));
+    rows.push(vec!["> 1".into(), g.beyond.to_string()]);
+    s.push_str(&columns(&rows, "  "));
+    let pc = &r.pair_correlation;
+    let _ = writeln!(
+        s,
+        "\ng(r)      centres, bins of {:.4} up to r = {:.3} (merged below); n(r): mean neighbours closer than r",
+        pc.dr, pc.r_max
+    );
+    let nb = pc.neighbours();
+    let bins = pc.g.len();
+    let merge = bins.div_ceil(25).max(1);
+    let mut head = vec!["r".to_string(), "g(r)".to_string()];
+    if rods {
+        head.push("g2(r)".into());
+    }
+    head.push("n(r)".into());
+    let mut rows = vec![head];
+    let mut k = 0;
+    while k < bins {
+        let hi = (k + merge).min(bins);
+        let (mut gv, mut vol, mut p2, mut pairs) = (0.0, 0.0, 0.0, 0u64);
+        for b in k..hi {
+            let (a, c) = (b as f64 * pc.dr, (b + 1) as f64 * pc.dr);
+            let v = c * c * c - a * a * a;
+            gv += pc.g[b] * v;
+            vol += v;
+            if let Some(x) = pc.g2[b] {
+                p2 += x * pc.pairs[b] as f64;
+                pairs += pc.pairs[b];
+            }
+        }
+        let mut row = vec![
+            format!("{:.3}", hi as f64 * pc.dr),
+            format!("{:.3}", gv / vol),
+        ];
+        if rods {
+            row.push(if pairs > 0 {
+                format!("{:.3}", p2 / pairs as f64)
+            } else {
+                "-".into()
+            });
+        }
+        row.push(format!("{:.2}", nb[hi - 1]));
+        rows.push(row);
+        k = hi;
+    }
+    s.push_str(&columns(&rows, "  "));
+    if let Some(ln) = &r.local_nematic {
+        let _ = writeln!(
+            s,
+            "\nlocal nematic order  spheres of radius {:.3} around each rod ({:.1} rods each on average)",
+            ln.radius, ln.mean_count
+        );
+        let _ = writeln!(
+            s,
+            "  <S_local> {:.4} (std {:.4}); isotropic axes in the same spheres give {:.4}; global S {:.4}",
+            ln.mean, ln.std, ln.random_baseline, ln.global
+        );
+    }
+    match &r.crystallinity {
+        Some(c) => {
+            let _ = writeln!(
+                s,
+                "\ncrystallinity  q6 over the {} nearest centres; bond solid-like when q6(i).q6(j) > {}; crystal-like with >= {} such bonds",
+                c.rule.neighbours, c.rule.q_threshold, c.rule.solid_threshold
+            );
+            let _ = writeln!(
+                s,
+                "  crystal-like {} ({} of {}), mean q6 {:.4}",
+                pct(c.crystal_share),
+                c.crystal,
+                r.particles,
+                c.q6_mean
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "\ncrystallinity  not computed (rods longer than gamma {}, or too few particles)",
+                fbpack_analysis::CRYSTAL_MAX_GAMMA
+            );
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(particles: &str) -> Vec<u8> {
+        format!(r#"{{"box": 10.0, "phi": 0.1, "particles": [{particles}]}}"#).into_bytes()
+    }
+
+    const GOOD: &str =
+        r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1.0, "length": 2.0}"#;
+
+    #[test]
+    fn invalid_packings_are_refused_naming_the_particle_and_the_field() {
+        assert!(parse_packing(&doc(GOOD)).is_ok());
+        let cases = [
+            (
+                r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "length": 2.0}"#,
+                "particle 1: field `diameter` is missing",
+            ),
+            (
+                r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": -1, "length": 2.0}"#,
+                "particle 1: field `diameter` = -1 is not positive",
+            ),
+            (
+                r#"{"center": [1, NaN, 3], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
+                "particle 1: field `center`[1] = NaN is not a finite number",
+            ),
+            (
+                r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": -Infinity}"#,
+                "particle 1: field `length` = -Infinity is not a finite number",
+            ),
+            (
+                r#"{"center": [1, 2, 31], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
+                "particle 1: field `center`[2] = 31 lies outside the box",
+            ),
+            (
+                r#"{"center": [-10.5, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
+                "particle 1: field `center`[0] = -10.5 lies outside",
+            ),
+            (
+                r#"{"center": [1, 2], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
+                "particle 1: field `center` = [1,2] is not an array of three numbers",
+            ),
+            (
+                r#"{"center": [1, 2, 3], "axis": [0, 0, 0], "diameter": 1, "length": 2.0}"#,
+                "particle 1: field `axis` = [0.0, 0.0, 0.0] is zero for a rod",
+            ),
+            (
+                r#"{"center": [1, 2, 3], "diameter": 1, "length": 0}"#,
+                "particle 1: field `axis` is missing",
+            ),
+        ];
+        for (bad, want) in cases {
+            let e = format!("{:#}", parse_packing(&doc(&format!("{GOOD}, {bad}"))).unwrap_err());
+            assert!(e.contains(want), "{bad}: {e}");
+        }
+        // a centre just outside the box (less than one box length) is folded, not refused
+        let ok = r#"{"center": [-3, 12, 3], "axis": [0, 0, 1], "diameter": 1, "length": 0}"#;
+        assert!(parse_packing(&doc(ok)).is_ok());
+        for (top, want) in [
+            (r#"{"particles": []}"#, "field `box` is missing"),
+            (r#"{"box": -2, "particles": []}"#, "field `box` = -2 is not positive"),
+            (r#"{"box": NaN, "particles": []}"#, "field `box` = NaN is not a finite"),
+            (r#"{"box": 2}"#, "field `particles` is missing"),
+            (r#"{"box": 2, "particles": []}"#, "field `particles` is empty"),
+            (r#"[1, 2]"#, "not a JSON object"),
+            (r#"{"box": 2, "#, "not JSON"),
+        ] {
+            let e = format!("{:#}", parse_packing(top.as_bytes()).unwrap_err());
+            assert!(e.contains(want), "{top}: {e}");
+        }
+        // NaN inside a string is left alone
+        let named = r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": 0, "note": "NaN"}"#;
+        assert!(parse_packing(&doc(named)).is_ok());
+    }
+
+    #[test]
+    fn gaps_are_checked() {
+        assert_eq!(parse_gap("1e-3"), Ok(1e-3));
+        for (bad, want) in [
+            ("-0.01", "negative"),
+            ("nan", "not a finite"),
+            ("inf", "not a finite"),
+            ("x", "not a number"),
+        ] {
+            let e = parse_gap(bad).unwrap_err();
+            assert!(e.contains(want), "{bad}: {e}");
+        }
+    }
+}
