@@ -367,13 +367,16 @@ pub fn parse_packing(bytes: &[u8]) -> Result<Packing> {
     Ok(p)
 }
 
-fn gap_text(d: f64) -> String {
+/// Short text of a gap tolerance: `1e-3`, `3e-2`, `1`.
+pub(crate) fn gap_text(d: f64) -> String {
     if d == 0.0 {
         "0".into()
     } else {
         let e = d.log10().floor();
         let m = d / 10f64.powf(e);
-        if (m - m.round()).abs() < 1e-9 {
+        if (m - m.round()).abs() < 1e-9 && e == 0.0 {
+            format!("{}", m.round())
+        } else if (m - m.round()).abs() < 1e-9 {
             format!("{}e{}", m.round(), e)
         } else {
             format!("{d}")
@@ -392,11 +395,7 @@ fn columns(rows: &[Vec<String>], indent: &str) -> String {
         .collect();
     let mut s = String::new();
     for r in rows {
-        let line: Vec<String> = r
-            .iter()
-            .zip(&w)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect();
+        let line: Vec<String> = r.iter().zip(&w).map(|(c, w)| format!("{c:>w$}")).collect();
         let _ = writeln!(s, "{indent}{}", line.join("  ").trim_end());
     }
     s
@@ -649,7 +648,10 @@ mod tests {
             ),
         ];
         for (bad, want) in cases {
-            let e = format!("{:#}", parse_packing(&doc(&format!("{GOOD}, {bad}"))).unwrap_err());
+            let e = format!(
+                "{:#}",
+                parse_packing(&doc(&format!("{GOOD}, {bad}"))).unwrap_err()
+            );
             assert!(e.contains(want), "{bad}: {e}");
         }
         // a centre just outside the box (less than one box length) is folded, not refused
@@ -657,10 +659,19 @@ mod tests {
         assert!(parse_packing(&doc(ok)).is_ok());
         for (top, want) in [
             (r#"{"particles": []}"#, "field `box` is missing"),
-            (r#"{"box": -2, "particles": []}"#, "field `box` = -2 is not positive"),
-            (r#"{"box": NaN, "particles": []}"#, "field `box` = NaN is not a finite"),
+            (
+                r#"{"box": -2, "particles": []}"#,
+                "field `box` = -2 is not positive",
+            ),
+            (
+                r#"{"box": NaN, "particles": []}"#,
+                "field `box` = NaN is not a finite",
+            ),
             (r#"{"box": 2}"#, "field `particles` is missing"),
-            (r#"{"box": 2, "particles": []}"#, "field `particles` is empty"),
+            (
+                r#"{"box": 2, "particles": []}"#,
+                "field `particles` is empty",
+            ),
             (r#"[1, 2]"#, "not a JSON object"),
             (r#"{"box": 2, "#, "not JSON"),
         ] {

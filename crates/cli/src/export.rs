@@ -52,10 +52,12 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let rows = store.results(&sel)?;
+    let an = store.analyses(&sel)?;
     let bytes = match a.format {
-        Format::Csv => csv(&rows).into_bytes(),
+        Format::Csv => crate::contacts::export_csv(csv(&rows), &rows, &an).into_bytes(),
         Format::Json => {
-            let mut v = serde_json::to_vec_pretty(&rows.iter().map(json).collect::<Vec<_>>())?;
+            let with = |r: &ResultRow| crate::contacts::export_json(json(r), an.get(&r.id));
+            let mut v = serde_json::to_vec_pretty(&rows.iter().map(with).collect::<Vec<_>>())?;
             v.push(b'\n');
             v
         }

@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod analyze;
 mod compare;
+mod contacts;
 mod cost;
 mod export;
 mod figure;

@@ -26,6 +26,10 @@ pub enum PlotWhat {
     /// Error of one packing's φ against its CPU seconds, the front marked (see `fbpack
     /// cost`); needs --db.
     Cost,
+    /// Mean contact number <z> against γ (stored analyses, one series per --gap), and,
+    /// where the study has rods with γ >= 5, φ·γ against <c>/2 beside the random contact
+    /// equation into OUT-rce.EXT; needs --db.
+    Contacts,
 }
 
 impl PlotWhat {
@@ -35,7 +39,7 @@ impl PlotWhat {
             PlotWhat::Fig3 => Some(PaperFigure::Fig3),
             PlotWhat::Fig4 => Some(PaperFigure::Fig4),
             PlotWhat::Fig5 => Some(PaperFigure::Fig5),
-            PlotWhat::Cost => None,
+            PlotWhat::Cost | PlotWhat::Contacts => None,
         }
     }
 }
@@ -71,6 +75,10 @@ pub struct PlotArgs {
     /// Image size in pixels, WIDTHxHEIGHT.
     #[arg(long, default_value = "900x650", value_parser = parse_size)]
     pub size: (u32, u32),
+    /// plot contacts: the stored gap tolerances delta to draw <z> at (1e-4, 1e-3, 1e-2,
+    /// 3e-2, 1e-1); repeat for several [default: 1e-3, 1e-2, 3e-2, 1e-1].
+    #[arg(long = "gap", value_name = "DELTA", allow_hyphen_values = true)]
+    pub gaps: Vec<f64>,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -199,6 +207,9 @@ fn open(db: &Path) -> Result<Store> {
 
 /// Runs `fbpack plot`.
 pub fn run(a: PlotArgs) -> Result<ExitCode> {
+    if a.figure == PlotWhat::Contacts {
+        return crate::contacts::plot(&a);
+    }
     let mut fig = match (a.figure.paper(), &a.rows, &a.db) {
         (Some(paper), Some(path), _) => paper.build(&figure::read_rows(path)?)?,
         (Some(paper), None, Some(db)) => {

@@ -40,6 +40,12 @@ pub struct QueryArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// Gap tolerance delta of the mean contact number <z> the table shows (mean ± sem
+    /// over seeds, from the analyses stored per job: `fbpack analyze --db` fills in old
+    /// jobs); one of the stored 1e-4, 1e-3, 1e-2, 3e-2, 1e-1; repeat for several. CSV and
+    /// JSON carry every stored delta. [default: 1e-2]
+    #[arg(long = "gap", value_name = "DELTA", allow_hyphen_values = true)]
+    pub gaps: Vec<f64>,
 }
 
 /// The selection from `--study` and `--where`.
@@ -82,7 +88,12 @@ pub fn run(a: QueryArgs) -> Result<ExitCode> {
     let by = a.by.as_deref().map(parse_by).transpose()?;
     let store = Store::open_existing(&a.db)?;
     let table = query::query(&store, &sel, by.as_deref())?;
-    print!("{}", render(&table, a.format, by.is_none()));
+    let contacts = fbpack_scheduler::analysis::query_contacts(&store, &sel, &table.by)?;
+    let gaps = crate::contacts::table_gaps(&a.gaps)?;
+    print!(
+        "{}",
+        crate::contacts::render_query(&table, &contacts, &gaps, a.format, by.is_none())
+    );
     Ok(ExitCode::SUCCESS)
 }
 
