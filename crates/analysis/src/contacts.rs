@@ -286,23 +286,27 @@ pub fn contact_stats(pairs: &[NearPair], dof: &[usize], rods: bool, gap: f64) ->
     }
 }
 
+/// How far [`nearest_gap`] looks: gaps up to half a diameter (`dist/σ ≤ 1.5`).
+pub const NEAREST_REACH: f64 = 0.5;
+
 /// The distribution of each particle's closest surface distance `min_j dist/σ − 1` to
 /// its neighbours, in decades.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct NearestGap {
-    /// Upper edges of the bins: `10⁻⁹, 10⁻⁸, …, 10⁰`; the first bin also holds gaps ≤ 0
-    /// (touching at the inner scale).
+    /// Upper edges of the bins: `10⁻⁹, 10⁻⁸, …, 10⁻¹, 0.5`; the first bin also holds
+    /// gaps ≤ 0 (touching at the inner scale).
     pub edges: Vec<f64>,
     /// Particles per bin.
     pub counts: Vec<u64>,
-    /// Particles with no neighbour within `dist/σ ≤ 2` (a gap above 1).
+    /// Particles with no neighbour within a gap of [`NEAREST_REACH`].
     pub beyond: u64,
     /// Median of the gaps (`None` when more than half lie beyond).
     pub median: Option<f64>,
 }
 
-/// The nearest-gap distribution from pairs taken with a reach of 1.
+/// The nearest-gap distribution from pairs taken with a reach of at least
+/// [`NEAREST_REACH`].
 pub fn nearest_gap(pairs: &[NearPair], n: usize) -> NearestGap {
     let mut best = vec![f64::INFINITY; n];
     for q in pairs {
@@ -313,13 +317,17 @@ pub fn nearest_gap(pairs: &[NearPair], n: usize) -> NearestGap {
             }
         }
     }
-    let edges: Vec<f64> = (-9..=0).map(|e| 10f64.powi(e)).collect();
+    let mut edges: Vec<f64> = (-9..=-1).map(|e| 10f64.powi(e)).collect();
+    edges.push(NEAREST_REACH);
     let mut counts = vec![0u64; edges.len()];
     let mut beyond = 0;
-    for &h in &best {
-        match edges.iter().position(|&e| h <= e) {
+    for h in best.iter_mut() {
+        match edges.iter().position(|&e| *h <= e) {
             Some(k) => counts[k] += 1,
-            None => beyond += 1,
+            None => {
+                beyond += 1;
+                *h = f64::INFINITY;
+            }
         }
     }
     let mut sorted: Vec<f64> = best.iter().copied().filter(|h| h.is_finite()).collect();

@@ -112,10 +112,11 @@ impl Default for Options {
     }
 }
 
-/// Default `r_max` of `g(r)`: `4 (l̄ + d̄)`, at most `L/2`.
+/// Default `r_max` of `g(r)`: `2.5 (l̄ + d̄)` (the first two shells of spheres), at most
+/// `L/2`.
 pub fn default_r_max(p: &Packing) -> f64 {
     let (d, l) = mean_sizes(p);
-    (4.0 * (l + d)).min(0.5 * p.box_len)
+    (2.5 * (l + d)).min(0.5 * p.box_len)
 }
 
 /// Default radius of the local nematic spheres: `l̄ + d̄`, the centre distance within
@@ -189,9 +190,12 @@ fn dofs(p: &Packing) -> Vec<usize> {
 pub fn analyze(p: &Packing, o: &Options) -> Report {
     let g = geom::Geom::new(p);
     let gaps = sorted_gaps(&o.gaps);
-    // one neighbour search out to a gap of a whole diameter serves every δ and the
+    // one neighbour search out to a gap of half a diameter serves every δ and the
     // nearest-gap distribution
-    let pairs = contacts::near_pairs_geom(&g, 1.0);
+    let pairs = contacts::near_pairs_geom(
+        &g,
+        contacts::NEAREST_REACH.max(gaps.last().copied().unwrap_or(0.0)),
+    );
     let dof = dofs(p);
     let contacts = gaps
         .iter()

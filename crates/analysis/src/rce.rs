@@ -63,8 +63,8 @@ pub struct ContactEquation {
 }
 
 /// The random contact equation for a packing with rods (`None` without rods). Averages
-/// over pairs use every pair for `N ≤ 4000`, else the pairs `(i, i + k mod N)`,
-/// `k = 1 … 1000`.
+/// over pairs use every pair for `N ≤ 500`, else the pairs `(i, i + k mod N)`,
+/// `k = 1 … 200` (particle indices are unrelated to position and orientation).
 pub fn contact_equation(p: &Packing) -> Option<ContactEquation> {
     let q = &p.particles;
     let n = q.len();
@@ -98,14 +98,14 @@ pub fn contact_equation(p: &Packing) -> Option<ContactEquation> {
         vex_own += excluded_volume(a.diameter, a.length, b.diameter, b.length, s);
         pairs += 1;
     };
-    if n <= 4000 {
+    if n <= 500 {
         for i in 0..n {
             for j in i + 1..n {
                 visit(i, j);
             }
         }
     } else {
-        for k in 1..=1000usize {
+        for k in 1..=200usize {
             for i in 0..n {
                 visit(i, (i + k) % n);
             }

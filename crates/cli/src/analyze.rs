@@ -54,8 +54,8 @@ pub struct AnalyzeArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = AnalyzeFormat::Text)]
     pub format: AnalyzeFormat,
-    /// g(r) and g2(r) up to this centre distance, in diameters (default 4 (l + d), at
-    /// most half the box).
+    /// g(r) and g2(r) up to this centre distance, in the packing's length unit (default
+    /// 2.5 (l + d) with the mean shaft length l and diameter d, at most half the box).
     #[arg(long = "r-max", value_name = "R", value_parser = parse_positive, allow_hyphen_values = true)]
     pub r_max: Option<f64>,
     /// Bins of g(r) and g2(r) (the text report shows them merged into about 25 rows).
@@ -509,7 +509,10 @@ pub fn text(r: &Report, source: &str) -> String {
         lo = gap_text(*e);
     }
     rows[1][0] = format!("<= {}", gap_text(g.edges[0]));
-    rows.push(vec!["> 1".into(), g.beyond.to_string()]);
+    rows.push(vec![
+        format!("> {}", gap_text(fbpack_analysis::contacts::NEAREST_REACH)),
+        g.beyond.to_string(),
+    ]);
     s.push_str(&columns(&rows, "  "));
     let pc = &r.pair_correlation;
     let _ = writeln!(
