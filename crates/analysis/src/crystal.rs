@@ -111,13 +111,12 @@ fn y6(u: Vector3<f64>, nrm: &[f64; L + 1]) -> [(f64, f64); L + 1] {
     out
 }
 
+/// A particle's neighbours `(j, r_ij)`.
+type Neighbours = Vec<(u32, Vector3<f64>)>;
+
 /// Each particle's `k` nearest neighbours `(j, r_ij)`, nearest first (ties by index);
 /// `None` when `N ≤ k`.
-pub(crate) fn nearest(
-    pos: &[Vector3<f64>],
-    l: f64,
-    k: usize,
-) -> Option<Vec<Vec<(u32, Vector3<f64>)>>> {
+pub(crate) fn nearest(pos: &[Vector3<f64>], l: f64, k: usize) -> Option<Vec<Neighbours>> {
     let n = pos.len();
     if n <= k || k == 0 {
         return None;
@@ -154,7 +153,7 @@ pub(crate) fn nearest(
 }
 
 /// `q_6m(i)` for `m = 0 … 6` and `q6(i)`, per particle.
-fn bond_order(nb: &[Vec<(u32, Vector3<f64>)>]) -> (Vec<[(f64, f64); L + 1]>, Vec<f64>) {
+fn bond_order(nb: &[Neighbours]) -> (Vec<[(f64, f64); L + 1]>, Vec<f64>) {
     let nrm = norms();
     let mut qlm = Vec::with_capacity(nb.len());
     let mut q6 = Vec::with_capacity(nb.len());

@@ -74,7 +74,7 @@ pub(crate) fn for_each_centre_pair(
 ) {
     let n = pos.len();
     let r_cut = r_cut.min(0.5 * l);
-    if n < 2 || !(r_cut > 0.0) {
+    if n < 2 || r_cut.is_nan() || r_cut <= 0.0 {
         return;
     }
     let rc2 = r_cut * r_cut;

@@ -336,7 +336,7 @@ pub fn parse_packing(bytes: &[u8]) -> Result<Packing> {
             bail!("particle {i}: field `length` = {length} is negative");
         }
         let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-        if length > 0.0 && !(norm > 1e-9) {
+        if length > 0.0 && norm <= 1e-9 {
             bail!("particle {i}: field `axis` = {axis:?} is zero for a rod (length {length})");
         }
         let species = match o.get("species") {
