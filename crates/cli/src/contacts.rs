@@ -414,6 +414,13 @@ pub fn z_figure(pts: &[PlotPoint], gaps: &[f64]) -> Result<Figure> {
         bail!("no point has <z> at the gaps asked for");
     }
     let g_max = pts.iter().map(|p| p.gamma).fold(0.0, f64::max).max(1.0) * 1.02;
+    // show the rods' isostatic count even when every point lies below it
+    let y_hi = fig
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.y + p.y_err))
+        .fold(10.5, f64::max);
+    fig.y_range = Some((0.0, y_hi * 1.03));
     for (label, z) in [
         ("isostatic spheres, 2f = 6", 6.0),
         ("isostatic rods, 2f = 10", 10.0),
@@ -426,26 +433,51 @@ pub fn z_figure(pts: &[PlotPoint], gaps: &[f64]) -> Result<Figure> {
     Ok(fig)
 }
 
-/// φ·γ against ⟨c⟩/2 for the rods with γ ≥ [`LONG_RODS`]: the measured ⟨z⟩/2 per δ, and
-/// where the finite-γ random contact equation puts the measured φ (⟨c⟩/2 from
-/// `φ (16 + 24γ + 6γ²)/(2 + 3γ)`); the line φ·γ = ⟨c⟩/2 is the thin-rod form.
+/// φ·γ against ⟨c⟩/2 for the rods with γ ≥ [`LONG_RODS`]: per γ one row of points at
+/// the measured ⟨z⟩/2 for each δ (all at the point's φ·γ), and where the finite-γ random
+/// contact equation puts the measured φ (⟨c⟩/2 from `φ (16 + 24γ + 6γ²)/(2 + 3γ)`);
+/// the diagonal φ·γ = ⟨c⟩/2 is the thin-rod form. Where a γ's row crosses the diagonal
+/// is the δ at which the thin-rod equation holds.
 pub fn rce_figure(pts: &[PlotPoint], gaps: &[f64]) -> Result<Option<Figure>> {
     let long: Vec<&PlotPoint> = pts.iter().filter(|p| p.gamma >= LONG_RODS).collect();
     if long.is_empty() {
         return Ok(None);
     }
+    let gap_list: Vec<String> = gaps.iter().map(|&g| gap_text(g)).collect();
     let mut fig = Figure::new(
-        &format!("Random contact equation, rods with γ ≥ {LONG_RODS}"),
+        &format!(
+            "Random contact equation, rods with γ ≥ {LONG_RODS} (⟨z⟩ at δ = {})",
+            gap_list.join(", ")
+        ),
         "⟨c⟩ / 2",
         "φ · γ",
     );
-    fig.series = series(&long, gaps, |p, g| {
-        p.contacts.z_at(g).map(|z| Point {
-            x: z.mean / 2.0,
-            y: p.phi.mean * p.gamma,
-            y_err: p.phi.sem.unwrap_or(0.0) * p.gamma,
-        })
-    });
+    let with_eps = long
+        .iter()
+        .any(|p| (p.eps, p.eps_r) != (long[0].eps, long[0].eps_r));
+    for p in &long {
+        let y = p.phi.mean * p.gamma;
+        let y_err = p.phi.sem.unwrap_or(0.0) * p.gamma;
+        let mut points: Vec<Point> = gaps
+            .iter()
+            .filter_map(|&g| p.contacts.z_at(g))
+            .map(|z| Point {
+                x: z.mean / 2.0,
+                y,
+                y_err,
+            })
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        points.sort_by(|a, b| a.x.total_cmp(&b.x));
+        let label = if with_eps {
+            format!("γ = {}, ε = {}, ε_r = {}", p.gamma, p.eps, p.eps_r)
+        } else {
+            format!("γ = {}", p.gamma)
+        };
+        fig.series.push(Series { label, points });
+    }
     let mut rce: Vec<Point> = long
         .iter()
         .map(|p| Point {
@@ -462,14 +494,15 @@ pub fn rce_figure(pts: &[PlotPoint], gaps: &[f64]) -> Result<Option<Figure>> {
     let hi = fig
         .series
         .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.x.max(p.y)))
+        .flat_map(|s| s.points.iter().map(|p| p.x.max(p.y + p.y_err)))
         .fold(0.0, f64::max)
-        * 1.05;
+        * 1.08;
+    fig.y_range = Some((0.0, hi));
     fig.references.push(Reference::sample(
         "thin rods: φ·γ = ⟨c⟩/2",
         0.0,
         hi,
-        2,
+        200,
         |x| x,
     ));
     Ok(Some(fig))
