@@ -70,10 +70,10 @@ pub struct AnalyzeArgs {
     #[arg(long, conflicts_with = "target")]
     pub fill: bool,
     /// With --fill (or no target): recompute the stored analysis of every finished job.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "target")]
     pub all: bool,
     /// With --fill (or no target): only the jobs of this study.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "target")]
     pub study: Option<String>,
 }
 

@@ -137,7 +137,7 @@ enum Msg {
         packing: Box<Packing>,
         cpu: f64,
         wall: f64,
-        analysis: Box<crate::analysis::StoredAnalysis>,
+        analysis: Option<Box<crate::analysis::StoredAnalysis>>,
     },
     Failed {
         id: String,
@@ -343,7 +343,9 @@ impl Coordinator<'_, '_> {
                     started_at: r.claim.started_at,
                 };
                 if self.store.finish(&id, self.runner, &f)? {
-                    self.store.put_analysis(&id, &analysis)?;
+                    if let Some(a) = &analysis {
+                        self.store.put_analysis(&id, a)?;
+                    }
                     self.summary.finished += 1;
                     (self.on_event)(Event::Finished {
                         job: r.claim.job,
@@ -559,7 +561,11 @@ fn run_job(
     // the job's CPU seconds end here; the analysis (docs/ANALYSIS.md: a few per cent of
     // the packing's time) is timed on its own
     let (cpu, wall) = (cpu(), wall());
-    let analysis = Box::new(crate::analysis::analyse(&packing));
+    // a failure of the analysis never costs the packing: `fbpack analyze --db` retries it
+    let analysis = std::panic::catch_unwind(AssertUnwindSafe(|| {
+        Box::new(crate::analysis::analyse(&packing))
+    }))
+    .ok();
     Msg::Finished {
         id,
         packing: Box::new(packing),
