@@ -1,4 +1,4 @@
-//! Stored analyses of finished packings (migration `0003_analysis`): the contacts at
+//! Stored analyses of finished packings (migration `0002_analysis`): the contacts at
 //! [`fbpack_analysis::DEFAULT_GAPS`] and the crystallinity, one row set per job.
 //!
 //! A job that finishes in the pool is analysed by its worker ([`analyse`], outside any

@@ -29,8 +29,8 @@ pub const MIGRATIONS: &[(&str, &str)] = &[
         include_str!("../../../migrations/0001_init.sql"),
     ),
     (
-        "0003_analysis",
-        include_str!("../../../migrations/0003_analysis.sql"),
+        "0002_analysis",
+        include_str!("../../../migrations/0002_analysis.sql"),
     ),
 ];
 
