@@ -187,6 +187,21 @@ pub fn draw(fig: &Figure, out: &Path) -> Result<()> {
     }
 }
 
+/// Draws `fig` as SVG text: what [`draw`] writes to a `.svg` file (`fbpack serve`).
+pub fn svg(fig: &Figure) -> Result<String> {
+    register_fonts()?;
+    if fig.series.iter().all(|s| s.points.is_empty()) {
+        bail!("figure \"{}\" has no points to draw", fig.title);
+    }
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, fig.size).into_drawing_area();
+        draw_on(&root, fig)?;
+        root.present().map_err(|e| anyhow!("{e}"))?;
+    }
+    Ok(out)
+}
+
 fn draw_on<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<()> {
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let keep = |x: f64| !fig.log_x || x > 0.0;

@@ -14,6 +14,7 @@ mod plot;
 mod query;
 mod render;
 mod run;
+mod serve;
 mod status;
 mod submit;
 
@@ -63,6 +64,10 @@ enum Command {
     /// Fold the shards of cluster submissions into the database (merging twice changes
     /// nothing).
     Merge(submit::MergeArgs),
+    /// Watch the database in a browser: a local page with every study's progress, its
+    /// query table and figure, running jobs live, and any job's packing in 3D
+    /// (read-only; works while `fbpack run` writes).
+    Serve(serve::ServeArgs),
 }
 
 fn main() -> ExitCode {
@@ -82,6 +87,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => submit::merge(args),
         Command::Cost(args) => cost::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Serve(args) => serve::run(args),
     };
     match result {
         Ok(code) => code,

@@ -4,7 +4,8 @@
 //! into jobs ([`grid`], [`job`]), a SQLite store of jobs, checkpoints and results
 //! ([`store`]), a bounded worker pool that runs them ([`pool`]) and per-grid-point
 //! aggregates ([`query`]) with what their accuracy costs in time ([`cost`]) and how they
-//! compare with the paper's numbers ([`compare`]).
+//! compare with the paper's numbers ([`compare`]); read-only views for a live page
+//! ([`watch`]).
 //!
 //! **Architecture invariant:** this is the only crate that knows about SQLite; it never
 //! touches the terminal (the CLI renders what [`pool::Event`]s and rows it gets).
@@ -21,6 +22,7 @@ pub mod shard;
 pub mod slurm;
 pub mod store;
 pub mod sweep;
+pub mod watch;
 
 pub use job::{JobParams, JobSpec};
 pub use store::{Store, StoreError};

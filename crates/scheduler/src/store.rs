@@ -70,6 +70,14 @@ pub enum StoreError {
         /// The path.
         path: String,
     },
+    /// The file is not an fbpack database (not SQLite, or without fbpack's tables).
+    #[error("{path}: not an fbpack database: {why}")]
+    NotFbpack {
+        /// The path.
+        path: String,
+        /// What it is instead.
+        why: String,
+    },
     /// No study of that name.
     #[error("{path}: no study named `{name}` (studies: {known})")]
     NoStudy {
@@ -125,7 +133,7 @@ impl JobStatus {
             JobStatus::Failed => "failed",
         }
     }
-    fn parse(s: &str) -> JobStatus {
+    pub(crate) fn parse(s: &str) -> JobStatus {
         match s {
             "running" => JobStatus::Running,
             "done" => JobStatus::Done,
@@ -378,6 +386,70 @@ impl Store {
             return Ok(None);
         }
         Ok(Some(store))
+    }
+
+    /// Opens an existing database read-only for a reader beside running writers (`fbpack
+    /// serve`), never migrating or writing it (`query_only`). Refuses, each with its own
+    /// error, a missing file, a file that is not an fbpack database, and a schema version
+    /// other than [`SCHEMA_VERSION`].
+    pub fn open_reader(path: &Path) -> Result<Store, StoreError> {
+        let p = path.display().to_string();
+        if !path.exists() {
+            return Err(StoreError::Missing { path: p });
+        }
+        let not_fbpack = |why: String| StoreError::NotFbpack {
+            path: p.clone(),
+            why,
+        };
+        if !path.is_file() {
+            return Err(not_fbpack("it is not a file".into()));
+        }
+        let conn = Connection::open_with_flags(
+            path,
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+        )
+        .ctx(&p, "opening the database")?;
+        conn.busy_timeout(BUSY_TIMEOUT)
+            .ctx(&p, "setting the busy timeout")?;
+        conn.pragma_update(None, "query_only", true)
+            .ctx(&p, "making the connection read-only")?;
+        let found: u32 = match conn.query_row("PRAGMA user_version", [], |r| r.get(0)) {
+            Ok(v) => v,
+            Err(rusqlite::Error::SqliteFailure(e, _))
+                if e.code == rusqlite::ErrorCode::NotADatabase =>
+            {
+                return Err(not_fbpack("the file is not an SQLite database".into()));
+            }
+            Err(e) => return Err(e).ctx(&p, "reading the schema version"),
+        };
+        if found > SCHEMA_VERSION {
+            return Err(StoreError::TooNew {
+                path: p,
+                found,
+                supported: SCHEMA_VERSION,
+            });
+        }
+        let tables: i64 = conn
+            .query_row(
+                "SELECT count(*) FROM sqlite_master WHERE type = 'table'
+                 AND name IN ('studies', 'jobs', 'study_jobs', 'results', 'packings', 'histories')",
+                [],
+                |r| r.get(0),
+            )
+            .ctx(&p, "reading the tables")?;
+        if found == 0 || tables < 6 {
+            return Err(not_fbpack(format!(
+                "an SQLite database without fbpack's tables (schema version {found}, {tables} \
+                 of fbpack's 6 tables)"
+            )));
+        }
+        if found < SCHEMA_VERSION {
+            return Err(not_fbpack(format!(
+                "schema version {found}, older than this fbpack's {SCHEMA_VERSION}: \
+                 `fbpack status --db {p}` migrates it"
+            )));
+        }
+        Ok(Store { conn, path: p })
     }
 
     /// The path it was opened with.

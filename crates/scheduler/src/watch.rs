@@ -1,0 +1,248 @@
+//! Read-only views of a database for a page that watches a study while it runs (`fbpack
+//! serve`): a study's jobs with their state, progress and result ([`study_jobs`]), one job
+//! in full ([`job_detail`]), and the CPU seconds still to run ([`Estimate`]).
+//!
+//! Nothing here writes; every function reads through one statement (one read transaction
+//! in WAL mode), so it sees a consistent state while `fbpack run` workers write.
+
+use std::collections::HashMap;
+
+use rusqlite::types::Value as SqlValue;
+use rusqlite::OptionalExtension;
+
+use crate::job::{setting_key, JobParams, COST_SECONDS_PER_UNIT};
+use crate::store::{now, JobStatus, ResultRow, Store, StoreError};
+
+/// One job of a study, as the database holds it now.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobSummary {
+    /// Job id (SHA-256 hex).
+    pub id: String,
+    /// Its parameters.
+    pub params: JobParams,
+    /// Its state.
+    pub status: JobStatus,
+    /// Claims so far.
+    pub attempts: u32,
+    /// Last reported iteration (while running; the final one once done).
+    pub iteration: Option<u64>,
+    /// Last reported actual density η_act (while running).
+    pub eta_act: Option<f64>,
+    /// Seconds since the last report.
+    pub age_seconds: Option<f64>,
+    /// φ of the finished packing.
+    pub phi: Option<f64>,
+    /// S of the finished packing (rods).
+    pub nematic_s: Option<f64>,
+    /// CPU seconds: of the result once done, else up to the latest checkpoint.
+    pub cpu_seconds: Option<f64>,
+    /// The failure message of a failed job.
+    pub error: Option<String>,
+    /// `host:pid` of the runner holding a running job.
+    pub runner: Option<String>,
+}
+
+/// One job in full: its summary, the studies it belongs to and its result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobDetail {
+    /// State, progress and the main numbers.
+    pub summary: JobSummary,
+    /// Canonical JSON of its parameters (what its id hashes).
+    pub canonical: String,
+    /// The studies that hold it, by name.
+    pub studies: Vec<String>,
+    /// Its result, once done.
+    pub result: Option<ResultRow>,
+}
+
+const SUMMARY_SELECT: &str = "SELECT j.id, j.canonical, j.status, j.attempts, j.last_error,
+        j.progress_iteration, j.progress_eta_act, j.progress_at,
+        r.phi, r.nematic_s, coalesce(r.cpu_seconds, c.cpu_seconds),
+        CASE WHEN j.status = 'running' THEN rn.host || ':' || rn.pid END
+    FROM jobs j
+    LEFT JOIN results r ON r.job_key = j.key
+    LEFT JOIN checkpoints c ON c.job_key = j.key
+    LEFT JOIN runners rn ON rn.id = j.runner_id";
+
+fn sqlite(store: &Store, doing: &str) -> impl Fn(rusqlite::Error) -> StoreError {
+    let path = store.path().to_string();
+    let doing = doing.to_string();
+    move |source| StoreError::Sqlite {
+        path: path.clone(),
+        doing: doing.clone(),
+        source,
+    }
+}
+
+fn summaries(
+    store: &Store,
+    clause: &str,
+    args: &[SqlValue],
+    doing: &str,
+) -> Result<Vec<(JobSummary, String)>, StoreError> {
+    let ctx = sqlite(store, doing);
+    let t = now();
+    let mut stmt = store
+        .conn()
+        .prepare_cached(&format!("{SUMMARY_SELECT} WHERE {clause} ORDER BY j.id"))
+        .map_err(&ctx)?;
+    let rows = stmt
+        .query_map(rusqlite::params_from_iter(args.iter()), |r| {
+            Ok((
+                r.get::<_, String>(0)?,
+                r.get::<_, String>(1)?,
+                r.get::<_, String>(2)?,
+                r.get::<_, u32>(3)?,
+                r.get::<_, Option<String>>(4)?,
+                r.get::<_, Option<i64>>(5)?,
+                r.get::<_, Option<f64>>(6)?,
+                r.get::<_, Option<f64>>(7)?,
+                r.get::<_, Option<f64>>(8)?,
+                r.get::<_, Option<f64>>(9)?,
+                r.get::<_, Option<f64>>(10)?,
+                r.get::<_, Option<String>>(11)?,
+            ))
+        })
+        .map_err(&ctx)?;
+    let mut out = Vec::new();
+    for row in rows {
+        let (id, canonical, status, attempts, error, it, eta, at, phi, s, cpu, runner) =
+            row.map_err(&ctx)?;
+        let params = JobParams::from_canonical(&canonical).map_err(|e| StoreError::Corrupt {
+            path: store.path().to_string(),
+            job: id.clone(),
+            what: format!("unreadable canonical parameters: {e}"),
+        })?;
+        let status = JobStatus::parse(&status);
+        out.push((
+            JobSummary {
+                id,
+                params,
+                status,
+                attempts,
+                iteration: it.map(|i| i as u64),
+                eta_act: eta,
+                age_seconds: at.map(|a| (t - a).max(0.0)),
+                phi,
+                nematic_s: s,
+                cpu_seconds: cpu,
+                error: error.filter(|_| status == JobStatus::Failed),
+                runner,
+            },
+            canonical,
+        ));
+    }
+    Ok(out)
+}
+
+/// Every job of study `study`, in id order (an unknown name is [`StoreError::NoStudy`]).
+pub fn study_jobs(store: &Store, study: &str) -> Result<Vec<JobSummary>, StoreError> {
+    let id = store.study_id(study)?;
+    let rows = summaries(
+        store,
+        "EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_key = j.key)",
+        &[SqlValue::Integer(id)],
+        &format!("reading the jobs of study `{study}`"),
+    )?;
+    Ok(rows.into_iter().map(|(s, _)| s).collect())
+}
+
+/// The job with full id `id` (find it from a prefix with [`Store::find_job`]).
+pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
+    let doing = format!("reading job {id}");
+    let ctx = sqlite(store, &doing);
+    let (summary, canonical) = summaries(store, "j.id = ?1", &[SqlValue::Text(id.into())], &doing)?
+        .into_iter()
+        .next()
+        .ok_or_else(|| StoreError::JobId {
+            path: store.path().to_string(),
+            prefix: id.into(),
+            what: "no",
+        })?;
+    let studies: Vec<String> = {
+        let mut stmt = store
+            .conn()
+            .prepare_cached(
+                "SELECT s.name FROM studies s JOIN study_jobs sj ON sj.study_id = s.id
+                 JOIN jobs j ON j.key = sj.job_key WHERE j.id = ?1 ORDER BY s.name",
+            )
+            .map_err(&ctx)?;
+        let rows = stmt.query_map([id], |r| r.get(0)).map_err(&ctx)?;
+        rows.collect::<Result<_, _>>().map_err(&ctx)?
+    };
+    let result = store
+        .conn()
+        .prepare_cached(
+            "SELECT r.phi, r.nematic_s, r.iterations, r.contraction_iterations, r.phi_contraction,
+                    r.converged, r.cpu_seconds, r.wall_seconds, r.attempts, r.fbpack_version, r.host,
+                    r.started_at, r.finished_at
+             FROM results r JOIN jobs j ON j.key = r.job_key WHERE j.id = ?1",
+        )
+        .map_err(&ctx)?
+        .query_row([id], |r| {
+            Ok(ResultRow {
+                id: id.to_string(),
+                params: summary.params.clone(),
+                phi: r.get(0)?,
+                nematic_s: r.get(1)?,
+                iterations: r.get::<_, i64>(2)? as u64,
+                contraction_iterations: r.get::<_, i64>(3)? as u64,
+                phi_contraction: r.get(4)?,
+                converged: r.get(5)?,
+                cpu_seconds: r.get(6)?,
+                wall_seconds: r.get(7)?,
+                attempts: r.get(8)?,
+                fbpack_version: r.get(9)?,
+                host: r.get(10)?,
+                started_at: r.get(11)?,
+                finished_at: r.get(12)?,
+            })
+        })
+        .optional()
+        .map_err(&ctx)?;
+    Ok(JobDetail {
+        summary,
+        canonical,
+        studies,
+        result,
+    })
+}
+
+/// The CPU seconds a job will take, by the rule of `fbpack run --dry-run`: the mean of
+/// the finished replicas of its setting where there are any, else `N · n_tau · (1 + γ)`
+/// times the seconds per unit calibrated on the finished jobs (or the default unit).
+#[derive(Clone, Debug)]
+pub struct Estimate {
+    per_unit: f64,
+    by_setting: HashMap<String, (f64, u64)>,
+}
+
+impl Estimate {
+    /// Calibrates on the finished jobs of the database.
+    pub fn load(store: &Store) -> Result<Estimate, StoreError> {
+        Ok(Estimate {
+            per_unit: store.seconds_per_cost()?.unwrap_or(COST_SECONDS_PER_UNIT),
+            by_setting: store.cpu_by_setting()?,
+        })
+    }
+
+    /// The estimated CPU seconds of a job with these parameters.
+    pub fn of(&self, p: &JobParams) -> f64 {
+        match self.by_setting.get(&setting_key(p)) {
+            Some(&(mean, _)) => mean,
+            None => p.cost() * self.per_unit,
+        }
+    }
+
+    /// The CPU seconds still to run of these jobs: the estimate of each pending job, and
+    /// of each running one less what its latest checkpoint has spent (at least 0).
+    pub fn remaining(&self, jobs: &[JobSummary]) -> f64 {
+        jobs.iter()
+            .map(|j| match j.status {
+                JobStatus::Pending => self.of(&j.params),
+                JobStatus::Running => (self.of(&j.params) - j.cpu_seconds.unwrap_or(0.0)).max(0.0),
+                JobStatus::Done | JobStatus::Failed => 0.0,
+            })
+            .sum()
+    }
+}
