@@ -1,0 +1,277 @@
+//! Helpers of the `fbpack serve` tests: a small study database made with `fbpack run`, a
+//! running `fbpack serve`, and a plain HTTP/1.1 client over a TCP socket (it sends the
+//! request target exactly as given, so `..` and encoded variants reach the server
+//! unchanged).
+
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+pub fn fbpack() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_fbpack"))
+}
+
+/// Runs fbpack, which must succeed.
+pub fn ok(args: &[&str]) -> Output {
+    let out = fbpack().args(args).output().expect("run fbpack");
+    assert!(
+        out.status.success(),
+        "fbpack {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// The study of the tests: spheres and short rods (gamma 0 and 0.5), N = 150, a fast
+/// schedule; `replicas` seeds each. A few tenths of a second.
+pub fn watch_sweep(replicas: u32) -> String {
+    format!(
+        "name = \"watch\"\ndescription = \"serve test study\"\nreplicas = {replicas}\n\
+         n = 150\nn_tau = 2000\neps = 0.1\neps_r = 0.02\n[grid]\ngamma1 = [0.0, 0.5]\n"
+    )
+}
+
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A database holding study `watch` with 2 seeds per point, all done.
+pub fn study_db(dir: &Path) -> PathBuf {
+    let sweep = write(dir, "watch.toml", &watch_sweep(2));
+    let db = dir.join("fbpack.sqlite");
+    ok(&[
+        "run",
+        sweep.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--quiet",
+    ]);
+    db
+}
+
+/// `fbpack query --format json` (or any command printing JSON) as a value.
+pub fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = ok(args);
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "fbpack {args:?} printed no JSON ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    })
+}
+
+/// A running `fbpack serve`, killed when dropped.
+pub struct Serve {
+    pub child: Child,
+    pub addr: SocketAddr,
+    pub first_line: String,
+    pub stderr: mpsc::Receiver<String>,
+}
+
+impl Serve {
+    /// Starts `fbpack serve --db DB --port 0 EXTRA...` and waits for the address it
+    /// prints.
+    pub fn start(db: &Path, extra: &[&str]) -> Serve {
+        let mut child = fbpack()
+            .args(["serve", "--db", db.to_str().unwrap(), "--port", "0"])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start fbpack serve");
+        let (tx, rx) = mpsc::channel();
+        let stdout = child.stdout.take().unwrap();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+                let _ = tx.send(line);
+            }
+        });
+        let (etx, erx) = mpsc::channel();
+        let stderr = child.stderr.take().unwrap();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                let _ = etx.send(line);
+            }
+        });
+        let line = rx
+            .recv_timeout(Duration::from_secs(30))
+            .unwrap_or_else(|_| {
+                let err: Vec<String> = erx.try_iter().collect();
+                panic!("fbpack serve printed no address: {err:?}")
+            });
+        let url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("http://"))
+            .unwrap_or_else(|| panic!("no URL in {line:?}"));
+        let hostport = url.trim_start_matches("http://").trim_end_matches('/');
+        let addr: SocketAddr = hostport
+            .parse()
+            .unwrap_or_else(|e| panic!("{hostport:?} in {line:?}: {e}"));
+        Serve {
+            child,
+            addr,
+            first_line: line,
+            stderr: erx,
+        }
+    }
+
+    pub fn url(&self, path: &str) -> String {
+        format!("http://{}{path}", self.addr)
+    }
+
+    pub fn get(&self, target: &str) -> Response {
+        request(self.addr, "GET", target, &self.addr.to_string(), None)
+    }
+}
+
+impl Drop for Serve {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// An HTTP response.
+#[derive(Debug)]
+pub struct Response {
+    pub status: u16,
+    pub headers: Vec<(String, String)>,
+    pub body: Vec<u8>,
+}
+
+impl Response {
+    pub fn text(&self) -> String {
+        String::from_utf8_lossy(&self.body).into_owned()
+    }
+    pub fn header(&self, name: &str) -> Option<&str> {
+        self.headers
+            .iter()
+            .find(|(k, _)| k.eq_ignore_ascii_case(name))
+            .map(|(_, v)| v.as_str())
+    }
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::from_slice(&self.body)
+            .unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.text()))
+    }
+}
+
+/// One request on a fresh connection (`Connection: close`); `target` is sent as is.
+pub fn request(
+    addr: SocketAddr,
+    method: &str,
+    target: &str,
+    host: &str,
+    body: Option<&[u8]>,
+) -> Response {
+    let mut s = TcpStream::connect_timeout(&addr, Duration::from_secs(10))
+        .unwrap_or_else(|e| panic!("connecting to {addr}: {e}"));
+    s.set_read_timeout(Some(Duration::from_secs(120))).unwrap();
+    let mut req = format!("{method} {target} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n");
+    if let Some(b) = body {
+        req.push_str(&format!(
+            "Content-Type: application/json\r\nContent-Length: {}\r\n",
+            b.len()
+        ));
+    }
+    req.push_str("\r\n");
+    s.write_all(req.as_bytes()).unwrap();
+    if let Some(b) = body {
+        s.write_all(b).unwrap();
+    }
+    let mut raw = Vec::new();
+    s.read_to_end(&mut raw)
+        .unwrap_or_else(|e| panic!("{method} {target}: reading the response: {e}"));
+    parse_response(&raw).unwrap_or_else(|| {
+        panic!(
+            "{method} {target}: not an HTTP response: {:?}",
+            String::from_utf8_lossy(&raw[..raw.len().min(300)])
+        )
+    })
+}
+
+fn parse_response(raw: &[u8]) -> Option<Response> {
+    let end = raw.windows(4).position(|w| w == b"\r\n\r\n")?;
+    let head = std::str::from_utf8(&raw[..end]).ok()?;
+    let mut lines = head.split("\r\n");
+    let status: u16 = lines.next()?.split_whitespace().nth(1)?.parse().ok()?;
+    let headers: Vec<(String, String)> = lines
+        .filter_map(|l| l.split_once(':'))
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+        .collect();
+    let mut body = raw[end + 4..].to_vec();
+    let chunked = headers.iter().any(|(k, v)| {
+        k.eq_ignore_ascii_case("transfer-encoding") && v.eq_ignore_ascii_case("chunked")
+    });
+    if chunked {
+        let mut out = Vec::new();
+        let mut rest = &body[..];
+        loop {
+            let nl = rest.windows(2).position(|w| w == b"\r\n")?;
+            let size = usize::from_str_radix(
+                std::str::from_utf8(&rest[..nl])
+                    .ok()?
+                    .split(';')
+                    .next()?
+                    .trim(),
+                16,
+            )
+            .ok()?;
+            rest = &rest[nl + 2..];
+            if size == 0 {
+                break;
+            }
+            out.extend_from_slice(rest.get(..size)?);
+            rest = rest.get(size + 2..)?;
+        }
+        body = out;
+    }
+    Some(Response {
+        status,
+        headers,
+        body,
+    })
+}
+
+/// Percent-encodes a string for a URL path segment or query value.
+pub fn enc(s: &str) -> String {
+    s.bytes()
+        .map(|b| {
+            if b.is_ascii_alphanumeric() || matches!(b, b'-' | b'_' | b'.' | b'~') {
+                (b as char).to_string()
+            } else {
+                format!("%{b:02X}")
+            }
+        })
+        .collect()
+}
+
+/// Waits until `f` gives `Some`, or panics with `what` after `limit`.
+pub fn wait_for<T>(limit: Duration, what: &str, mut f: impl FnMut() -> Option<T>) -> T {
+    let start = Instant::now();
+    loop {
+        if let Some(v) = f() {
+            return v;
+        }
+        assert!(start.elapsed() < limit, "timed out after {limit:?}: {what}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// SHA-256 of a file, hex.
+pub fn file_hash(p: &Path) -> String {
+    use sha2::Digest;
+    let bytes = std::fs::read(p).unwrap();
+    sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
