@@ -25,9 +25,10 @@ export function createViewer(canvas, packing, legend) {
   } catch (e) {
     throw new Error(`WebGL is not available in this browser (${e.message})`);
   }
-  const width = canvas.width;
-  const height = canvas.height;
-  renderer.setPixelRatio(1);
+  // the drawing buffer follows the canvas's size on the page
+  const width = canvas.clientWidth || canvas.width;
+  const height = canvas.clientHeight || canvas.height;
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setSize(width, height, false);
 
   const L = packing.box;
@@ -93,6 +94,16 @@ export function createViewer(canvas, packing, legend) {
     canvas.dataset.frames = String(frames);
   }
   controls.addEventListener('change', render);
+  new ResizeObserver(() => {
+    const w = canvas.clientWidth;
+    const h = canvas.clientHeight;
+    if (w > 0 && h > 0) {
+      renderer.setSize(w, h, false);
+      camera.aspect = w / h;
+      camera.updateProjectionMatrix();
+      render();
+    }
+  }).observe(canvas);
 
   const species = [...new Set(particles.map((p) => p.species))].sort((a, b) => a - b);
   const rods = particles.some((p) => p.length > 0);

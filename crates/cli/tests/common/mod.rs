@@ -187,8 +187,7 @@ pub fn request(
     if let Some(b) = body {
         s.write_all(b).unwrap();
     }
-    let mut raw = Vec::new();
-    s.read_to_end(&mut raw)
+    let raw = read_response(&mut s)
         .unwrap_or_else(|e| panic!("{method} {target}: reading the response: {e}"));
     parse_response(&raw).unwrap_or_else(|| {
         panic!(
@@ -196,6 +195,38 @@ pub fn request(
             String::from_utf8_lossy(&raw[..raw.len().min(300)])
         )
     })
+}
+
+/// Reads one response: up to the end of its body by `Content-Length` or the last chunk
+/// (servers such as chromedriver keep the connection open), else to the end of stream.
+fn read_response(s: &mut TcpStream) -> std::io::Result<Vec<u8>> {
+    let mut raw = Vec::new();
+    let mut buf = [0u8; 65536];
+    loop {
+        if let Some(end) = raw.windows(4).position(|w| w == b"\r\n\r\n") {
+            let head = String::from_utf8_lossy(&raw[..end]).to_ascii_lowercase();
+            let length = head
+                .lines()
+                .find_map(|l| l.strip_prefix("content-length:"))
+                .and_then(|v| v.trim().parse::<usize>().ok());
+            let chunked = head
+                .lines()
+                .any(|l| l.starts_with("transfer-encoding:") && l.contains("chunked"));
+            let done = match (length, chunked) {
+                (Some(n), _) => raw.len() >= end + 4 + n,
+                (None, true) => raw[end + 4..].windows(5).any(|w| w == b"0\r\n\r\n"),
+                (None, false) => false,
+            };
+            if done || head.starts_with("http/1.1 204") || head.starts_with("http/1.1 304") {
+                return Ok(raw);
+            }
+        }
+        let n = s.read(&mut buf)?;
+        if n == 0 {
+            return Ok(raw);
+        }
+        raw.extend_from_slice(&buf[..n]);
+    }
 }
 
 fn parse_response(raw: &[u8]) -> Option<Response> {
