@@ -16,7 +16,8 @@
 //! **Invariants.** The database is opened read-only ([`Store::open_reader`]:
 //! `SQLITE_OPEN_READ_ONLY` and `query_only`), one connection per concurrent request,
 //! each query one read transaction in WAL mode, so writers are never blocked and never
-//! block it. Nothing from a URL becomes SQL text ([`params`]). Assets come from a fixed
+//! block it (SQLite may create the `-wal` and `-shm` files beside a WAL database, as for
+//! any reader; the database file itself is never written). Nothing from a URL becomes SQL text ([`params`]). Assets come from a fixed
 //! table in the binary ([`assets`]), never from the file system. Served only to the
 //! addresses given; on a loopback address, requests whose `Host` is not a loopback name
 //! are refused (a page of another site reaching the server through DNS rebinding).
