@@ -147,6 +147,19 @@ pub fn study_jobs(store: &Store, study: &str) -> Result<Vec<JobSummary>, StoreEr
     Ok(rows.into_iter().map(|(s, _)| s).collect())
 }
 
+/// The pending and running jobs of study `study`, in id order: what is left to run.
+pub fn unfinished_jobs(store: &Store, study: &str) -> Result<Vec<JobSummary>, StoreError> {
+    let id = store.study_id(study)?;
+    let rows = summaries(
+        store,
+        "j.status IN ('pending', 'running')
+         AND EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ?1 AND s.job_key = j.key)",
+        &[SqlValue::Integer(id)],
+        &format!("reading the unfinished jobs of study `{study}`"),
+    )?;
+    Ok(rows.into_iter().map(|(s, _)| s).collect())
+}
+
 /// The job with full id `id` (find it from a prefix with [`Store::find_job`]).
 pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
     let doing = format!("reading job {id}");

@@ -224,7 +224,7 @@ function studyView() {
     document.getElementById('table-empty').hidden = t.rows.length > 0;
 
     const keys = [...d.grid, 'seed'];
-    const running = d.jobs.filter((j) => j.status === 'running');
+    const running = d.running;
     setRows(
       document.getElementById('running'),
       running.map((j) =>
@@ -259,6 +259,9 @@ function studyView() {
         ),
       ),
     );
+    const more = document.getElementById('jobs-more');
+    more.textContent = `${d.jobs.length} of ${d.jobs_total} jobs listed (running and failed first); fbpack export --study ${name} lists them all.`;
+    more.hidden = d.jobs.length === d.jobs_total;
   });
 }
 

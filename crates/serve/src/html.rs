@@ -158,7 +158,8 @@ pub fn study_main(name: &str, by: &str, where_: &str) -> String {
 <table id="running" class="grid"><thead><tr><th>job</th><th>parameters</th><th>iteration</th><th>η_act</th><th>reported</th><th>runner</th></tr></thead><tbody></tbody></table>
 <p id="running-empty" class="note" hidden>No job of this study is running.</p>
 <h2>Jobs</h2>
-<table id="jobs" class="grid"><thead></thead><tbody></tbody></table>"#,
+<table id="jobs" class="grid"><thead></thead><tbody></tbody></table>
+<p id="jobs-more" class="note" hidden></p>"#,
         name = escape(name),
         by = escape(by),
         where_ = escape(where_)

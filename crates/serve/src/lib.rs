@@ -130,6 +130,7 @@ pub fn bind(opts: &Options, figures: Arc<dyn Figures>) -> Result<Server> {
             pool: Mutex::new(vec![store]),
             figures,
             figure_cache: Mutex::new(HashMap::new()),
+            estimate: Mutex::new(None),
             hosts,
             etags,
             csp,
@@ -202,6 +203,9 @@ struct App {
     pool: Mutex<Vec<Store>>,
     figures: Arc<dyn Figures>,
     figure_cache: Mutex<HashMap<FigureKey, Arc<String>>>,
+    /// The CPU-time estimate, with the finished jobs' count and CPU seconds it was
+    /// calibrated on (it changes only when a job finishes).
+    estimate: Mutex<Option<(u64, u64, Arc<Estimate>)>>,
     /// The `Host` values taken (on a loopback address), or `None`: any.
     hosts: Option<Vec<String>>,
     etags: HashMap<&'static str, String>,
@@ -252,6 +256,9 @@ impl Fail {
     }
 }
 
+/// The most jobs a study's page lists (the running and failed ones first).
+const JOB_LIST: usize = 500;
+
 /// The allowed query parameters of the pages and calls.
 const TABLE_PARAMS: &[&str] = &["by", "where", "figure"];
 const FIGURE_PARAMS: &[&str] = &["figure", "v"];
@@ -278,6 +285,21 @@ impl App {
         })
         .await
         .map_err(|e| Fail::Internal(format!("a request's task failed: {e}")))?
+    }
+
+    /// The CPU-time estimate, recalibrated when a job has finished since the last one.
+    fn estimate(&self, store: &Store, statuses: &[StudyStatus]) -> Result<Arc<Estimate>, Fail> {
+        let done: u64 = statuses.iter().map(|s| s.done).sum();
+        let cpu: f64 = statuses.iter().map(|s| s.cpu_seconds_done).sum();
+        let mut cached = self.estimate.lock().expect("estimate lock");
+        if let Some((d, c, e)) = cached.as_ref() {
+            if *d == done && *c == cpu.to_bits() {
+                return Ok(e.clone());
+            }
+        }
+        let e = Arc::new(Estimate::load(store)?);
+        *cached = Some((done, cpu.to_bits(), e.clone()));
+        Ok(e)
     }
 
     fn figure_names(&self) -> Vec<String> {
@@ -563,7 +585,7 @@ async fn study_figure(
                     .default_kind(store, &name)
                     .map_err(|e| Fail::Internal(format!("{e:#}")))?,
             };
-            let st = status_of(store, &name)?;
+            let st = status_of(&store.status()?, &name);
             let key = (
                 name.clone(),
                 kind.clone(),
@@ -658,20 +680,20 @@ fn table_json(t: &QueryTable) -> Value {
     })
 }
 
-fn status_of(store: &Store, name: &str) -> Result<StudyStatus, Fail> {
-    store.study_id(name)?;
-    Ok(store
-        .status()?
-        .into_iter()
+fn status_of(statuses: &[StudyStatus], name: &str) -> StudyStatus {
+    statuses
+        .iter()
         .find(|s| s.name == name)
+        .cloned()
         .unwrap_or_else(|| StudyStatus {
             name: name.to_string(),
             ..Default::default()
-        }))
+        })
 }
 
-fn status_json(s: &StudyStatus, jobs: &[JobSummary], est: &Estimate) -> Value {
-    let remaining = est.remaining(jobs);
+/// A study's counts and ETA; `unfinished`: its pending and running jobs.
+fn status_json(s: &StudyStatus, unfinished: &[JobSummary], est: &Estimate) -> Value {
+    let remaining = est.remaining(unfinished);
     let eta = (s.running > 0).then(|| remaining / s.running as f64);
     json!({
         "name": s.name,
@@ -708,11 +730,12 @@ async fn api_studies(State(app): State<Arc<App>>, RawQuery(q): RawQuery) -> Resp
     let res = app
         .with_store(move |app, store| {
             app.params(q.as_deref(), &[])?;
-            let est = Estimate::load(store)?;
+            let statuses = store.status()?;
+            let est = app.estimate(store, &statuses)?;
             let mut studies = Vec::new();
-            for s in store.status()? {
-                let jobs = watch::study_jobs(store, &s.name)?;
-                studies.push(status_json(&s, &jobs, &est));
+            for s in &statuses {
+                let unfinished = watch::unfinished_jobs(store, &s.name)?;
+                studies.push(status_json(s, &unfinished, &est));
             }
             Ok(json!({ "db": app.db_label, "studies": studies }))
         })
@@ -727,10 +750,30 @@ async fn api_study(
 ) -> Response {
     let res = app
         .with_store(move |app, store| {
-            let st = status_of(store, &name)?;
+            store.study_id(&name)?;
             let p = app.params(q.as_deref(), TABLE_PARAMS)?;
-            let est = Estimate::load(store)?;
-            let jobs = watch::study_jobs(store, &name)?;
+            let statuses = store.status()?;
+            let st = status_of(&statuses, &name);
+            let est = app.estimate(store, &statuses)?;
+            let mut jobs = watch::study_jobs(store, &name)?;
+            let unfinished: Vec<JobSummary> = jobs
+                .iter()
+                .filter(|j| matches!(j.status, JobStatus::Pending | JobStatus::Running))
+                .cloned()
+                .collect();
+            let running: Vec<Value> = unfinished
+                .iter()
+                .filter(|j| j.status == JobStatus::Running)
+                .map(job_json)
+                .collect();
+            // the list shows the running and failed jobs first, and at most JOB_LIST jobs
+            let jobs_total = jobs.len();
+            jobs.sort_by_key(|j| match j.status {
+                JobStatus::Running => 0,
+                JobStatus::Failed => 1,
+                JobStatus::Pending | JobStatus::Done => 2,
+            });
+            jobs.truncate(JOB_LIST);
             let sel = Selection {
                 study: Some(name.clone()),
                 filters: p.filters.clone(),
@@ -748,13 +791,15 @@ async fn api_study(
                 .map(|(n, d)| json!({"name": n, "description": d}))
                 .collect();
             Ok(json!({
-                "study": status_json(&st, &jobs, &est),
+                "study": status_json(&st, &unfinished, &est),
                 "grid": grid,
                 "where": params::where_text(&p.filters),
                 "table": table_json(&table),
                 "figures": figures,
                 "default_figure": default_figure,
+                "running": running,
                 "jobs": jobs.iter().map(job_json).collect::<Vec<_>>(),
+                "jobs_total": jobs_total,
             }))
         })
         .await;
