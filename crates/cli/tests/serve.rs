@@ -160,6 +160,12 @@ fn unknown_studies_and_jobs_are_404_pages_naming_them() {
         "--format",
         "json",
     ]);
+    // the page shows phi and S per point; `query` also carries the stored contacts
+    // (docs/ANALYSIS.md), which the page does not show yet
+    let mut cli = cli;
+    for row in cli.as_array_mut().unwrap() {
+        row.as_object_mut().unwrap().remove("contacts");
+    }
     assert_eq!(api["table"]["rows"], cli);
     // an ambiguous id prefix is a bad request that says so
     let first = api["jobs"][0]["id"].as_str().unwrap().to_string();
@@ -293,7 +299,8 @@ fn hostile_url_parameters_reach_no_sql_and_change_nothing() {
             |r| r.get::<_, i64>(0),
         )
         .unwrap();
-    assert_eq!(tables, 8, "tables dropped or added");
+    // the schema's tables: 8 of migration 0001 and 2 of 0002 (analyses, contacts)
+    assert_eq!(tables, 10, "tables dropped or added");
 }
 
 #[test]
