@@ -218,7 +218,7 @@ fn fill(a: &AnalyzeArgs) -> Result<ExitCode> {
 /// Reads a packing JSON file, refusing what is not a valid packing with a message that
 /// names the particle and the field.
 pub fn read_packing_file(path: &Path) -> Result<Packing> {
-    let text = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = crate::pack::read_packing_bytes(path)?;
     parse_packing(&text).with_context(|| format!("{} is not a valid packing", path.display()))
 }
 

@@ -11,6 +11,8 @@ mod contacts;
 mod cost;
 mod export;
 mod figure;
+mod import;
+mod log;
 mod pack;
 mod plot;
 mod query;
@@ -24,7 +26,16 @@ mod submit;
 /// whole parameter studies of them.
 #[derive(Parser)]
 #[command(name = "fbpack", version)]
+#[command(after_help = "Environment: RUST_LOG sets the log filter (for example \
+    RUST_LOG=info to log each job's start and end, RUST_LOG=fbpack_scheduler=debug for \
+    checkpoints too); -v and -vv are RUST_LOG=info and debug. Logs go to stderr, above \
+    the progress bar. POVRAY names the povray binary for `fbpack render` (default: \
+    povray on the PATH).")]
 struct Cli {
+    /// Log the library's events on stderr: -v info (each job's start and end, retries,
+    /// merges), -vv debug (checkpoints too). RUST_LOG, if set, chooses instead.
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
     #[command(subcommand)]
     command: Command,
 }
@@ -43,6 +54,10 @@ enum Command {
     Query(query::QueryArgs),
     /// Results as CSV or JSON, and final packings in the `pack --out` format.
     Export(export::ExportArgs),
+    /// Rebuild a database from a shipped results dataset (the repository's results/):
+    /// checked row by row, keyed by job id, all or nothing; importing twice changes
+    /// nothing. Then query, compare, plot, cost and export answer from it.
+    Import(import::ImportArgs),
     /// Requeue failed jobs (then `fbpack run` the sweep file again).
     Retry(status::RetryArgs),
     /// Draw one of the paper's figures (fig2 … fig5), or `cost` (error against CPU time),
@@ -61,7 +76,8 @@ enum Command {
     /// nematic order, q6 crystallinity; without a target, store the analysis of the
     /// finished jobs in --db that lack one.
     Analyze(analyze::AnalyzeArgs),
-    /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed.
+    /// Write a packing as a POV-Ray scene, and render it to PNG where povray is installed
+    /// (on the PATH, or the binary the POVRAY environment variable names).
     Render(render::RenderArgs),
     /// Run a study on a Slurm cluster: the jobs not done become a job array, one SQLite
     /// shard per task, merged into the database by a dependent job (or `fbpack merge`).
@@ -80,12 +96,14 @@ enum Command {
 fn main() -> ExitCode {
     quiet_on_closed_pipe();
     let cli = Cli::parse();
+    log::init(cli.verbose);
     let result = match cli.command {
         Command::Pack(args) => pack::run(args),
         Command::Run(args) => run::run(args),
         Command::Status(args) => status::run(args),
         Command::Query(args) => query::run(args),
         Command::Export(args) => export::run(args),
+        Command::Import(args) => import::run(args),
         Command::Retry(args) => status::retry(args),
         Command::Plot(args) => plot::run(args),
         Command::Render(args) => render::run(args),

@@ -177,6 +177,22 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
 }
 
 /// The documented JSON format of a packing.
+/// The bytes of a packing file, gunzipped if they are gzip (the shipped packings in
+/// results/packings/ are `.json.gz`).
+pub fn read_packing_bytes(path: &std::path::Path) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let raw = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    if raw.starts_with(&[0x1f, 0x8b]) {
+        let mut out = Vec::new();
+        flate2::read::GzDecoder::new(&raw[..])
+            .read_to_end(&mut out)
+            .with_context(|| format!("{}: not a valid gzip file", path.display()))?;
+        return Ok(out);
+    }
+    Ok(raw)
+}
+
+/// The `pack --out` JSON of a packing.
 pub fn packing_json(p: &Packing) -> Result<Vec<u8>> {
     let particles: Vec<serde_json::Value> = p
         .particles

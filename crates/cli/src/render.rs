@@ -69,9 +69,8 @@ impl PackingDoc {
 
     /// Reads and checks a packing JSON file.
     pub fn read(path: &Path) -> Result<PackingDoc> {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let doc: PackingDoc = serde_json::from_str(&text)
+        let text = crate::pack::read_packing_bytes(path)?;
+        let doc: PackingDoc = serde_json::from_slice(&text)
             .with_context(|| format!("{} is not a packing JSON", path.display()))?;
         doc.check().with_context(|| format!("{}", path.display()))?;
         Ok(doc)
@@ -356,7 +355,7 @@ pub struct RenderArgs {
     pub no_frame: bool,
 }
 
-/// The povray executable, if one is on PATH (`POVRAY` overrides the name).
+/// The povray executable, if one is on PATH (`POVRAY` overrides the name; `fbpack --help` and `render --help` say so).
 pub fn find_povray() -> Option<PathBuf> {
     let name = std::env::var_os("POVRAY").unwrap_or_else(|| "povray".into());
     let name = PathBuf::from(name);

@@ -151,6 +151,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     );
     bar.set_prefix(study.name.clone());
     bar.enable_steady_tick(Duration::from_millis(250));
+    crate::log::set_bar(Some(&bar));
     let mut done = before.done;
     let mut failed = before.failed;
     let mut running = 0usize;
@@ -211,7 +212,9 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
             running -= 1;
             bar.set_message(message(done, failed, running));
         }
-    })?;
+    });
+    crate::log::set_bar(None);
+    let summary = summary?;
     bar.finish_and_clear();
     let after = study_status(&store, &study.name)?;
     let secs = t0.elapsed().as_secs_f64();

@@ -93,6 +93,44 @@ fn sql_err(store: &Store, doing: &str) -> impl Fn(rusqlite::Error) -> StoreError
     }
 }
 
+/// Writes (or replaces) the analysis of the job with key `key`, inside the caller's
+/// transaction.
+pub(crate) fn write_analysis(
+    tx: &rusqlite::Connection,
+    key: i64,
+    a: &StoredAnalysis,
+) -> rusqlite::Result<()> {
+    tx.execute(
+        "INSERT OR REPLACE INTO analyses (job_key, analysis_version, crystal_share, q6_mean, cpu_seconds, analysed_at)
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+        params![key, a.version, a.crystal_share, a.q6_mean, a.cpu_seconds, now()],
+    )
+    ?;
+    tx.execute("DELETE FROM contacts WHERE job_key = ?1", [key])?;
+    {
+        let mut stmt = tx
+            .prepare_cached(
+                "INSERT INTO contacts (job_key, gap, z_mean, z_backbone, rattlers, cap_cap, cap_side, side_side)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+            )
+            ?;
+        for c in &a.contacts {
+            let k = c.kinds;
+            stmt.execute(params![
+                key,
+                c.gap,
+                c.z_mean,
+                c.z_backbone,
+                c.rattlers,
+                k.map(|k| k[0]),
+                k.map(|k| k[1]),
+                k.map(|k| k[2]),
+            ])?;
+        }
+    }
+    Ok(())
+}
+
 impl Store {
     /// Stores (or replaces) the analysis of a finished job, in one transaction.
     pub fn put_analysis(&mut self, job: &str, a: &StoredAnalysis) -> Result<(), StoreError> {
@@ -110,36 +148,7 @@ impl Store {
                 what: "no",
             });
         };
-        tx.execute(
-            "INSERT OR REPLACE INTO analyses (job_key, analysis_version, crystal_share, q6_mean, cpu_seconds, analysed_at)
-             VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-            params![key, a.version, a.crystal_share, a.q6_mean, a.cpu_seconds, now()],
-        )
-        .map_err(&e)?;
-        tx.execute("DELETE FROM contacts WHERE job_key = ?1", [key])
-            .map_err(&e)?;
-        {
-            let mut stmt = tx
-                .prepare_cached(
-                    "INSERT INTO contacts (job_key, gap, z_mean, z_backbone, rattlers, cap_cap, cap_side, side_side)
-                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-                )
-                .map_err(&e)?;
-            for c in &a.contacts {
-                let k = c.kinds;
-                stmt.execute(params![
-                    key,
-                    c.gap,
-                    c.z_mean,
-                    c.z_backbone,
-                    c.rattlers,
-                    k.map(|k| k[0]),
-                    k.map(|k| k[1]),
-                    k.map(|k| k[2]),
-                ])
-                .map_err(&e)?;
-            }
-        }
+        write_analysis(&tx, key, a).map_err(&e)?;
         tx.commit().map_err(&e)?;
         Ok(())
     }

@@ -167,7 +167,13 @@ pub fn run(
 ) -> Result<Summary, StoreError> {
     let host = host_name();
     let runner = store.register_runner(&host, std::process::id())?;
-    store.reclaim_stale(Some(runner), opts.stale_after.as_secs_f64())?;
+    let span = tracing::info_span!("study", study, runner, workers = opts.workers.max(1));
+    let _entered = span.enter();
+    tracing::info!(host = %host, pid = std::process::id(), "runner registered");
+    let requeued = store.reclaim_stale(Some(runner), opts.stale_after.as_secs_f64())?;
+    if requeued > 0 {
+        tracing::info!(requeued, "jobs of dead runners requeued");
+    }
     let abort = AtomicBool::new(false);
     let workers = opts.workers.max(1);
     let busy = AtomicUsize::new(0);
@@ -253,6 +259,12 @@ impl Coordinator<'_, '_> {
             while !stopping && !exhausted && self.running.len() < workers {
                 match self.store.claim(self.study, self.runner)? {
                     Some(claim) => {
+                        tracing::info!(
+                            job = claim.job.short_id(),
+                            attempt = claim.attempt,
+                            resumed_from = claim.checkpoint.as_ref().map(|c| c.iteration),
+                            "job started"
+                        );
                         (self.on_event)(Event::Started {
                             job: claim.job.clone(),
                             attempt: claim.attempt,
@@ -298,8 +310,12 @@ impl Coordinator<'_, '_> {
                 exhausted = false;
             }
             if last_reclaim.elapsed() >= 5 * self.opts.heartbeat_every {
-                self.store
+                let requeued = self
+                    .store
                     .reclaim_stale(Some(self.runner), self.opts.stale_after.as_secs_f64())?;
+                if requeued > 0 {
+                    tracing::info!(requeued, "jobs of dead runners requeued");
+                }
                 last_reclaim = Instant::now();
             }
         }
@@ -324,6 +340,12 @@ impl Coordinator<'_, '_> {
                     r.iteration = cp.iteration;
                 }
                 self.store.save_checkpoint(&id, self.runner, &cp)?;
+                tracing::debug!(
+                    job = &id[..12],
+                    iteration = cp.iteration,
+                    bytes = cp.snapshot.len(),
+                    "checkpoint saved"
+                );
                 Ok(false)
             }
             Msg::Finished {
@@ -343,6 +365,14 @@ impl Coordinator<'_, '_> {
                     started_at: r.claim.started_at,
                 };
                 if self.store.finish(&id, self.runner, &f)? {
+                    tracing::info!(
+                        job = &id[..12],
+                        phi = packing.phi,
+                        iterations = packing.iterations,
+                        cpu_seconds = cpu,
+                        wall_seconds = wall,
+                        "job finished"
+                    );
                     if let Some(a) = &analysis {
                         self.store.put_analysis(&id, a)?;
                     }
@@ -354,6 +384,7 @@ impl Coordinator<'_, '_> {
                         cpu_seconds: cpu,
                     });
                 } else {
+                    tracing::warn!(job = &id[..12], "job lost: another runner holds it now");
                     (self.on_event)(Event::Lost { job: r.claim.job });
                 }
                 Ok(true)
@@ -361,6 +392,7 @@ impl Coordinator<'_, '_> {
             Msg::Failed { id, error } => {
                 let r = self.running.remove(&id).expect("a running job");
                 if self.store.fail(&id, self.runner, &error)? {
+                    tracing::warn!(job = &id[..12], error = %error, "job failed");
                     self.summary.failed += 1;
                     (self.on_event)(Event::Failed {
                         job: r.claim.job,
@@ -376,6 +408,7 @@ impl Coordinator<'_, '_> {
                 self.store.release(&id, self.runner, cp.as_ref())?;
                 self.summary.released += 1;
                 let iteration = cp.as_ref().map_or(0, |c| c.iteration);
+                tracing::info!(job = &id[..12], iteration, "job stopped and given back");
                 (self.on_event)(Event::Released {
                     job: r.claim.job,
                     iteration,

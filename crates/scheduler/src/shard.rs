@@ -463,6 +463,15 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
         }
     }
     tx.commit().map_err(|e| sqlite(&mp, &doing, e))?;
+    tracing::info!(
+        shard = %sp,
+        results = report.results,
+        already_done = report.already_done,
+        checkpoints = report.checkpoints,
+        failed = report.failed,
+        unfinished = report.unfinished,
+        "shard merged"
+    );
     Ok(report)
 }
 
@@ -477,7 +486,7 @@ fn insert_result(
     let row = shard
         .query_row(
             "SELECT phi, nematic_s, iterations, contraction_iterations, phi_contraction, converged,
-             cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at
+             cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at, fbpack_commit
              FROM results WHERE job_key = ?1",
             [shard_key],
             |r| {
@@ -495,6 +504,7 @@ fn insert_result(
                     r.get::<_, String>(10)?,
                     r.get::<_, f64>(11)?,
                     r.get::<_, f64>(12)?,
+                    r.get::<_, Option<String>>(13)?,
                 ))
             },
         )
@@ -502,9 +512,9 @@ fn insert_result(
     let Some(r) = row else { return Ok(0) };
     tx.execute(
         "INSERT INTO results (job_key, phi, nematic_s, iterations, contraction_iterations, phi_contraction, converged,
-         cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at)
-         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
-        params![main_key, r.0, r.1, r.2, r.3, r.4, r.5, r.6, r.7, r.8, r.9, r.10, r.11, r.12],
+         cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at, fbpack_commit)
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)",
+        params![main_key, r.0, r.1, r.2, r.3, r.4, r.5, r.6, r.7, r.8, r.9, r.10, r.11, r.12, r.13],
     )
 }
 

@@ -32,7 +32,15 @@ pub const MIGRATIONS: &[(&str, &str)] = &[
         "0002_analysis",
         include_str!("../../../migrations/0002_analysis.sql"),
     ),
+    (
+        "0003_provenance",
+        include_str!("../../../migrations/0003_provenance.sql"),
+    ),
 ];
+
+/// The git commit (short hash) of this build, written beside every result it computes
+/// (`unknown` for a build outside a git checkout).
+pub const FBPACK_COMMIT: &str = env!("FBPACK_COMMIT");
 
 /// The schema version this build writes (`PRAGMA user_version`).
 pub const SCHEMA_VERSION: u32 = MIGRATIONS.len() as u32;
@@ -277,12 +285,70 @@ pub struct ResultRow {
     pub attempts: u32,
     /// fbpack version that finished it.
     pub fbpack_version: String,
+    /// Git commit of the binary that computed it (None: stored before the schema kept it).
+    pub fbpack_commit: Option<String>,
     /// Host that finished it.
     pub host: String,
     /// Start of the first attempt (unix seconds).
     pub started_at: f64,
     /// End (unix seconds).
     pub finished_at: f64,
+}
+
+/// Inserts a job as pending unless the database knows it (a known job keeps its state
+/// and results).
+pub(crate) fn insert_job(tx: &Connection, j: &JobSpec) -> rusqlite::Result<()> {
+    let q = &j.params;
+    tx.prepare_cached(
+        "INSERT OR IGNORE INTO jobs (id, canonical, n, gamma1, gamma2, x1, eps, eps_r, n_tau, eta0, seed,
+         max_iter, growth_g0, growth_iter, growth_tol, cost)
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
+    )?
+    .execute(params![
+        j.id,
+        j.canonical,
+        q.n as i64,
+        q.gamma1,
+        q.gamma2,
+        q.x1,
+        q.eps,
+        q.eps_r,
+        q.n_tau,
+        q.eta0,
+        q.seed as i64,
+        q.max_iter as i64,
+        q.growth_g0,
+        q.growth_iter as i64,
+        q.growth_tol,
+        q.cost()
+    ])?;
+    Ok(())
+}
+
+/// Replaces the stored convergence history of job `job` (by full id).
+pub(crate) fn write_history(
+    tx: &Connection,
+    job: &str,
+    history: &[HistoryPoint],
+) -> rusqlite::Result<()> {
+    tx.execute(
+        "DELETE FROM histories WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
+        [job],
+    )?;
+    let mut stmt = tx.prepare_cached(
+        "INSERT INTO histories (job_key, idx, iteration, eta_nom, eta_act)
+         VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5)",
+    )?;
+    for (k, h) in history.iter().enumerate() {
+        stmt.execute(params![
+            job,
+            k as i64,
+            h.iteration as i64,
+            h.eta_nom,
+            h.eta_act
+        ])?;
+    }
+    Ok(())
 }
 
 /// Unix time in seconds.
@@ -601,35 +667,9 @@ impl Store {
         tx.execute("DELETE FROM study_jobs WHERE study_id = ?1", [id])
             .ctx(&p, &doing)?;
         {
-            let mut ins = tx
-                .prepare(
-                    "INSERT OR IGNORE INTO jobs (id, canonical, n, gamma1, gamma2, x1, eps, eps_r, n_tau, eta0, seed,
-                     max_iter, growth_g0, growth_iter, growth_tol, cost)
-                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
-                )
-                .ctx(&p, &doing)?;
             let mut link = tx.prepare("INSERT OR IGNORE INTO study_jobs (study_id, job_key) SELECT ?1, key FROM jobs WHERE id = ?2").ctx(&p, &doing)?;
             for j in jobs {
-                let q = &j.params;
-                ins.execute(params![
-                    j.id,
-                    j.canonical,
-                    q.n as i64,
-                    q.gamma1,
-                    q.gamma2,
-                    q.x1,
-                    q.eps,
-                    q.eps_r,
-                    q.n_tau,
-                    q.eta0,
-                    q.seed as i64,
-                    q.max_iter as i64,
-                    q.growth_g0,
-                    q.growth_iter as i64,
-                    q.growth_tol,
-                    q.cost()
-                ])
-                .ctx(&p, &doing)?;
+                insert_job(&tx, j).ctx(&p, &doing)?;
                 link.execute(params![id, j.id]).ctx(&p, &doing)?;
             }
         }
@@ -1010,8 +1050,8 @@ impl Store {
         if held {
             tx.execute(
                 "INSERT INTO results (job_key, phi, nematic_s, iterations, contraction_iterations, phi_contraction, converged,
-                 cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at)
-                 VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
+                 cpu_seconds, wall_seconds, attempts, fbpack_version, host, started_at, finished_at, fbpack_commit)
+                 VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
                 params![
                     job,
                     packing.phi,
@@ -1025,30 +1065,13 @@ impl Store {
                     env!("CARGO_PKG_VERSION"),
                     f.host,
                     f.started_at,
-                    now()
+                    now(),
+                    FBPACK_COMMIT
                 ],
             )
             .ctx(&p, &doing)?;
             tx.execute("INSERT OR REPLACE INTO packings (job_key, packing) VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2)", params![job, blob]).ctx(&p, &doing)?;
-            tx.execute(
-                "DELETE FROM histories WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
-                [job],
-            )
-            .ctx(&p, &doing)?;
-            {
-                let mut stmt =
-                    tx.prepare_cached("INSERT INTO histories (job_key, idx, iteration, eta_nom, eta_act) VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5)").ctx(&p, &doing)?;
-                for (k, h) in history.iter().enumerate() {
-                    stmt.execute(params![
-                        job,
-                        k as i64,
-                        h.iteration as i64,
-                        h.eta_nom,
-                        h.eta_act
-                    ])
-                    .ctx(&p, &doing)?;
-                }
-            }
+            write_history(&tx, job, &history).ctx(&p, &doing)?;
             tx.execute(
                 "DELETE FROM checkpoints WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
                 [job],
@@ -1121,6 +1144,7 @@ impl Store {
                 .ctx(&p, "requeueing failed jobs")?;
         }
         tx.commit().ctx(&p, "requeueing failed jobs")?;
+        tracing::info!(requeued = n, study = ?study, "failed jobs requeued");
         Ok(n)
     }
 
@@ -1348,7 +1372,7 @@ impl Store {
         let (clause, args) = sel.sql(self)?;
         let sql = format!(
             "SELECT {JOB_COLUMNS}, r.phi, r.nematic_s, r.iterations, r.contraction_iterations, r.phi_contraction, r.converged,
-                    r.cpu_seconds, r.wall_seconds, r.attempts, r.fbpack_version, r.host, r.started_at, r.finished_at
+                    r.cpu_seconds, r.wall_seconds, r.attempts, r.fbpack_version, r.host, r.started_at, r.finished_at, r.fbpack_commit
              FROM results r JOIN jobs j ON j.key = r.job_key WHERE {clause} ORDER BY j.id"
         );
         let mut stmt = self.conn.prepare(&sql).ctx(&self.path, doing)?;
@@ -1379,6 +1403,7 @@ impl Store {
                     host: r.get(12)?,
                     started_at: r.get(13)?,
                     finished_at: r.get(14)?,
+                    fbpack_commit: r.get(15)?,
                 })
             })
             .ctx(&self.path, doing)?;

@@ -188,7 +188,7 @@ pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
         .prepare_cached(
             "SELECT r.phi, r.nematic_s, r.iterations, r.contraction_iterations, r.phi_contraction,
                     r.converged, r.cpu_seconds, r.wall_seconds, r.attempts, r.fbpack_version, r.host,
-                    r.started_at, r.finished_at
+                    r.started_at, r.finished_at, r.fbpack_commit
              FROM results r JOIN jobs j ON j.key = r.job_key WHERE j.id = ?1",
         )
         .map_err(&ctx)?
@@ -209,6 +209,7 @@ pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
                 host: r.get(10)?,
                 started_at: r.get(11)?,
                 finished_at: r.get(12)?,
+                fbpack_commit: r.get(13)?,
             })
         })
         .optional()

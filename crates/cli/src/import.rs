@@ -1,0 +1,42 @@
+//! `fbpack import`: rebuild a database from a shipped results dataset (`results/`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+use fbpack_scheduler::dataset;
+use fbpack_scheduler::Store;
+
+/// Flags of `fbpack import`.
+#[derive(Args, Debug)]
+pub struct ImportArgs {
+    /// The dataset: a directory holding jobs.jsonl and studies.jsonl (such as the
+    /// repository's results/), or a jobs.jsonl file.
+    #[arg(value_name = "DATASET")]
+    pub dataset: PathBuf,
+    /// Database file to import into (created if missing; an existing one keeps what it
+    /// holds, and a job it holds with a different result refuses the import).
+    #[arg(long, default_value = "fbpack.sqlite")]
+    pub db: PathBuf,
+}
+
+/// Runs `fbpack import`.
+pub fn run(a: ImportArgs) -> Result<ExitCode> {
+    let mut store = Store::open(&a.db)?;
+    let r = dataset::import(&mut store, &a.dataset)?;
+    println!(
+        "{}: imported {} rows from {}: {} results new, {} already stored; {} analyses new; \
+         studies: {} new, {} already stored; {} jobs of the studies have no result yet (pending)",
+        a.db.display(),
+        r.rows,
+        a.dataset.display(),
+        r.results_new,
+        r.results_same,
+        r.analyses_new,
+        r.studies_new,
+        r.studies_same,
+        r.pending
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,358 @@
+//! `fbpack import`: the shipped dataset (results/) rebuilds a database that answers
+//! queries; bad, edited and conflicting rows are refused with the row and the reason, and
+//! leave the database as it was; importing twice changes nothing.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::fbpack;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn import(dataset: &Path, db: &Path) -> std::process::Output {
+    fbpack()
+        .args(["import"])
+        .arg(dataset)
+        .arg("--db")
+        .arg(db)
+        .output()
+        .expect("run fbpack import")
+}
+
+/// Every row of every table, as text: what "changes nothing" compares. `updated_at`
+/// and `analysed_at` are left out: they are the times a row was written.
+fn dump(db: &Path) -> String {
+    let c = rusqlite::Connection::open(db).unwrap();
+    let mut out = String::new();
+    for (table, order) in [
+        ("studies", "name"),
+        ("jobs", "id"),
+        ("study_jobs", "study_id, job_key"),
+        ("results", "job_key"),
+        ("histories", "job_key, idx"),
+        ("analyses", "job_key"),
+        ("contacts", "job_key, gap"),
+    ] {
+        let mut stmt = c
+            .prepare(&format!("SELECT * FROM {table} ORDER BY {order}"))
+            .unwrap();
+        let names: Vec<String> = stmt.column_names().map(|s| s.to_string()).collect();
+        let n = names.len();
+        let mut rows = stmt.query([]).unwrap();
+        while let Some(r) = rows.next().unwrap() {
+            out.push_str(table);
+            for (k, name) in names.iter().enumerate().take(n) {
+                if name == "updated_at" || name == "analysed_at" {
+                    continue;
+                }
+                let v: rusqlite::types::Value = r.get(k).unwrap();
+                out.push_str(&format!(" {name}={v:?}"));
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn lines(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// A dataset directory holding these job rows (no studies.jsonl).
+fn dataset(dir: &Path, name: &str, rows: &[String]) -> PathBuf {
+    let d = dir.join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("jobs.jsonl"), rows.join("\n") + "\n").unwrap();
+    d
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn the_shipped_dataset_imports_once_and_answers_queries() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("r.sqlite");
+    let results = repo().join("results");
+    let rows = lines(&results.join("jobs.jsonl"));
+    let first = import(&results, &db);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let said = String::from_utf8_lossy(&first.stdout).into_owned();
+    assert!(
+        said.contains(&format!("{} results new", rows.len())),
+        "{said}"
+    );
+    let before = dump(&db);
+    let again = import(&results, &db);
+    assert!(again.status.success(), "{}", stderr(&again));
+    let said = String::from_utf8_lossy(&again.stdout).into_owned();
+    assert!(
+        said.contains(&format!("0 results new, {} already stored", rows.len())),
+        "{said}"
+    );
+    assert_eq!(before, dump(&db), "a second import changed the database");
+
+    // every row's φ comes back through `export`, bit for bit
+    let out = fbpack()
+        .args(["export", "--format", "json", "--db"])
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let exported: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let exported = exported
+        .as_array()
+        .expect("export --format json is an array");
+    assert_eq!(exported.len(), rows.len());
+    let phi_of: std::collections::HashMap<String, f64> = exported
+        .iter()
+        .map(|r| {
+            (
+                r["job"].as_str().unwrap().to_string(),
+                r["phi"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    for line in &rows {
+        let row: serde_json::Value = serde_json::from_str(line).unwrap();
+        let id = row["id"].as_str().unwrap();
+        let phi = row["result"]["phi"].as_f64().unwrap();
+        assert_eq!(phi_of[id].to_bits(), phi.to_bits(), "job {id}");
+    }
+    // and `compare` answers from it
+    let cmp = fbpack()
+        .args(["compare", "--format", "markdown", "--db"])
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(cmp.status.success(), "{}", stderr(&cmp));
+    assert!(String::from_utf8_lossy(&cmp.stdout).contains("φ_max"));
+}
+
+fn edit(line: &str, from: &str, to: &str) -> String {
+    assert!(line.contains(from), "the fixture row has no `{from}`");
+    line.replacen(from, to, 1)
+}
+
+fn id_of(line: &str) -> String {
+    let v: serde_json::Value = serde_json::from_str(line).unwrap();
+    v["id"].as_str().unwrap().to_string()
+}
+
+#[test]
+fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("r.sqlite");
+    let rows = lines(&repo().join("results/jobs.jsonl"));
+    let good = dataset(dir.path(), "good", &rows[..3]);
+    let o = import(&good, &db);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = dump(&db);
+
+    // (file, line of the bad row, what the message must say)
+    let seed_edit = edit(&rows[4], "\"seed\":", "\"seed\":1");
+    let cases: Vec<(&str, Vec<String>, usize, String)> = vec![
+        // a parameter edited by hand: the id no longer hashes to it
+        (
+            "edited-param",
+            vec![rows[3].clone(), seed_edit.clone()],
+            2,
+            format!(
+                "job {}: the id is not the SHA-256 of its parameters",
+                id_of(&rows[4])
+            ),
+        ),
+        // a φ out of its domain
+        (
+            "bad-phi",
+            vec![rows[3].clone(), {
+                let phi = serde_json::from_str::<serde_json::Value>(&rows[5]).unwrap()["result"]
+                    ["phi"]
+                    .to_string();
+                edit(&rows[5], &format!("\"phi\":{phi}"), "\"phi\":1.5")
+            }],
+            2,
+            "result.phi = 1.5 is outside".to_string(),
+        ),
+        // a field nobody knows (a typo)
+        (
+            "unknown-field",
+            vec![edit(&rows[6], "\"history\":", "\"histroy\":")],
+            1,
+            "unknown field `histroy`".to_string(),
+        ),
+        // not JSON at all
+        (
+            "truncated",
+            vec![rows[3].clone(), rows[7][..rows[7].len() / 2].to_string()],
+            2,
+            "EOF".to_string(),
+        ),
+        // the same job twice
+        (
+            "twice",
+            vec![rows[3].clone(), rows[3].clone()],
+            2,
+            "the job appears twice (first on line 1)".to_string(),
+        ),
+    ];
+    for (name, rows, line, says) in cases {
+        let d = dataset(dir.path(), name, &rows);
+        let o = import(&d, &db);
+        assert!(!o.status.success(), "{name}: imported");
+        let e = stderr(&o);
+        assert!(e.contains(&format!("jobs.jsonl:{line}:")), "{name}: {e}");
+        assert!(e.contains(&says), "{name}: {e}");
+        assert_eq!(
+            before,
+            dump(&db),
+            "{name}: the refused import changed the database"
+        );
+    }
+
+    // a row whose job the database holds with another result: refused, naming the job
+    let v: serde_json::Value = serde_json::from_str(&rows[1]).unwrap();
+    let phi = v["result"]["phi"].to_string();
+    let other = edit(&rows[1], &format!("\"phi\":{phi}"), "\"phi\":0.5");
+    let d = dataset(dir.path(), "conflict", &[rows[3].clone(), other]);
+    let o = import(&d, &db);
+    assert!(!o.status.success(), "a conflicting result was imported");
+    let e = stderr(&o);
+    assert!(
+        e.contains(&format!(
+            "job {} already has a different result",
+            id_of(&rows[1])
+        )),
+        "{e}"
+    );
+    assert!(e.contains("jobs.jsonl:2"), "{e}");
+    assert_eq!(
+        before,
+        dump(&db),
+        "the conflicting import changed the database"
+    );
+}
+
+#[test]
+fn a_study_whose_sweep_does_not_give_its_jobs_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("r.sqlite");
+    let results = repo().join("results");
+    let rows = lines(&results.join("jobs.jsonl"));
+    let studies = lines(&results.join("studies.jsonl"));
+    let d = dataset(dir.path(), "study", &rows);
+    let mut st: serde_json::Value = studies
+        .iter()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .find(|s| s.get("jobs").is_some())
+        .expect("a study with a job list");
+    let name = st["name"].as_str().unwrap().to_string();
+    st["jobs"].as_array_mut().unwrap().pop();
+    std::fs::write(d.join("studies.jsonl"), format!("{st}\n")).unwrap();
+    let o = import(&d, &db);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("studies.jsonl:1:"), "{e}");
+    assert!(e.contains(&format!("study `{name}`")), "{e}");
+    assert!(e.contains("which are not the"), "{e}");
+    assert!(!db.exists() || dump(&db).lines().all(|l| !l.starts_with("results")));
+}
+
+/// The compare table of docs/REPRODUCTION.md, between its markers.
+fn doc_compare_table(doc: &str) -> &str {
+    let begin = "<!-- compare:begin -->\n";
+    let a = doc
+        .find(begin)
+        .expect("docs/REPRODUCTION.md has a compare:begin marker")
+        + begin.len();
+    let b = doc[a..]
+        .find("\n<!-- compare:end -->")
+        .expect("docs/REPRODUCTION.md has a compare:end marker");
+    &doc[a..a + b]
+}
+
+#[test]
+fn the_compare_table_of_the_reproduction_is_what_the_dataset_gives() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("r.sqlite");
+    let o = import(&repo().join("results"), &db);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cmp = fbpack()
+        .args(["compare", "--format", "markdown", "--db"])
+        .arg(&db)
+        .output()
+        .unwrap();
+    assert!(cmp.status.success(), "{}", stderr(&cmp));
+    let printed = String::from_utf8(cmp.stdout).unwrap();
+    let doc = std::fs::read_to_string(repo().join("docs/REPRODUCTION.md")).unwrap();
+    let shipped = doc_compare_table(&doc);
+    if shipped != printed.trim_end() {
+        let diff: Vec<String> = shipped
+            .lines()
+            .zip(printed.lines())
+            .filter(|(a, b)| a != b)
+            .take(3)
+            .map(|(a, b)| format!("doc:     {a}\ndataset: {b}"))
+            .collect();
+        panic!(
+            "docs/REPRODUCTION.md's compare table is not what `fbpack compare` prints from \
+             results/ (regenerate it: scripts/reproduction-doc):\n{}",
+            diff.join("\n")
+        );
+    }
+}
+
+#[test]
+fn each_shipped_packing_is_its_jobs_final_packing() {
+    let dir = repo().join("results/packings");
+    let rows = lines(&repo().join("results/jobs.jsonl"));
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        let prefix = name
+            .strip_suffix(".json.gz")
+            .and_then(|s| s.rsplit('-').next())
+            .unwrap_or_else(|| panic!("{name}: not NAME-JOBPREFIX.json.gz"));
+        let row: Vec<&String> = rows
+            .iter()
+            .filter(|l| id_of(l).starts_with(prefix))
+            .collect();
+        assert_eq!(
+            row.len(),
+            1,
+            "{name}: its job prefix matches {} rows",
+            row.len()
+        );
+        let row: serde_json::Value = serde_json::from_str(row[0]).unwrap();
+        // read through `fbpack analyze`, which checks every particle and gunzips
+        let out = fbpack()
+            .args(["analyze", "--format", "json"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{name}: {}", stderr(&out));
+        let a: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let n = row["params"]["n"].as_u64().unwrap();
+        assert_eq!(a["particles"].as_u64(), Some(n), "{name}: particle count");
+        let phi = row["result"]["phi"].as_f64().unwrap();
+        let got = a["phi"].as_f64().unwrap();
+        assert!(
+            (got - phi).abs() < 1e-9,
+            "{name}: phi {got} against the row's {phi}"
+        );
+        seen += 1;
+    }
+    assert!(
+        seen >= 4,
+        "results/packings holds {seen} packings, the four headline points expected"
+    );
+}
