@@ -1,0 +1,217 @@
+//! `statistic = "max" | "each_point" | "at_point"`: a quantity of a dataset's points (its
+//! largest mean, its value at every point, its value at one γ1), each value tested
+//! against the paper (`near`, `below`, `versus`), and the finite-N baseline of S.
+
+use fbpack_kernel::order::random_axes_s;
+
+use super::super::curve::argmax_by;
+use super::super::dataset::Point;
+use super::super::measured::{Measured, Verdict};
+use super::super::spec::{ClaimSpec, Quantity, Statistic, Test};
+use super::super::text::{g, pm, same, spm};
+use super::{edge_note, location, parens, Builder, On};
+
+/// The rows of a value claim on one dataset.
+pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>) {
+    let pts = on.ds.pts();
+    let what = claim.text_for(on.label);
+    let no_data = |b: &mut Builder| {
+        if !on.optional {
+            b.no_data(claim, what.clone(), on.ds);
+        }
+    };
+    match claim.statistic {
+        Statistic::Max {
+            quantity,
+            test,
+            baseline,
+        } => {
+            let valued: Vec<(Point<'_>, Measured)> = pts
+                .iter()
+                .filter_map(|p| Some((*p, p.quantity(quantity)?)))
+                .collect();
+            let Some(&(p, v)) = argmax_by(&valued, |(_, v)| Some(v.value)) else {
+                return no_data(b);
+            };
+            let edge = if quantity == Quantity::Phi {
+                edge_note(&pts, &p)
+            } else {
+                ""
+            };
+            let at = format!("{}{edge}", location(&p));
+            tested(b, claim, what.clone(), quantity, test, v, &at, on.ds.describe(&pts, true));
+            if baseline {
+                baseline_rows(b, claim, on, &pts, v);
+            }
+        }
+        Statistic::EachPoint { quantity, test } => {
+            let mut any = false;
+            for p in &pts {
+                let Some(v) = p.quantity(quantity) else {
+                    continue;
+                };
+                any = true;
+                let at = match quantity {
+                    Quantity::PhiGamma => format!("φ = {}", pm(p.phi(), 4)),
+                    Quantity::Phi | Quantity::S => String::new(),
+                };
+                tested(
+                    b,
+                    claim,
+                    claim.row_text_for(on.label, Some(p.gamma1), p.gamma2),
+                    quantity,
+                    test,
+                    v,
+                    &at,
+                    on.ds.describe(std::slice::from_ref(p), false),
+                );
+            }
+            if !any {
+                no_data(b);
+            }
+        }
+        Statistic::AtPoint { quantity, at, test } => {
+            let found = pts
+                .iter()
+                .filter(|p| same(p.gamma1, at))
+                .find_map(|p| Some((p, p.quantity(quantity)?)));
+            match found {
+                None => no_data(b),
+                Some((p, v)) => tested(
+                    b,
+                    claim,
+                    what.clone(),
+                    quantity,
+                    test,
+                    v,
+                    "",
+                    on.ds.describe(std::slice::from_ref(p), false),
+                ),
+            }
+        }
+        Statistic::Argmax { .. } | Statistic::Peak { .. } => {}
+    }
+}
+
+/// One row of `value` (of `quantity`, measured `at`) tested with `test`.
+#[allow(clippy::too_many_arguments)]
+fn tested(
+    b: &mut Builder,
+    claim: &ClaimSpec,
+    what: String,
+    quantity: Quantity,
+    test: Test,
+    value: Measured,
+    at: &str,
+    data: String,
+) {
+    let digits = claim.digits;
+    let k = claim.number;
+    let fbpack = format!("{}{}", pm(value, digits), parens(at));
+    match test {
+        Test::Near(paper) => b.numeric(k, what, paper, value, digits, at, data),
+        Test::Below(bound) => {
+            let q = quantity.symbol();
+            let hi = value.se.map(|e| value.value + 2.0 * e);
+            let lo = value.se.map(|e| value.value - 2.0 * e);
+            let verdict = match (hi, lo) {
+                (Some(hi), _) if hi < bound => {
+                    format!("holds: {q} + 2 se = {hi:.digits$} < {}", g(bound))
+                }
+                (_, Some(lo)) if lo > bound => {
+                    format!("fails: {q} − 2 se = {lo:.digits$} > {}", g(bound))
+                }
+                (Some(hi), _) => format!("not shown: {q} + 2 se = {hi:.digits$} ≥ {}", g(bound)),
+                _ => "no error bar".into(),
+            };
+            let d = Measured {
+                value: value.value - bound,
+                se: value.se,
+            };
+            b.push(
+                k,
+                what,
+                claim.paper.clone(),
+                fbpack,
+                spm(d, digits),
+                verdict,
+                data,
+                Some(value),
+                Some(d),
+            );
+        }
+        Test::Versus(other) => {
+            let (difference, verdict, diff) = match b.value_of(other) {
+                None => ("-".to_string(), format!("row {other} has no data"), None),
+                Some(o) => {
+                    let diff = value.minus(o);
+                    let v = Verdict::of_diff(diff);
+                    let text = match v {
+                        Verdict::NoError => v.to_string(),
+                        v if v.within2() => format!("{v}: not distinguishable from row {other}"),
+                        v if diff.value > 0.0 => format!("{v}: higher than row {other}"),
+                        v => format!("{v}: lower than row {other}"),
+                    };
+                    (
+                        format!("vs row {other}: {}", spm(diff, digits)),
+                        text,
+                        Some(diff),
+                    )
+                }
+            };
+            b.push(
+                k,
+                what,
+                claim.paper.clone(),
+                fbpack,
+                difference,
+                verdict,
+                data,
+                Some(value),
+                diff,
+            );
+        }
+    }
+    b.remember(k, value);
+}
+
+/// Per N of the dataset's rods, the S of N random isotropic axes
+/// ([`fbpack_kernel::order::random_axes_s`]) beside the claim's S.
+fn baseline_rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, pts: &[Point<'_>], s: Measured) {
+    let row = format!("row {}", claim.number);
+    let rods: Vec<Point<'_>> = pts.iter().copied().filter(|p| p.gamma1 > 0.0).collect();
+    for n in on.ds.ns(&rods) {
+        let r = random_axes_s(n);
+        let base = Measured {
+            value: r.mean,
+            se: r.sem,
+        };
+        let diff = s.minus(base);
+        let v = Verdict::of_diff(diff);
+        let meaning = if v.within2() {
+            "is finite-N noise"
+        } else if diff.value > 0.0 {
+            "above finite-N noise"
+        } else {
+            "below finite-N noise"
+        };
+        b.push(
+            claim.number,
+            format!("finite-N baseline: S of N = {n} random isotropic axes"),
+            "-",
+            format!("{} ({} draws)", pm(base, claim.digits), r.draws),
+            format!("{row} − baseline = {}", spm(diff, claim.digits)),
+            if v == Verdict::NoError {
+                v.to_string()
+            } else {
+                format!("{v}: {row} {meaning}")
+            },
+            format!(
+                "Monte Carlo (seed {}) at the N of {row} ({})",
+                r.seed, on.ds.source
+            ),
+            Some(base),
+            Some(diff),
+        );
+    }
+}

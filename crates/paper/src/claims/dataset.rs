@@ -1,0 +1,205 @@
+//! A dataset as the engine sees it: the source of its jobs, its grid points (one setting
+//! each, [`crate::grid`]) and the text of the data column.
+
+use std::fmt;
+
+use fbpack_scheduler::query::{GroupRow, QueryTable};
+use fbpack_scheduler::Param;
+
+use super::measured::Measured;
+use super::spec::Quantity;
+use super::text::{plural, range_text, same};
+use crate::grid::LeftOut;
+
+/// Where a dataset's jobs come from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// The finished jobs of this study.
+    Study(String),
+    /// Every finished job (the database has none of the studies that would provide it).
+    AllJobs,
+}
+
+impl fmt::Display for Source {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Source::Study(s) => write!(f, "study {s}"),
+            Source::AllJobs => write!(f, "all jobs"),
+        }
+    }
+}
+
+/// The finished jobs behind a dataset of the paper file, as queried.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dataset {
+    /// The study that provides this data (`sweeps/<wanted>.toml`), named when it is
+    /// missing.
+    pub wanted: String,
+    /// Where the rows came from.
+    pub source: Source,
+    /// Grouped by [`crate::grid::BY_POINT`].
+    pub points: QueryTable,
+    /// Grouped by [`crate::grid::BY_SETTING`]: the N, N_τ (and x1) of each point.
+    pub settings: QueryTable,
+    /// Per point (γ1, γ2), the finished jobs at its other settings, left out.
+    pub left_out: Vec<LeftOut>,
+}
+
+/// A grid point of a dataset.
+#[derive(Clone, Copy, Debug)]
+pub struct Point<'a> {
+    /// Aspect ratio of species 1.
+    pub gamma1: f64,
+    /// Aspect ratio of species 2 (mixtures).
+    pub gamma2: Option<f64>,
+    /// Its aggregates.
+    pub row: &'a GroupRow,
+}
+
+impl Point<'_> {
+    /// Mean φ ± se.
+    pub fn phi(&self) -> Measured {
+        Measured::of(&self.row.phi)
+    }
+
+    /// The point's value of `q`, where it has one (S: rods only).
+    pub fn quantity(&self, q: Quantity) -> Option<Measured> {
+        match q {
+            Quantity::Phi => Some(self.phi()),
+            Quantity::S if self.gamma1 > 0.0 => self.row.nematic_s.as_ref().map(Measured::of),
+            Quantity::S => None,
+            Quantity::PhiGamma => Some(self.phi().scaled(self.gamma1)),
+        }
+    }
+
+    /// Whether it lies at (γ1, γ2).
+    pub fn is_at(&self, gamma1: f64, gamma2: Option<f64>) -> bool {
+        same(self.gamma1, gamma1) && same_opt(self.gamma2, gamma2)
+    }
+}
+
+fn same_opt(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => same(a, b),
+        _ => false,
+    }
+}
+
+/// The points of a table grouped by (γ1, γ2), sorted by γ2 (none first), then γ1.
+pub fn points(t: &QueryTable) -> Vec<Point<'_>> {
+    let i1 = t.by.iter().position(|p| *p == Param::Gamma1);
+    let i2 = t.by.iter().position(|p| *p == Param::Gamma2);
+    let mut v: Vec<Point<'_>> = t
+        .rows
+        .iter()
+        .filter_map(|row| {
+            let gamma1 = row.key.get(i1?).copied().flatten()?;
+            let gamma2 = i2.and_then(|i| row.key.get(i).copied().flatten());
+            Some(Point {
+                gamma1,
+                gamma2,
+                row,
+            })
+        })
+        .collect();
+    v.sort_by(|a, b| {
+        let g2 = |p: &Point<'_>| p.gamma2.unwrap_or(f64::NEG_INFINITY);
+        g2(a).total_cmp(&g2(b)).then(a.gamma1.total_cmp(&b.gamma1))
+    });
+    v
+}
+
+impl Dataset {
+    /// Its points.
+    pub fn pts(&self) -> Vec<Point<'_>> {
+        points(&self.points)
+    }
+
+    /// "no data" text naming the study that would provide it.
+    pub fn missing(&self) -> String {
+        match &self.source {
+            Source::Study(s) if *s == self.wanted => format!(
+                "study {s}: no finished jobs of this kind yet (sweeps/{}.toml)",
+                self.wanted
+            ),
+            Source::Study(s) => format!(
+                "study {s}: no finished jobs of this kind yet; study {} (sweeps/{}.toml) \
+                 provides them too",
+                self.wanted, self.wanted
+            ),
+            Source::AllJobs => format!(
+                "no study {} in the database; no such job among all jobs (sweeps/{}.toml provides them)",
+                self.wanted, self.wanted
+            ),
+        }
+    }
+
+    /// The values of `param` in the settings rows of these points.
+    fn setting_values(&self, pts: &[Point<'_>], param: Param) -> Vec<f64> {
+        let ix = |p: Param| self.settings.by.iter().position(|b| *b == p);
+        let (i1, i2, iv) = (ix(Param::Gamma1), ix(Param::Gamma2), ix(param));
+        self.settings
+            .rows
+            .iter()
+            .filter(|r| {
+                let get = |i: Option<usize>| i.and_then(|i| r.key.get(i).copied().flatten());
+                let Some(g1) = get(i1) else { return false };
+                pts.iter().any(|p| p.is_at(g1, get(i2)))
+            })
+            .filter_map(|r| iv.and_then(|i| r.key.get(i).copied().flatten()))
+            .collect()
+    }
+
+    /// Source, N, N_τ (x1), grid points (`many`: even one) and seeds of these points.
+    pub fn describe(&self, pts: &[Point<'_>], many: bool) -> String {
+        let mut parts = vec![self.source.to_string()];
+        for (param, label, integer) in [
+            (Param::N, "N", true),
+            (Param::NTau, "n_tau", false),
+            (Param::X1, "x1", false),
+        ] {
+            let mut v = self.setting_values(pts, param);
+            if !v.is_empty() {
+                parts.push(format!("{label} {}", range_text(&mut v, integer)));
+            }
+        }
+        if pts.len() > 1 {
+            parts.push(format!("{} points", pts.len()));
+        } else if many {
+            parts.push("1 point".into());
+        }
+        let lo = pts.iter().map(|p| p.row.count).min().unwrap_or(0);
+        let hi = pts.iter().map(|p| p.row.count).max().unwrap_or(0);
+        parts.push(if lo == hi {
+            format!("{lo} seed{}", plural(lo))
+        } else {
+            format!("{lo}–{hi} seeds")
+        });
+        let left: u64 = self
+            .left_out
+            .iter()
+            .filter(|(g1, g2, _)| pts.iter().any(|p| p.is_at(*g1, *g2)))
+            .map(|l| l.2)
+            .sum();
+        if left > 0 {
+            parts.push(format!(
+                "{left} job{} at other N, n_tau or η_0 left out",
+                plural(left)
+            ));
+        }
+        parts.join(", ")
+    }
+
+    /// The distinct N of these points.
+    pub fn ns(&self, pts: &[Point<'_>]) -> Vec<usize> {
+        let mut out: Vec<usize> = self
+            .setting_values(pts, Param::N)
+            .into_iter()
+            .map(|n| n as usize)
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+}

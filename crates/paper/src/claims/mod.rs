@@ -1,0 +1,30 @@
+//! A paper's claims beside fbpack's values. A paper file ([`spec`]) names each claim's
+//! dataset, statistic and test; [`gather`] runs the queries of the datasets on a store;
+//! [`assess`] is a pure function of the paper and those query rows: one [`Row`] per
+//! claim (several for claims made per curve or per γ), each with fbpack's value (mean ±
+//! standard error over seeds), the difference to the paper and a verdict. The CLI
+//! renders the rows (`fbpack compare`).
+//!
+//! ```no_run
+//! use fbpack_paper::claims::compare;
+//! use fbpack_scheduler::Store;
+//! let paper = fbpack_paper::paper("bargiel2008").unwrap();
+//! let store = Store::open_read_only("fbpack.sqlite".as_ref()).unwrap().unwrap();
+//! for row in compare(&store, &paper).unwrap().rows {
+//!     println!("{} {}: {} ({})", row.claim, row.what, row.fbpack, row.verdict);
+//! }
+//! ```
+
+pub mod assess;
+pub mod curve;
+pub mod dataset;
+pub mod gather;
+pub mod measured;
+pub mod spec;
+pub mod text;
+
+pub use assess::{assess, Report, Row};
+pub use dataset::{Dataset, Source};
+pub use gather::{compare, gather, CompareError, Inputs};
+pub use measured::{Measured, Verdict};
+pub use spec::{Paper, SpecError};

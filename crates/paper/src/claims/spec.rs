@@ -1,0 +1,663 @@
+//! A paper's claims as data: the types of a paper file (`crates/paper/data/*.toml`, built
+//! into the binary), their checks, and the help text made from them.
+//!
+//! A file holds the paper's `id`, its `citation`, the `notes` printed under the table,
+//! its `[[dataset]]`s and its `[[claim]]`s:
+//!
+//! - **dataset**: `name`, `label` (shown in claim texts as `{label}`), `studies` (the
+//!   candidate studies: the one holding the most finished jobs that meet `where` is
+//!   used; every finished job where the database has none of them; the first is the one
+//!   named when data is missing) and `where` (conditions as `fbpack query --where` reads
+//!   them).
+//! - **claim**: `number`, `text` (placeholders `{label}`, and in `row_text`, the text of
+//!   a row per point or per curve, also `{gamma1}`, `{gamma2}`), `paper` (the paper
+//!   column; by default made from `value` or `at`), `datasets` (one row, or more, per
+//!   dataset; those in `optional` only where they have data), the `statistic` with its
+//!   `quantity`, and the `test` against the paper's `value`. See [`Statistic`],
+//!   [`Quantity`] and [`Test`] for the rest of the fields.
+
+use std::collections::BTreeSet;
+
+use fbpack_scheduler::query::Filter;
+use serde::Deserialize;
+use thiserror::Error;
+
+use super::text::g;
+
+/// A paper file that does not parse or does not hold together.
+#[derive(Debug, Error)]
+pub enum SpecError {
+    /// Not TOML of the paper format.
+    #[error("paper file: {0}")]
+    Toml(#[from] toml::de::Error),
+    /// A dataset's condition does not parse.
+    #[error("paper {paper}, dataset {dataset}: {source}")]
+    Filter {
+        /// The paper.
+        paper: String,
+        /// The dataset.
+        dataset: String,
+        /// What is wrong with the condition.
+        source: fbpack_scheduler::query::FilterError,
+    },
+    /// A claim's fields do not fit its statistic, or name what does not exist.
+    #[error("paper {paper}, claim {claim}: {why}")]
+    Claim {
+        /// The paper.
+        paper: String,
+        /// The claim's number.
+        claim: u8,
+        /// What is wrong.
+        why: String,
+    },
+    /// Something else about the file.
+    #[error("paper {paper}: {why}")]
+    Paper {
+        /// The paper.
+        paper: String,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+/// The finished jobs a claim is measured on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DatasetSpec {
+    /// Its name in the file.
+    pub name: String,
+    /// How claim texts name it (`{label}`).
+    pub label: String,
+    /// Candidate studies, the one named where data is missing first.
+    pub studies: Vec<String>,
+    /// Conditions on the jobs' parameters.
+    pub filters: Vec<Filter>,
+}
+
+/// What a claim measures of a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// The mean packing fraction φ.
+    Phi,
+    /// The mean nematic order S, defined for rods (γ1 > 0) only.
+    S,
+    /// φ · γ1 (the long-rod limit).
+    PhiGamma,
+}
+
+impl Quantity {
+    /// The symbol in verdicts.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Quantity::Phi => "φ",
+            Quantity::S => "S",
+            Quantity::PhiGamma => "φ·γ",
+        }
+    }
+}
+
+/// How a claim's value is tested against the paper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Test {
+    /// The paper's number: verdict in standard errors of the difference
+    /// (`test = "near"`, `value`).
+    Near(f64),
+    /// An upper bound: holds when value + 2 se lies below it (`test = "below"`,
+    /// `value`).
+    Below(f64),
+    /// Beside the value of an earlier claim, with the combined error
+    /// (`test = "versus"`, `versus` = its number).
+    Versus(u8),
+}
+
+/// The statistic of a claim.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Statistic {
+    /// Where the largest mean φ lies (`statistic = "argmax"`): the γ1 (`at` of one value)
+    /// or the (γ1, γ2) (`at` of two) of the paper's maximum. With `reference` (a dataset
+    /// of the claim), every dataset's maximum is compared with that one's, named
+    /// `reference_label` (the paper's `at` where it has no data). With `local_maxima`, a
+    /// first clear local maximum that is not the largest φ gets a row of its own.
+    Argmax {
+        /// The paper's maximum.
+        at: Vec<f64>,
+        /// The dataset and the label of the maximum the others are compared with.
+        reference: Option<(String, String)>,
+        /// Rows for first local maxima.
+        local_maxima: bool,
+    },
+    /// The largest mean of `quantity` over the points (`statistic = "max"`), tested
+    /// with `test`. With `baseline = "random_axes"` (quantity S), one more row per N: the
+    /// S of N random axes beside it.
+    Max {
+        /// What is maximised.
+        quantity: Quantity,
+        /// The test.
+        test: Test,
+        /// The finite-N baseline rows.
+        baseline: bool,
+    },
+    /// `quantity` at every point, one row each (`statistic = "each_point"`).
+    EachPoint {
+        /// What is measured.
+        quantity: Quantity,
+        /// The test.
+        test: Test,
+    },
+    /// `quantity` at γ1 = `at` (`statistic = "at_point"`).
+    AtPoint {
+        /// What is measured.
+        quantity: Quantity,
+        /// The point's γ1.
+        at: f64,
+        /// The test.
+        test: Test,
+    },
+    /// Per curve φ(γ1) of one γ2, whether it has a peak (`statistic = "peak"`); the paper
+    /// has one only at γ2 = `at`.
+    Peak {
+        /// The γ2 of the only peak.
+        at: f64,
+    },
+}
+
+/// One claim of the paper.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClaimSpec {
+    /// Its number (rows are labelled with it; `versus` names it).
+    pub number: u8,
+    /// What the paper says, of which data (`{label}`: the dataset's label).
+    pub text: String,
+    /// The text of a row per point or curve (`{gamma1}`, `{gamma2}`, `{label}`).
+    pub row_text: Option<String>,
+    /// The paper column.
+    pub paper: String,
+    /// The datasets it is measured on, one after the other.
+    pub datasets: Vec<String>,
+    /// Datasets that get rows only where they have data.
+    pub optional: Vec<String>,
+    /// How it is measured.
+    pub statistic: Statistic,
+    /// Decimal places of its values.
+    pub digits: usize,
+}
+
+impl ClaimSpec {
+    /// The claim's text for a dataset label.
+    pub fn text_for(&self, label: &str) -> String {
+        self.text.replace("{label}", label)
+    }
+
+    /// The text of a row of one point or curve.
+    pub fn row_text_for(&self, label: &str, gamma1: Option<f64>, gamma2: Option<f64>) -> String {
+        let t = self.row_text.as_deref().unwrap_or(&self.text);
+        let mut t = t.replace("{label}", label);
+        if let Some(x) = gamma1 {
+            t = t.replace("{gamma1}", &g(x));
+        }
+        if let Some(x) = gamma2 {
+            t = t.replace("{gamma2}", &g(x));
+        }
+        t
+    }
+}
+
+/// A paper: its claims and the data they are measured on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Paper {
+    /// Short name (`fbpack compare --paper`).
+    pub id: String,
+    /// How the paper is cited.
+    pub citation: String,
+    /// Notes printed under the table.
+    pub notes: Vec<String>,
+    /// The datasets, in file order.
+    pub datasets: Vec<DatasetSpec>,
+    /// The claims, in file order.
+    pub claims: Vec<ClaimSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPaper {
+    id: String,
+    citation: String,
+    #[serde(default)]
+    notes: Vec<String>,
+    dataset: Vec<RawDataset>,
+    claim: Vec<RawClaim>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDataset {
+    name: String,
+    label: String,
+    studies: Vec<String>,
+    #[serde(rename = "where", default)]
+    conditions: Vec<String>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum RawStatistic {
+    Argmax,
+    Max,
+    EachPoint,
+    AtPoint,
+    Peak,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum RawTest {
+    Near,
+    Below,
+    Versus,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum RawBaseline {
+    RandomAxes,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawClaim {
+    number: u8,
+    text: String,
+    row_text: Option<String>,
+    paper: Option<String>,
+    datasets: Vec<String>,
+    #[serde(default)]
+    optional: Vec<String>,
+    statistic: RawStatistic,
+    quantity: Option<Quantity>,
+    test: Option<RawTest>,
+    value: Option<f64>,
+    versus: Option<u8>,
+    #[serde(default)]
+    at: Vec<f64>,
+    reference: Option<String>,
+    reference_label: Option<String>,
+    #[serde(default)]
+    local_maxima: bool,
+    baseline: Option<RawBaseline>,
+    digits: Option<usize>,
+}
+
+impl Paper {
+    /// Parses and checks a paper file.
+    pub fn parse(text: &str) -> Result<Paper, SpecError> {
+        let raw: RawPaper = toml::from_str(text)?;
+        let paper = raw.id.clone();
+        let perr = |why: String| SpecError::Paper {
+            paper: paper.clone(),
+            why,
+        };
+        let mut names = BTreeSet::new();
+        let mut datasets = Vec::new();
+        for d in raw.dataset {
+            if !names.insert(d.name.clone()) {
+                return Err(perr(format!("dataset {} is defined twice", d.name)));
+            }
+            if d.studies.is_empty() {
+                return Err(perr(format!("dataset {} names no study", d.name)));
+            }
+            let filters = d
+                .conditions
+                .iter()
+                .map(|c| c.parse::<Filter>())
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|source| SpecError::Filter {
+                    paper: paper.clone(),
+                    dataset: d.name.clone(),
+                    source,
+                })?;
+            datasets.push(DatasetSpec {
+                name: d.name,
+                label: d.label,
+                studies: d.studies,
+                filters,
+            });
+        }
+        let mut claims: Vec<ClaimSpec> = Vec::new();
+        for c in raw.claim {
+            let claim = claim(&paper, c, &names, &claims)?;
+            claims.push(claim);
+        }
+        if claims.is_empty() {
+            return Err(perr("no claim".into()));
+        }
+        Ok(Paper {
+            id: raw.id,
+            citation: raw.citation,
+            notes: raw.notes,
+            datasets,
+            claims,
+        })
+    }
+
+    /// The dataset called `name`.
+    pub fn dataset(&self, name: &str) -> Option<&DatasetSpec> {
+        self.datasets.iter().find(|d| d.name == name)
+    }
+
+    /// Where each claim's jobs come from, as `fbpack compare --help` prints it.
+    pub fn sources_help(&self) -> String {
+        let mut s = format!(
+            "The claims of {} ({}), and where each one's jobs come from: the candidate study \
+             holding the most finished jobs that meet the conditions, or every finished job \
+             where the database has none of them. The data column names the source, N, \
+             n_tau and seeds per point; a claim without data prints `no data` and the study \
+             (sweeps/NAME.toml) that provides it. The database is only read, so a running \
+             study may be compared.\n",
+            self.id, self.citation
+        );
+        for c in &self.claims {
+            let sources: Vec<String> = c
+                .datasets
+                .iter()
+                .filter_map(|n| self.dataset(n))
+                .map(|d| {
+                    let cond: Vec<String> = d.filters.iter().map(|f| f.to_string()).collect();
+                    format!("study {} ({})", d.studies.join(" or "), cond.join(", "))
+                })
+                .collect();
+            let label = self
+                .dataset(&c.datasets[0])
+                .map_or("", |d| d.label.as_str());
+            s.push_str(&format!(
+                "\n  {}. {}\n     from {}",
+                c.number,
+                c.text_for(label),
+                sources.join("; ")
+            ));
+        }
+        s.push('\n');
+        s
+    }
+}
+
+fn claim(
+    paper: &str,
+    c: RawClaim,
+    datasets: &BTreeSet<String>,
+    earlier: &[ClaimSpec],
+) -> Result<ClaimSpec, SpecError> {
+    let number = c.number;
+    let err = |why: &str| SpecError::Claim {
+        paper: paper.to_string(),
+        claim: number,
+        why: why.to_string(),
+    };
+    if earlier.iter().any(|e| e.number == number) {
+        return Err(err("the number is used twice"));
+    }
+    if c.datasets.is_empty() {
+        return Err(err("names no dataset"));
+    }
+    for d in c.datasets.iter().chain(&c.optional) {
+        if !datasets.contains(d) {
+            return Err(err(&format!("no dataset {d}")));
+        }
+    }
+    if let Some(o) = c.optional.iter().find(|o| !c.datasets.contains(o)) {
+        return Err(err(&format!("optional dataset {o} is not among its datasets")));
+    }
+    let test = || -> Result<Test, SpecError> {
+        match (c.test, c.value, c.versus) {
+            (Some(RawTest::Near), Some(v), None) => Ok(Test::Near(v)),
+            (Some(RawTest::Below), Some(v), None) => Ok(Test::Below(v)),
+            (Some(RawTest::Versus), None, Some(k)) => {
+                if earlier.iter().any(|e| e.number == k) {
+                    Ok(Test::Versus(k))
+                } else {
+                    Err(err(&format!("versus {k}: no earlier claim {k}")))
+                }
+            }
+            (Some(RawTest::Versus), ..) => Err(err("test \"versus\" needs versus, not value")),
+            (Some(_), ..) => Err(err("tests \"near\" and \"below\" need value, not versus")),
+            (None, ..) => Err(err("needs a test: near, below or versus")),
+        }
+    };
+    let quantity = || c.quantity.ok_or_else(|| err("needs a quantity: phi, s or phi_gamma"));
+    let unused = |what: &str, set: bool| {
+        if set {
+            Err(err(&format!("{what} does not apply to this statistic")))
+        } else {
+            Ok(())
+        }
+    };
+    unused(
+        "baseline",
+        c.baseline.is_some() && c.statistic != RawStatistic::Max,
+    )?;
+    unused(
+        "local_maxima",
+        c.local_maxima && c.statistic != RawStatistic::Argmax,
+    )?;
+    unused(
+        "reference",
+        (c.reference.is_some() || c.reference_label.is_some())
+            && c.statistic != RawStatistic::Argmax,
+    )?;
+    let statistic = match c.statistic {
+        RawStatistic::Argmax => {
+            unused("quantity (argmax is of φ)", c.quantity.is_some())?;
+            unused("test", c.test.is_some() || c.value.is_some())?;
+            if !(1..=2).contains(&c.at.len()) {
+                return Err(err("argmax needs at = [γ1] or [γ1, γ2]"));
+            }
+            let reference = match (c.reference.clone(), c.reference_label.clone()) {
+                (None, None) => None,
+                (Some(r), Some(l)) if c.datasets.contains(&r) => Some((r, l)),
+                (Some(r), Some(_)) => {
+                    return Err(err(&format!("reference {r} is not among its datasets")))
+                }
+                _ => return Err(err("reference and reference_label go together")),
+            };
+            Statistic::Argmax {
+                at: c.at.clone(),
+                reference,
+                local_maxima: c.local_maxima,
+            }
+        }
+        RawStatistic::Max => {
+            let quantity = quantity()?;
+            let baseline = c.baseline == Some(RawBaseline::RandomAxes);
+            if baseline && quantity != Quantity::S {
+                return Err(err("baseline \"random_axes\" is a baseline of S"));
+            }
+            unused("at", !c.at.is_empty())?;
+            Statistic::Max {
+                quantity,
+                test: test()?,
+                baseline,
+            }
+        }
+        RawStatistic::EachPoint => {
+            unused("at", !c.at.is_empty())?;
+            Statistic::EachPoint {
+                quantity: quantity()?,
+                test: test()?,
+            }
+        }
+        RawStatistic::AtPoint => {
+            let [at] = c.at[..] else {
+                return Err(err("at_point needs at = [γ1]"));
+            };
+            Statistic::AtPoint {
+                quantity: quantity()?,
+                at,
+                test: test()?,
+            }
+        }
+        RawStatistic::Peak => {
+            unused("quantity (peak is of φ)", c.quantity.is_some())?;
+            unused("test", c.test.is_some() || c.value.is_some())?;
+            let [at] = c.at[..] else {
+                return Err(err("peak needs at = [γ2 of the peak]"));
+            };
+            Statistic::Peak { at }
+        }
+    };
+    let paper_text = match (&c.paper, &statistic) {
+        (Some(p), _) => p.clone(),
+        (None, Statistic::Argmax { at, .. }) => point_text(at),
+        (
+            None,
+            Statistic::Max { test, .. }
+            | Statistic::EachPoint { test, .. }
+            | Statistic::AtPoint { test, .. },
+        ) => match test {
+            Test::Near(v) => g(*v),
+            Test::Below(v) => format!("< {}", g(*v)),
+            Test::Versus(k) => format!("beside row {k}"),
+        },
+        (None, Statistic::Peak { at }) => format!("peak only at γ2 = {}", g(*at)),
+    };
+    Ok(ClaimSpec {
+        number,
+        text: c.text,
+        row_text: c.row_text,
+        paper: paper_text,
+        datasets: c.datasets,
+        optional: c.optional,
+        statistic,
+        digits: c.digits.unwrap_or(4),
+    })
+}
+
+/// `0.4` for a γ1, `(0.4, 0.4)` for a (γ1, γ2).
+pub fn point_text(at: &[f64]) -> String {
+    match at {
+        [x] => g(*x),
+        _ => format!(
+            "({})",
+            at.iter().map(|x| g(*x)).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = r#"
+id = "t"
+citation = "T"
+[[dataset]]
+name = "d"
+label = "L"
+studies = ["s"]
+where = ["eps=0.1", "gamma2=null"]
+"#;
+
+    fn with(claims: &str) -> Result<Paper, SpecError> {
+        Paper::parse(&format!("{HEAD}\n{claims}"))
+    }
+
+    #[test]
+    fn a_claim_gets_its_statistic_and_a_paper_column_from_its_numbers() {
+        let p = with(
+            r#"
+[[claim]]
+number = 1
+text = "max at {label}"
+datasets = ["d"]
+statistic = "argmax"
+at = [0.4, 0.5]
+[[claim]]
+number = 2
+text = "S"
+datasets = ["d"]
+statistic = "max"
+quantity = "s"
+test = "below"
+value = 0.02
+baseline = "random_axes"
+[[claim]]
+number = 3
+text = "vs"
+datasets = ["d"]
+statistic = "at_point"
+quantity = "phi"
+at = [0.0]
+test = "versus"
+versus = 2
+"#,
+        )
+        .unwrap();
+        assert_eq!(p.datasets[0].filters.len(), 2);
+        assert_eq!(p.claims[0].paper, "(0.4, 0.5)");
+        assert_eq!(p.claims[0].text_for("L"), "max at L");
+        assert_eq!(p.claims[1].paper, "< 0.02");
+        assert_eq!(
+            p.claims[1].statistic,
+            Statistic::Max {
+                quantity: Quantity::S,
+                test: Test::Below(0.02),
+                baseline: true
+            }
+        );
+        assert_eq!(p.claims[2].paper, "beside row 2");
+        assert_eq!(p.claims[2].digits, 4);
+        let help = p.sources_help();
+        assert!(
+            help.contains("1. max at L\n     from study s (eps=0.1, gamma2=null)"),
+            "{help}"
+        );
+    }
+
+    #[test]
+    fn claims_that_do_not_hold_together_are_refused_naming_the_claim() {
+        for (body, why) in [
+            ("statistic = \"max\"\nquantity = \"phi\"", "needs a test"),
+            (
+                "statistic = \"max\"\ntest = \"near\"\nvalue = 1.0",
+                "needs a quantity",
+            ),
+            (
+                "statistic = \"max\"\nquantity = \"phi\"\ntest = \"near\"",
+                "need value",
+            ),
+            (
+                "statistic = \"max\"\nquantity = \"phi\"\ntest = \"versus\"\nversus = 9",
+                "no earlier claim 9",
+            ),
+            (
+                "statistic = \"max\"\nquantity = \"phi\"\ntest = \"near\"\nvalue = 1.0\nbaseline = \"random_axes\"",
+                "baseline of S",
+            ),
+            ("statistic = \"argmax\"", "argmax needs at"),
+            (
+                "statistic = \"argmax\"\nat = [0.4]\nreference = \"d\"",
+                "go together",
+            ),
+            ("statistic = \"peak\"\nat = [0.4]\nlocal_maxima = true", "local_maxima"),
+            ("statistic = \"at_point\"\nquantity = \"phi\"\ntest = \"near\"\nvalue = 1.0", "at_point needs at"),
+        ] {
+            let text = format!("[[claim]]\nnumber = 7\ntext = \"t\"\ndatasets = [\"d\"]\n{body}\n");
+            let e = with(&text).unwrap_err().to_string();
+            assert!(e.contains("claim 7") && e.contains(why), "{body}: {e}");
+        }
+        let e = with("[[claim]]\nnumber = 1\ntext = \"t\"\ndatasets = [\"x\"]\nstatistic = \"peak\"\nat = [0.4]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no dataset x"), "{e}");
+        // unknown fields and bad conditions
+        let e = with("[[claim]]\nnumber = 1\ntext = \"t\"\ndatasets = [\"d\"]\nstatistic = \"peak\"\nat = [0.4]\ncolour = 1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("colour"), "{e}");
+        let bad = HEAD.replace("eps=0.1", "eps~0.1");
+        let e = Paper::parse(&format!(
+            "{bad}\n[[claim]]\nnumber = 1\ntext = \"t\"\ndatasets = [\"d\"]\nstatistic = \"peak\"\nat = [0.4]\n"
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("dataset d") && e.contains("eps~0.1"), "{e}");
+    }
+}
