@@ -14,6 +14,9 @@ use fbpack_scheduler::cost::{self, CostReport, Family, Targets};
 use fbpack_scheduler::query::query;
 use fbpack_scheduler::{Param, Store};
 
+use crate::study::resolve_study;
+use crate::table::Columns;
+
 /// The study `fbpack cost` and `fbpack plot cost` read by default.
 pub const DEFAULT_STUDY: &str = "accuracy";
 
@@ -69,7 +72,7 @@ pub fn run(a: CostArgs) -> Result<ExitCode> {
         _ => None,
     };
     let store = Store::open_existing(&a.db)?;
-    let study = crate::plot::resolve_study(&store, a.study.as_deref(), DEFAULT_STUDY)?;
+    let study = resolve_study(&store, a.study.as_deref(), DEFAULT_STUDY)?;
     let rep = report(&store, &study, &a.conditions)?;
     print!("{}", render(&rep, targets));
     Ok(ExitCode::SUCCESS)
@@ -104,7 +107,7 @@ pub fn render(rep: &CostReport, targets: Option<Targets>) -> String {
             f.reference.0,
             f.reference.1
         );
-        let mut rows = vec![[
+        let mut t = Columns::new([
             "N",
             "n_tau",
             "count",
@@ -115,11 +118,9 @@ pub fn render(rep: &CostReport, targets: Option<Targets>) -> String {
             "cpu s/packing",
             "iterations",
             "front",
-        ]
-        .map(String::from)
-        .to_vec()];
+        ]);
         for st in &f.settings {
-            rows.push(vec![
+            t.rows.push(vec![
                 st.n.to_string(),
                 format!("{}", st.n_tau),
                 st.count.to_string(),
@@ -146,18 +147,7 @@ pub fn render(rep: &CostReport, targets: Option<Targets>) -> String {
                 },
             ]);
         }
-        let widths: Vec<usize> = (0..rows[0].len())
-            .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
-            .collect();
-        for r in &rows {
-            let line: Vec<String> = r
-                .iter()
-                .zip(&widths)
-                .map(|(c, w)| format!("{c:>w$}"))
-                .collect();
-            s.push_str(line.join("  ").trim_end());
-            s.push('\n');
-        }
+        s.push_str(&crate::query::right_aligned(&t));
         if let Some(t) = targets {
             match cost::recommend(f, t) {
                 Some(r) => {

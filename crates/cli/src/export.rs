@@ -12,6 +12,7 @@ use fbpack_scheduler::Store;
 
 use crate::pack::{packing_json, write_atomic};
 use crate::query::Format;
+use crate::table::Columns;
 
 /// Flags of `fbpack export`.
 #[derive(Args, Debug)]
@@ -54,7 +55,11 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
     let rows = store.results(&sel)?;
     let an = store.analyses(&sel)?;
     let bytes = match a.format {
-        Format::Csv => crate::contacts::export_csv(csv(&rows), &rows, &an).into_bytes(),
+        Format::Csv => {
+            let mut cols = columns(&rows);
+            crate::contacts::export_columns(&mut cols, &rows, &an);
+            cols.csv().into_bytes()
+        }
         Format::Json => {
             let with = |r: &ResultRow| crate::contacts::export_json(json(r), an.get(&r.id));
             let mut v = serde_json::to_vec_pretty(&rows.iter().map(with).collect::<Vec<_>>())?;
@@ -90,17 +95,45 @@ fn emit(out: &Option<PathBuf>, bytes: &[u8]) -> Result<()> {
     }
 }
 
-const COLUMNS: &str = "job,n,gamma1,gamma2,x1,eps,eps_r,n_tau,eta0,seed,max_iter,growth_g0,growth_iter,growth_tol,\
-phi,nematic_s,iterations,contraction_iterations,phi_contraction,converged,cpu_seconds,wall_seconds,attempts,\
-fbpack_version,host,started_at,finished_at";
+/// The columns of a finished job in `fbpack export`'s CSV.
+const COLUMNS: [&str; 27] = [
+    "job",
+    "n",
+    "gamma1",
+    "gamma2",
+    "x1",
+    "eps",
+    "eps_r",
+    "n_tau",
+    "eta0",
+    "seed",
+    "max_iter",
+    "growth_g0",
+    "growth_iter",
+    "growth_tol",
+    "phi",
+    "nematic_s",
+    "iterations",
+    "contraction_iterations",
+    "phi_contraction",
+    "converged",
+    "cpu_seconds",
+    "wall_seconds",
+    "attempts",
+    "fbpack_version",
+    "host",
+    "started_at",
+    "finished_at",
+];
 
-fn csv(rows: &[ResultRow]) -> String {
+/// One row per finished job (written as CSV by the `csv` crate, which quotes a host
+/// name with a comma).
+fn columns(rows: &[ResultRow]) -> Columns {
     let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
-    let mut s = String::from(COLUMNS);
-    s.push('\n');
+    let mut c = Columns::new(COLUMNS);
     for r in rows {
         let p = &r.params;
-        let cells = [
+        c.rows.push(vec![
             r.id.clone(),
             p.n.to_string(),
             p.gamma1.to_string(),
@@ -125,22 +158,12 @@ fn csv(rows: &[ResultRow]) -> String {
             r.wall_seconds.to_string(),
             r.attempts.to_string(),
             r.fbpack_version.clone(),
-            csv_text(&r.host),
+            r.host.clone(),
             r.started_at.to_string(),
             r.finished_at.to_string(),
-        ];
-        s.push_str(&cells.join(","));
-        s.push('\n');
+        ]);
     }
-    s
-}
-
-fn csv_text(t: &str) -> String {
-    if t.contains([',', '"', '\n']) {
-        format!("\"{}\"", t.replace('"', "\"\""))
-    } else {
-        t.to_string()
-    }
+    c
 }
 
 fn json(r: &ResultRow) -> serde_json::Value {

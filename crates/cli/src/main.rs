@@ -10,7 +10,6 @@ mod compare;
 mod contacts;
 mod cost;
 mod export;
-mod figure;
 mod pack;
 mod plot;
 mod query;
@@ -18,7 +17,9 @@ mod render;
 mod run;
 mod serve;
 mod status;
+mod study;
 mod submit;
+mod table;
 
 /// Dense random packings of spheres and spherocylinders (force-biased algorithm), and
 /// whole parameter studies of them.
@@ -52,9 +53,10 @@ enum Command {
     /// seconds per packing and the front, per (N, n_tau); with --target-se and
     /// --target-bias, the cheapest (N, n_tau, replicas) that meets them.
     Cost(cost::CostArgs),
-    /// The paper's numbers beside fbpack's: per claim (gamma_m, phi_max, phi*gamma, S,
-    /// the mixtures' peak) the value with its standard error, the difference and whether
-    /// it lies within the error bars; as a table or a GitHub (markdown) table.
+    /// A paper's numbers beside fbpack's: per claim of the paper's data file (for
+    /// Bargiel 2008: gamma_m, phi_max, phi*gamma, S, the mixtures' peak) the value with its
+    /// standard error, the difference and whether it lies within the error bars; as a
+    /// table or a GitHub (markdown) table.
     Compare(compare::CompareArgs),
     /// The geometry of a final packing (file or stored job): contacts at a gap tolerance
     /// and P(z), rattlers, contact types, the random contact equation, g(r), g2(r), local

@@ -8,6 +8,8 @@ use clap::{Args, ValueEnum};
 use fbpack_scheduler::query::{self, Filter, QueryTable, Selection, Stats};
 use fbpack_scheduler::{Param, Store};
 
+use crate::table::Columns;
+
 /// Output formats of `query` and `export`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -113,92 +115,105 @@ fn opt(v: Option<f64>) -> String {
 /// grouping columns that hold one value in every row.
 pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
     match format {
-        Format::Table => render_table(t, hide_constant),
-        Format::Csv => {
-            let mut s = String::new();
-            let mut head: Vec<String> = t.by.iter().map(|p| p.name().to_string()).collect();
-            head.extend(
-                [
-                    "count",
-                    "phi_mean",
-                    "phi_std",
-                    "phi_sem",
-                    "s_mean",
-                    "s_std",
-                    "s_sem",
-                    "iterations_mean",
-                    "cpu_seconds_mean",
-                ]
-                .map(String::from),
-            );
-            s.push_str(&head.join(","));
-            s.push('\n');
-            for r in &t.rows {
-                let mut cells: Vec<String> =
-                    t.by.iter()
-                        .zip(&r.key)
-                        .map(|(p, v)| {
-                            if v.is_none() {
-                                String::new()
-                            } else {
-                                key_text(*p, *v)
-                            }
-                        })
-                        .collect();
-                cells.push(r.count.to_string());
-                cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
-                let s3 = r
-                    .nematic_s
-                    .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
-                cells.extend(s3.map(opt));
-                cells.push(format!("{}", r.iterations_mean));
-                cells.push(format!("{}", r.cpu_seconds_mean));
-                s.push_str(&cells.join(","));
-                s.push('\n');
-            }
-            s
-        }
+        Format::Table => match table_columns(t, hide_constant) {
+            None => NO_ROWS.into(),
+            Some(c) => right_aligned(&c),
+        },
+        Format::Csv => csv_columns(t).csv(),
         Format::Json => {
-            let stats = |st: Option<Stats>| {
-                st.map_or(serde_json::Value::Null, |st| serde_json::json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}))
-            };
-            let rows: Vec<serde_json::Value> = t
-                .rows
-                .iter()
-                .map(|r| {
-                    let mut o = serde_json::Map::new();
-                    for (p, v) in t.by.iter().zip(&r.key) {
-                        let val = match v {
-                            None => serde_json::Value::Null,
-                            Some(x) if p.is_integer() => serde_json::json!(*x as i64),
-                            Some(x) => serde_json::json!(x),
-                        };
-                        o.insert(p.name().to_string(), val);
-                    }
-                    o.insert("count".into(), serde_json::json!(r.count));
-                    o.insert("phi".into(), stats(Some(r.phi)));
-                    o.insert("s".into(), stats(r.nematic_s));
-                    o.insert(
-                        "iterations_mean".into(),
-                        serde_json::json!(r.iterations_mean),
-                    );
-                    o.insert(
-                        "cpu_seconds_mean".into(),
-                        serde_json::json!(r.cpu_seconds_mean),
-                    );
-                    serde_json::Value::Object(o)
-                })
-                .collect();
-            let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
+            let mut s =
+                serde_json::to_string_pretty(&json_rows(t)).expect("plain values serialise");
             s.push('\n');
             s
         }
     }
 }
 
-fn render_table(t: &QueryTable, hide_constant: bool) -> String {
+/// What the table format prints when no finished job matches.
+pub const NO_ROWS: &str = "no finished jobs match\n";
+
+/// A query table as text, every column right-aligned.
+pub fn right_aligned(c: &Columns) -> String {
+    let all: Vec<usize> = (0..c.header.len()).collect();
+    c.table(&all)
+}
+
+/// The CSV columns of a query table: the grouping parameters, then the statistics.
+pub fn csv_columns(t: &QueryTable) -> Columns {
+    let mut c = Columns::new(t.by.iter().map(|p| p.name()).chain([
+        "count",
+        "phi_mean",
+        "phi_std",
+        "phi_sem",
+        "s_mean",
+        "s_std",
+        "s_sem",
+        "iterations_mean",
+        "cpu_seconds_mean",
+    ]));
+    for r in &t.rows {
+        let mut cells: Vec<String> =
+            t.by.iter()
+                .zip(&r.key)
+                .map(|(p, v)| {
+                    if v.is_none() {
+                        String::new()
+                    } else {
+                        key_text(*p, *v)
+                    }
+                })
+                .collect();
+        cells.push(r.count.to_string());
+        cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
+        let s3 = r
+            .nematic_s
+            .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
+        cells.extend(s3.map(opt));
+        cells.push(format!("{}", r.iterations_mean));
+        cells.push(format!("{}", r.cpu_seconds_mean));
+        c.rows.push(cells);
+    }
+    c
+}
+
+/// The JSON objects of a query table, one per row.
+pub fn json_rows(t: &QueryTable) -> Vec<serde_json::Value> {
+    let stats = |st: Option<Stats>| {
+        st.map_or(serde_json::Value::Null, |st| serde_json::json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}))
+    };
+    t.rows
+        .iter()
+        .map(|r| {
+            let mut o = serde_json::Map::new();
+            for (p, v) in t.by.iter().zip(&r.key) {
+                let val = match v {
+                    None => serde_json::Value::Null,
+                    Some(x) if p.is_integer() => serde_json::json!(*x as i64),
+                    Some(x) => serde_json::json!(x),
+                };
+                o.insert(p.name().to_string(), val);
+            }
+            o.insert("count".into(), serde_json::json!(r.count));
+            o.insert("phi".into(), stats(Some(r.phi)));
+            o.insert("s".into(), stats(r.nematic_s));
+            o.insert(
+                "iterations_mean".into(),
+                serde_json::json!(r.iterations_mean),
+            );
+            o.insert(
+                "cpu_seconds_mean".into(),
+                serde_json::json!(r.cpu_seconds_mean),
+            );
+            serde_json::Value::Object(o)
+        })
+        .collect()
+}
+
+/// The columns of the table format (`None`: no rows). With `hide_constant`, the
+/// grouping columns that hold one value in every row are left out.
+pub fn table_columns(t: &QueryTable, hide_constant: bool) -> Option<Columns> {
     if t.rows.is_empty() {
-        return "no finished jobs match\n".into();
+        return None;
     }
     let shown: Vec<usize> = (0..t.by.len())
         .filter(|&i| {
@@ -215,20 +230,15 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
             None => format!("{:.digits$}", st.mean),
         },
     };
-    let mut head: Vec<String> = shown.iter().map(|&i| t.by[i].name().to_string()).collect();
-    head.extend(
-        [
-            "count",
-            "phi (mean ± sem)",
-            "phi std",
-            "S (mean ± sem)",
-            "S std",
-            "iterations",
-            "cpu s",
-        ]
-        .map(String::from),
-    );
-    let mut rows = vec![head];
+    let mut c = Columns::new(shown.iter().map(|&i| t.by[i].name()).chain([
+        "count",
+        "phi (mean ± sem)",
+        "phi std",
+        "S (mean ± sem)",
+        "S std",
+        "iterations",
+        "cpu s",
+    ]));
     for r in &t.rows {
         let mut cells: Vec<String> = shown.iter().map(|&i| key_text(t.by[i], r.key[i])).collect();
         cells.push(r.count.to_string());
@@ -242,20 +252,7 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
         );
         cells.push(format!("{:.0}", r.iterations_mean));
         cells.push(format!("{:.3}", r.cpu_seconds_mean));
-        rows.push(cells);
+        c.rows.push(cells);
     }
-    let widths: Vec<usize> = (0..rows[0].len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
-        .collect();
-    let mut s = String::new();
-    for r in &rows {
-        let line: Vec<String> = r
-            .iter()
-            .zip(&widths)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect();
-        s.push_str(line.join("  ").trim_end());
-        s.push('\n');
-    }
-    s
+    Some(c)
 }

@@ -13,7 +13,9 @@ use fbpack_scheduler::query::{query, Selection};
 use fbpack_scheduler::{Param, Store};
 use fbpack_serve::{Figures, Options};
 
-use crate::figure::{self, Figure, PaperFigure, Point, Series};
+use fbpack_paper::figures::{Figure, PaperFigure, Point, Series};
+
+use crate::plot::{cost::cost_figure, draw::svg};
 
 /// Flags of `fbpack serve`.
 #[derive(Args, Debug)]
@@ -100,13 +102,13 @@ impl Figures for PlotFigures {
             Some(p) => p.build(&crate::plot::rows_from_store(store, study)?)?,
             None if kind == "cost" => {
                 let report = crate::cost::report(store, study, &[])?;
-                let mut fig = figure::cost_figure(&report)?;
+                let mut fig = cost_figure(&report)?;
                 fig.log_x = true;
                 fig
             }
             None => bail!("no figure `{kind}`"),
         };
-        figure::svg(&fig)
+        svg(&fig)
     }
 
     fn history_svg(&self, job: &str, history: &[HistoryPoint]) -> Result<String> {
@@ -143,7 +145,7 @@ impl Figures for PlotFigures {
             series("η_act (inner diameters, overlap-free)", |h| h.eta_act),
         ];
         fig.size = (760, 420);
-        figure::svg(&fig)
+        svg(&fig)
     }
 }
 

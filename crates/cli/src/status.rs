@@ -7,6 +7,8 @@ use anyhow::Result;
 use clap::Args;
 use fbpack_scheduler::Store;
 
+use crate::table::Columns;
+
 /// Flags of `fbpack status`.
 #[derive(Args, Debug)]
 pub struct StatusArgs {
@@ -39,58 +41,59 @@ pub fn run(a: StatusArgs) -> Result<ExitCode> {
         println!("no studies in {}", a.db.display());
         return Ok(ExitCode::SUCCESS);
     }
-    let w = studies
-        .iter()
-        .map(|s| s.name.len())
-        .max()
-        .unwrap_or(5)
-        .max(5);
-    println!(
-        "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {:>12}",
-        "study", "total", "pending", "running", "done", "failed", "CPU s (done)"
-    );
+    let mut t = Columns::new([
+        "study",
+        "total",
+        "pending",
+        "running",
+        "done",
+        "failed",
+        "CPU s (done)",
+    ]);
     for s in &studies {
-        println!(
-            "{:<w$}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {:>12.0}",
-            s.name,
-            s.total(),
-            s.pending,
-            s.running,
-            s.done,
-            s.failed,
-            s.cpu_seconds_done
-        );
+        t.rows.push(vec![
+            s.name.clone(),
+            s.total().to_string(),
+            s.pending.to_string(),
+            s.running.to_string(),
+            s.done.to_string(),
+            s.failed.to_string(),
+            format!("{:.0}", s.cpu_seconds_done),
+        ]);
     }
+    print!("{}", t.table(&[1, 2, 3, 4, 5, 6]));
     let running = store.running_jobs()?;
     if !running.is_empty() {
         println!("\nrunning jobs:");
-        println!(
-            "  {:<12}  {:<w$}  {:>10}  {:>8}  {:>8}  {:>7}  runner / parameters",
-            "job", "study", "iteration", "eta_act", "updated", "attempt"
-        );
+        let mut t = Columns::new([
+            "job",
+            "study",
+            "iteration",
+            "eta_act",
+            "updated",
+            "attempt",
+            "runner / parameters",
+        ]);
         for r in &running {
-            let it = r.iteration.map_or("-".into(), |i| i.to_string());
-            let eta = r.eta_act.map_or("-".into(), |e| format!("{e:.5}"));
-            let age = r
-                .age_seconds
-                .map_or("-".into(), |s| format!("{s:.0} s ago"));
             let p = &r.params;
             let mut params = format!("n={} gamma1={}", p.n, p.gamma1);
             if let Some(g2) = p.gamma2 {
                 params.push_str(&format!(" gamma2={g2}"));
             }
             params.push_str(&format!(" seed={}", p.seed));
-            println!(
-                "  {:<12}  {:<w$}  {:>10}  {:>8}  {:>8}  {:>7}  {} / {}",
-                &r.id[..12],
-                r.study,
-                it,
-                eta,
-                age,
-                r.attempts,
-                r.runner,
-                params
-            );
+            t.rows.push(vec![
+                r.id[..12].to_string(),
+                r.study.clone(),
+                r.iteration.map_or("-".into(), |i| i.to_string()),
+                r.eta_act.map_or("-".into(), |e| format!("{e:.5}")),
+                r.age_seconds
+                    .map_or("-".into(), |s| format!("{s:.0} s ago")),
+                r.attempts.to_string(),
+                format!("{} / {}", r.runner, params),
+            ]);
+        }
+        for line in t.table(&[2, 3, 4, 5]).lines() {
+            println!("  {line}");
         }
     }
     let failed = store.failed_jobs(None)?;

@@ -29,7 +29,10 @@ mod files {
 
 /// Every paper built into the binary, parsed and checked, by file name.
 pub fn papers() -> Result<Vec<Paper>, SpecError> {
-    files::FILES.iter().map(|(_, text)| Paper::parse(text)).collect()
+    files::FILES
+        .iter()
+        .map(|(_, text)| Paper::parse(text))
+        .collect()
 }
 
 /// The ids of the papers built in.
@@ -63,7 +66,10 @@ mod tests {
         ids.sort_unstable();
         ids.dedup();
         assert_eq!(ids.len(), all.len());
-        assert!(paper("no-such-paper").unwrap_err().to_string().contains("bargiel2008"));
+        assert!(paper("no-such-paper")
+            .unwrap_err()
+            .to_string()
+            .contains("bargiel2008"));
     }
 
     #[test]
@@ -77,9 +83,18 @@ mod tests {
             .claims
             .iter()
             .filter_map(|c| match c.statistic {
-                Statistic::Max { test: Test::Near(v), .. }
-                | Statistic::EachPoint { test: Test::Near(v), .. }
-                | Statistic::AtPoint { test: Test::Near(v), .. } => Some((c.number, v)),
+                Statistic::Max {
+                    test: Test::Near(v),
+                    ..
+                }
+                | Statistic::EachPoint {
+                    test: Test::Near(v),
+                    ..
+                }
+                | Statistic::AtPoint {
+                    test: Test::Near(v),
+                    ..
+                } => Some((c.number, v)),
                 _ => None,
             })
             .collect();

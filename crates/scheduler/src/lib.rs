@@ -3,9 +3,9 @@
 //! Parameter studies of force-biased packings: sweep files ([`sweep`]), their expansion
 //! into jobs ([`grid`], [`job`]), a SQLite store of jobs, checkpoints and results
 //! ([`store`]), a bounded worker pool that runs them ([`pool`]) and per-grid-point
-//! aggregates ([`query`]) with what their accuracy costs in time ([`cost`]) and how they
-//! compare with the paper's numbers ([`compare`]); read-only views for a live page
-//! ([`watch`]).
+//! aggregates ([`query`]) with what their accuracy costs in time ([`cost`]); read-only
+//! views for a live page ([`watch`]). The papers' claims are measured on these rows by
+//! the crate `fbpack-paper`.
 //!
 //! **Architecture invariant:** this is the only crate that knows about SQLite; it never
 //! touches the terminal (the CLI renders what [`pool::Event`]s and rows it gets).
@@ -13,7 +13,6 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod compare;
 pub mod cost;
 pub mod grid;
 pub mod job;

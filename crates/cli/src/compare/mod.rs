@@ -1,15 +1,19 @@
-//! `fbpack compare`: fbpack's values beside every number the paper states (Bargiel, ICCS
-//! 2008, Sec. 3), with standard errors, differences and verdicts. The claims and their
-//! arithmetic live in `fbpack_scheduler::compare`; this file parses flags, opens the
-//! database read-only and prints.
+//! `fbpack compare`: fbpack's values beside every number a paper states, with standard
+//! errors, differences and verdicts. The claims are data (`crates/paper/data/*.toml`),
+//! measured by `fbpack_paper::claims`; this module parses flags, opens the database
+//! read-only and prints ([`render`]). Its help lists the claims from the same file.
+
+mod render;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use fbpack_scheduler::compare::{self, Style};
+use fbpack_paper::claims;
 use fbpack_scheduler::Store;
+
+pub use render::{render, Style};
 
 /// Output formats of `fbpack compare`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -20,19 +24,25 @@ pub enum Format {
     Markdown,
 }
 
-/// Where the claims' jobs come from (printed under `fbpack compare --help`).
-const AFTER_HELP: &str = "Where each claim's jobs come from: claims 1, 2 and 5 (one \
-    species, eps = 0.1, eps_r = 0.02) from study fig3, fig2 or fig4, whichever holds the \
-    most such jobs; claim 4 (gamma > 10) from fig3; claims 3 and 5-8 (the three \
-    eps/eps_r curves of Figs. 2 and 4) from fig2 or fig4; claims 9 and 10 (two species) \
-    from fig5. Where the database has none of a claim's studies, every finished job with \
-    those parameters is used. The data column names the source, N, n_tau and seeds per \
-    point; a claim without data prints `no data` and the study (sweeps/NAME.toml) that \
-    provides it. The database is only read, so a running study may be compared.";
+/// The paper `fbpack compare` reads by default.
+pub const DEFAULT_PAPER: &str = "bargiel2008";
+
+/// Printed under `fbpack compare --help`: every built-in paper's claims and where each
+/// one's jobs come from, made from the paper files.
+fn after_help() -> String {
+    match fbpack_paper::papers() {
+        Ok(papers) => papers
+            .iter()
+            .map(|p| p.sources_help())
+            .collect::<Vec<_>>()
+            .join("\n"),
+        Err(e) => format!("(the built-in paper files do not parse: {e})"),
+    }
+}
 
 /// Flags of `fbpack compare`.
 #[derive(Args, Debug)]
-#[command(after_help = AFTER_HELP)]
+#[command(after_help = after_help())]
 pub struct CompareArgs {
     /// Database file (opened read-only).
     #[arg(long, default_value = "fbpack.sqlite")]
@@ -40,10 +50,15 @@ pub struct CompareArgs {
     /// Output format: `table` (aligned columns) or `markdown` (a GitHub table).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// The paper whose claims are compared (one of the built-in paper files, listed
+    /// below).
+    #[arg(long, default_value = DEFAULT_PAPER)]
+    pub paper: String,
 }
 
 /// Runs `fbpack compare`.
 pub fn run(a: CompareArgs) -> Result<ExitCode> {
+    let paper = fbpack_paper::paper(&a.paper)?;
     let path = a.db.display().to_string();
     if !a.db.exists() {
         bail!("{path}: no such database (`fbpack run SWEEP.toml` creates it)");
@@ -52,11 +67,11 @@ pub fn run(a: CompareArgs) -> Result<ExitCode> {
         bail!("{path}: not an fbpack database (empty, or made by another version of fbpack)");
     };
     // the errors name the file already
-    let report = compare::compare(&store)?;
+    let report = claims::compare(&store, &paper)?;
     let style = match a.format {
         Format::Table => Style::Table,
         Format::Markdown => Style::Markdown,
     };
-    print!("{}", compare::render(&report, style));
+    print!("{}", render(&report, style));
     Ok(ExitCode::SUCCESS)
 }

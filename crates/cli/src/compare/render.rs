@@ -1,8 +1,8 @@
 //! The comparison as text: an aligned table for a terminal (comfy-table), or a GitHub
 //! table (docs/REPRODUCTION.md embeds it), each with the notes below it.
 
-use fbpack_paper::claims::{Report, Row};
 use crate::table::plain_table;
+use fbpack_paper::claims::{Report, Row};
 
 /// How [`render`] lays out the rows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,7 +41,7 @@ pub fn render(rep: &Report, style: Style) -> String {
     match style {
         Style::Table => {
             let rows: Vec<Vec<String>> = rep.rows.iter().map(|r| cells(r).to_vec()).collect();
-            s.push_str(&plain_table(&HEADER, &[], &rows));
+            s.push_str(&plain_table(&HEADER, &[], &rows, true));
             s.push('\n');
             for (i, n) in rep.notes.iter().enumerate() {
                 s.push_str(&format!("({}) {n}\n", i + 1));

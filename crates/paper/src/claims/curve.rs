@@ -105,10 +105,7 @@ mod tests {
         assert_eq!(argmax_by(&idx, |&i| Some(v[i])), Some(&1));
         assert_eq!(argmax_by(&idx[..0], |&i| Some(v[i])), None);
         // items without a value are passed over
-        assert_eq!(
-            argmax_by(&idx, |&i| (i != 1).then_some(v[i])),
-            Some(&2)
-        );
+        assert_eq!(argmax_by(&idx, |&i| (i != 1).then_some(v[i])), Some(&2));
     }
 
     #[test]

@@ -404,7 +404,9 @@ fn claim(
         }
     }
     if let Some(o) = c.optional.iter().find(|o| !c.datasets.contains(o)) {
-        return Err(err(&format!("optional dataset {o} is not among its datasets")));
+        return Err(err(&format!(
+            "optional dataset {o} is not among its datasets"
+        )));
     }
     let test = || -> Result<Test, SpecError> {
         match (c.test, c.value, c.versus) {
@@ -422,7 +424,10 @@ fn claim(
             (None, ..) => Err(err("needs a test: near, below or versus")),
         }
     };
-    let quantity = || c.quantity.ok_or_else(|| err("needs a quantity: phi, s or phi_gamma"));
+    let quantity = || {
+        c.quantity
+            .ok_or_else(|| err("needs a quantity: phi, s or phi_gamma"))
+    };
     let unused = |what: &str, set: bool| {
         if set {
             Err(err(&format!("{what} does not apply to this statistic")))

@@ -269,7 +269,6 @@ pub fn fig5(rows: &[Row]) -> Result<Figure, FigureError> {
     Ok(fig)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -361,5 +360,4 @@ mod tests {
         assert!(fig.title.contains("x1 = 0.5"));
         assert!(fig5(&[row(0.4, None, 0.1, 0.02, 2000, 0.7)]).is_err());
     }
-
 }

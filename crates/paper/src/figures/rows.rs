@@ -40,7 +40,6 @@ pub struct Row {
     pub count: u64,
 }
 
-
 /// The grouping of the rows a figure is drawn from: its point (the first [`POINT_KEYS`]:
 /// γ1, γ2, x1, ε, ε_r, N), then the schedule and start, of which one per point is drawn.
 pub const FIGURE_BY: [Param; 8] = [
@@ -147,8 +146,14 @@ mod tests {
         assert_eq!(left, 10);
         let (rows, left) = rows_of(&table);
         assert_eq!(left, 10);
-        assert_eq!((rows[1].gamma1, rows[1].phi_stderr, rows[1].n), (1.0, 0.002, 2000));
-        assert_eq!((rows[1].eps, rows[1].eps_r, rows[1].gamma2), (0.1, 0.02, None));
+        assert_eq!(
+            (rows[1].gamma1, rows[1].phi_stderr, rows[1].n),
+            (1.0, 0.002, 2000)
+        );
+        assert_eq!(
+            (rows[1].eps, rows[1].eps_r, rows[1].gamma2),
+            (0.1, 0.02, None)
+        );
         // one seed: no error bar
         assert_eq!((rows[2].count, rows[2].phi_stderr), (1, 0.0));
     }

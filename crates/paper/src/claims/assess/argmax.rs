@@ -3,11 +3,11 @@
 //! where that is not the largest φ.
 
 use super::super::curve::{argmax_by, first_local_max, MIN_CURVE};
+use super::super::dataset::Point;
 use super::super::gather::Inputs;
 use super::super::measured::{Measured, Verdict};
 use super::super::spec::{point_text, ClaimSpec, Statistic};
 use super::super::text::{g, pm, same, signed_g, spm};
-use super::super::dataset::Point;
 use super::{edge_note, too_few, Builder, On};
 
 /// A location on the grid: γ1, and γ2 where the claim is about mixtures.
@@ -90,12 +90,16 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, inputs: &Inp
     let here = Loc::of(best, dims);
     let phi_label = format!(
         "φ({})",
-        ref_at.coords().iter().map(|x| g(*x)).collect::<Vec<_>>().join(", ")
+        ref_at
+            .coords()
+            .iter()
+            .map(|x| g(*x))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let verdict = if pts.len() < MIN_CURVE {
         too_few(pts.len())
-    } else if measured_ref.is_some()
-        && reference.as_ref().is_some_and(|(name, _)| name == on.name)
+    } else if measured_ref.is_some() && reference.as_ref().is_some_and(|(name, _)| name == on.name)
     {
         format!("reference ({})", on.label)
     } else if ref_at.holds(best) {
@@ -158,7 +162,15 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, inputs: &Inp
         );
     }
     if *local_maxima && dims == 1 {
-        local_max_row(b, claim, &what, &pts, best, (ref_at.gamma1, &ref_label), data);
+        local_max_row(
+            b,
+            claim,
+            &what,
+            &pts,
+            best,
+            (ref_at.gamma1, &ref_label),
+            data,
+        );
     }
 }
 

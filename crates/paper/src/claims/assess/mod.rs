@@ -184,10 +184,9 @@ pub fn assess(paper: &Paper, inputs: &Inputs) -> Report {
     let mut b = Builder::default();
     for claim in &paper.claims {
         for name in &claim.datasets {
-            let (Some(spec), Some((_, ds))) = (
-                paper.dataset(name),
-                inputs.iter().find(|(n, _)| n == name),
-            ) else {
+            let (Some(spec), Some((_, ds))) =
+                (paper.dataset(name), inputs.iter().find(|(n, _)| n == name))
+            else {
                 continue;
             };
             let optional = claim.optional.contains(name);
@@ -200,9 +199,9 @@ pub fn assess(paper: &Paper, inputs: &Inputs) -> Report {
             match &claim.statistic {
                 Statistic::Argmax { .. } => argmax::rows(&mut b, claim, &at, inputs),
                 Statistic::Peak { at: g2 } => peak::rows(&mut b, claim, &at, *g2),
-                Statistic::Max { .. }
-                | Statistic::EachPoint { .. }
-                | Statistic::AtPoint { .. } => values::rows(&mut b, claim, &at),
+                Statistic::Max { .. } | Statistic::EachPoint { .. } | Statistic::AtPoint { .. } => {
+                    values::rows(&mut b, claim, &at)
+                }
             }
         }
     }

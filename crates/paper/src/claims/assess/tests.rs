@@ -100,7 +100,9 @@ fn the_data_column_counts_the_jobs_left_out_per_point() {
         .ends_with("9 jobs at other N, n_tau or η_0 left out"));
     // γ 0, 0.2: none of theirs
     assert!(!d.describe(&pts[..2], true).contains("left out"));
-    assert!(d.describe(&pts[2..3], false).ends_with("10 seeds, 5 jobs at other N, n_tau or η_0 left out"));
+    assert!(d
+        .describe(&pts[2..3], false)
+        .ends_with("10 seeds, 5 jobs at other N, n_tau or η_0 left out"));
 }
 
 /// The datasets of bargiel2008 by name: the rotation curves are (ε, ε_r) = (0.1, 0),

@@ -39,7 +39,16 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>) {
                 ""
             };
             let at = format!("{}{edge}", location(&p));
-            tested(b, claim, what.clone(), quantity, test, v, &at, on.ds.describe(&pts, true));
+            tested(
+                b,
+                claim,
+                what.clone(),
+                quantity,
+                test,
+                v,
+                &at,
+                on.ds.describe(&pts, true),
+            );
             if baseline {
                 baseline_rows(b, claim, on, &pts, v);
             }
