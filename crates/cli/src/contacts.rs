@@ -11,7 +11,6 @@ use fbpack_scheduler::store::ResultRow;
 use serde_json::{json, Value};
 
 use crate::analyze::gap_text;
-use crate::query::Format;
 use crate::table::Columns;
 
 /// The δ of the `⟨z⟩` columns of a query table: the ones asked for (each must be a
@@ -69,100 +68,88 @@ fn pm(st: Option<&Stats>) -> String {
     }
 }
 
-/// `fbpack query`'s output with the stored contacts of each grid point: in the table a
-/// `⟨z⟩` column per δ of `gaps` (only when some point has stored analyses, so a database
-/// without them prints what it printed before); in CSV and JSON every stored δ, always.
-pub fn render_query(
-    t: &QueryTable,
-    contacts: &[ContactGroup],
-    gaps: &[f64],
-    format: Format,
-    hide_constant: bool,
-) -> String {
+/// The `⟨z⟩` columns of `fbpack query`'s table, one per δ of `gaps`, and the number of
+/// analysed jobs; only when some point has stored analyses, so a database without them
+/// prints what it printed before.
+pub fn table_columns(cols: &mut Columns, t: &QueryTable, contacts: &[ContactGroup], gaps: &[f64]) {
+    if contacts.is_empty() {
+        return;
+    }
     let find = |key: &[Option<f64>]| contacts.iter().find(|c| same_key(&c.key, key));
-    match format {
-        Format::Table => {
-            let Some(mut cols) = crate::query::table_columns(t, hide_constant) else {
-                return crate::query::NO_ROWS.into();
-            };
-            if !contacts.is_empty() {
-                for &g in gaps {
-                    let cells = t
-                        .rows
+    for &g in gaps {
+        let cells = t
+            .rows
+            .iter()
+            .map(|r| pm(find(&r.key).and_then(|c| c.z_at(g))))
+            .collect();
+        cols.push_column(format!("<z> d={}", gap_text(g)), cells);
+    }
+    let analysed = t
+        .rows
+        .iter()
+        .map(|r| find(&r.key).map_or("0".into(), |c| c.count.to_string()))
+        .collect();
+    cols.push_column("analysed", analysed);
+}
+
+/// The contact columns of `fbpack query`'s CSV: every stored δ, always.
+pub fn csv_columns(cols: &mut Columns, t: &QueryTable, contacts: &[ContactGroup]) {
+    let find = |key: &[Option<f64>]| contacts.iter().find(|c| same_key(&c.key, key));
+    let groups: Vec<Option<&ContactGroup>> = t.rows.iter().map(|r| find(&r.key)).collect();
+    let column = |f: &dyn Fn(Option<&ContactGroup>) -> String| -> Vec<String> {
+        groups.iter().map(|c| f(*c)).collect()
+    };
+    cols.push_column(
+        "analysed",
+        column(&|c| c.map_or(0, |c| c.count).to_string()),
+    );
+    for &g in &DEFAULT_GAPS {
+        let d = gap_text(g);
+        let at = |v: &[(f64, Option<Stats>)]| {
+            v.iter()
+                .find(|(x, _)| *x == g)
+                .and_then(|(_, s)| s.map(|s| s.mean))
+        };
+        let z = |c: Option<&ContactGroup>| c.and_then(|c| c.z_at(g).copied());
+        cols.push_column(
+            format!("z_{d}_mean"),
+            column(&|c| opt(z(c).map(|z| z.mean))),
+        );
+        cols.push_column(
+            format!("z_{d}_sem"),
+            column(&|c| opt(z(c).and_then(|z| z.sem))),
+        );
+        cols.push_column(
+            format!("z_backbone_{d}_mean"),
+            column(&|c| opt(c.and_then(|c| at(&c.z_backbone)))),
+        );
+        cols.push_column(
+            format!("rattlers_{d}_mean"),
+            column(&|c| {
+                opt(c.and_then(|c| {
+                    c.rattlers
                         .iter()
-                        .map(|r| pm(find(&r.key).and_then(|c| c.z_at(g))))
-                        .collect();
-                    cols.push_column(format!("<z> d={}", gap_text(g)), cells);
-                }
-                let analysed = t
-                    .rows
-                    .iter()
-                    .map(|r| find(&r.key).map_or("0".into(), |c| c.count.to_string()))
-                    .collect();
-                cols.push_column("analysed", analysed);
-            }
-            crate::query::right_aligned(&cols)
-        }
-        Format::Csv => {
-            let mut cols = crate::query::csv_columns(t);
-            let groups: Vec<Option<&ContactGroup>> = t.rows.iter().map(|r| find(&r.key)).collect();
-            let column = |f: &dyn Fn(Option<&ContactGroup>) -> String| -> Vec<String> {
-                groups.iter().map(|c| f(*c)).collect()
-            };
-            cols.push_column(
-                "analysed",
-                column(&|c| c.map_or(0, |c| c.count).to_string()),
-            );
-            for &g in &DEFAULT_GAPS {
-                let d = gap_text(g);
-                let at = |v: &[(f64, Option<Stats>)]| {
-                    v.iter()
                         .find(|(x, _)| *x == g)
-                        .and_then(|(_, s)| s.map(|s| s.mean))
-                };
-                let z = |c: Option<&ContactGroup>| c.and_then(|c| c.z_at(g).copied());
-                cols.push_column(
-                    format!("z_{d}_mean"),
-                    column(&|c| opt(z(c).map(|z| z.mean))),
-                );
-                cols.push_column(
-                    format!("z_{d}_sem"),
-                    column(&|c| opt(z(c).and_then(|z| z.sem))),
-                );
-                cols.push_column(
-                    format!("z_backbone_{d}_mean"),
-                    column(&|c| opt(c.and_then(|c| at(&c.z_backbone)))),
-                );
-                cols.push_column(
-                    format!("rattlers_{d}_mean"),
-                    column(&|c| {
-                        opt(c.and_then(|c| {
-                            c.rattlers
-                                .iter()
-                                .find(|(x, _)| *x == g)
-                                .map(|(_, s)| s.mean)
-                        }))
-                    }),
-                );
-                cols.push_column(
-                    format!("side_side_{d}_mean"),
-                    column(&|c| opt(c.and_then(|c| at(&c.side_side)))),
-                );
-            }
-            let cr = |c: Option<&ContactGroup>| c.and_then(|c| c.crystal_share);
-            cols.push_column("crystal_mean", column(&|c| opt(cr(c).map(|x| x.mean))));
-            cols.push_column("crystal_sem", column(&|c| opt(cr(c).and_then(|x| x.sem))));
-            cols.csv()
-        }
-        Format::Json => {
-            let mut rows = crate::query::json_rows(t);
-            for (v, r) in rows.iter_mut().zip(&t.rows) {
-                v["contacts"] = find(&r.key).map_or(Value::Null, group_json);
-            }
-            let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
-            s.push('\n');
-            s
-        }
+                        .map(|(_, s)| s.mean)
+                }))
+            }),
+        );
+        cols.push_column(
+            format!("side_side_{d}_mean"),
+            column(&|c| opt(c.and_then(|c| at(&c.side_side)))),
+        );
+    }
+    let cr = |c: Option<&ContactGroup>| c.and_then(|c| c.crystal_share);
+    cols.push_column("crystal_mean", column(&|c| opt(cr(c).map(|x| x.mean))));
+    cols.push_column("crystal_sem", column(&|c| opt(cr(c).and_then(|x| x.sem))));
+}
+
+/// `fbpack query`'s JSON rows with each point's stored contacts under `"contacts"`
+/// (null without any).
+pub fn json_rows(rows: &mut [Value], t: &QueryTable, contacts: &[ContactGroup]) {
+    let find = |key: &[Option<f64>]| contacts.iter().find(|c| same_key(&c.key, key));
+    for (v, r) in rows.iter_mut().zip(&t.rows) {
+        v["contacts"] = find(&r.key).map_or(Value::Null, group_json);
     }
 }
 

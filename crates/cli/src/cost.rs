@@ -147,7 +147,7 @@ pub fn render(rep: &CostReport, targets: Option<Targets>) -> String {
                 },
             ]);
         }
-        s.push_str(&crate::query::right_aligned(&t));
+        s.push_str(&t.right_aligned());
         if let Some(t) = targets {
             match cost::recommend(f, t) {
                 Some(r) => {

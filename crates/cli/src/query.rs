@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use fbpack_scheduler::analysis::ContactGroup;
 use fbpack_scheduler::query::{self, Filter, QueryTable, Selection, Stats};
 use fbpack_scheduler::{Param, Store};
 
@@ -94,7 +95,7 @@ pub fn run(a: QueryArgs) -> Result<ExitCode> {
     let gaps = crate::contacts::table_gaps(&a.gaps)?;
     print!(
         "{}",
-        crate::contacts::render_query(&table, &contacts, &gaps, a.format, by.is_none())
+        render_query(&table, &contacts, &gaps, a.format, by.is_none())
     );
     Ok(ExitCode::SUCCESS)
 }
@@ -111,32 +112,47 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
 }
 
-/// Renders a query table. With `hide_constant`, the table format leaves out the
-/// grouping columns that hold one value in every row.
-pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
+/// `fbpack query`'s output with the stored contacts of each grid point
+/// ([`crate::contacts`]): in the table a `⟨z⟩` column per δ of `gaps`, in CSV and JSON
+/// every stored δ. With `hide_constant`, the table leaves out the grouping columns that
+/// hold one value in every row.
+pub fn render_query(
+    t: &QueryTable,
+    contacts: &[ContactGroup],
+    gaps: &[f64],
+    format: Format,
+    hide_constant: bool,
+) -> String {
     match format {
         Format::Table => match table_columns(t, hide_constant) {
             None => NO_ROWS.into(),
-            Some(c) => right_aligned(&c),
+            Some(mut cols) => {
+                crate::contacts::table_columns(&mut cols, t, contacts, gaps);
+                cols.right_aligned()
+            }
         },
-        Format::Csv => csv_columns(t).csv(),
+        Format::Csv => {
+            let mut cols = csv_columns(t);
+            crate::contacts::csv_columns(&mut cols, t, contacts);
+            cols.csv()
+        }
         Format::Json => {
-            let mut s =
-                serde_json::to_string_pretty(&json_rows(t)).expect("plain values serialise");
+            let mut rows = json_rows(t);
+            crate::contacts::json_rows(&mut rows, t, contacts);
+            let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
             s.push('\n');
             s
         }
     }
 }
 
+/// Renders a query table without contacts (`fbpack run`'s summary).
+pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
+    render_query(t, &[], &[], format, hide_constant)
+}
+
 /// What the table format prints when no finished job matches.
 pub const NO_ROWS: &str = "no finished jobs match\n";
-
-/// A query table as text, every column right-aligned.
-pub fn right_aligned(c: &Columns) -> String {
-    let all: Vec<usize> = (0..c.header.len()).collect();
-    c.table(&all)
-}
 
 /// The CSV columns of a query table: the grouping parameters, then the statistics.
 pub fn csv_columns(t: &QueryTable) -> Columns {

@@ -74,6 +74,12 @@ impl Columns {
         plain_table(&header, right, &self.rows, false)
     }
 
+    /// The table with every column right-aligned (numbers), as `query` and `cost` print.
+    pub fn right_aligned(&self) -> String {
+        let all: Vec<usize> = (0..self.header.len()).collect();
+        self.table(&all)
+    }
+
     /// CSV with a header line (cells quoted where they need it).
     pub fn csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
@@ -100,7 +106,8 @@ mod tests {
         c.push_column("z", vec!["6".into()]);
         assert_eq!(c.csv(), "job,host,z\na,\"node 1, rack \"\"x\"\"\",6\nb,,\n");
         let t = c.table(&[2]);
-        assert_eq!(t.lines().next(), Some("job  host                z"));
+        // "node 1, rack \"x\"" is 16 wide: "host", 12 blanks, then the two between columns
+        assert_eq!(t.lines().next(), Some("job  host              z"));
     }
 
     #[test]

@@ -117,6 +117,24 @@ fn compare_names_every_claim_and_says_no_data_where_it_has_none() {
         "{}",
         six[1]
     );
+    // the baseline is the kernel's, and Fig. 4 draws the same number
+    let base = fbpack_kernel::order::random_axes_s(250);
+    let cells: Vec<&str> = six[1].split(" | ").collect();
+    assert_eq!(
+        cells[3],
+        format!("{:.4} ± {:.4} (500 draws)", base.mean, base.sem.unwrap()),
+        "{}",
+        six[1]
+    );
+    ok(
+        &[
+            "plot", "fig4", "--db", "c.sqlite", "--study", "fig2", "--out", "f4.svg",
+        ],
+        dir,
+    );
+    let svg = std::fs::read_to_string(dir.join("f4.svg")).unwrap();
+    let legend = format!("random axes, N = 250 (S = {:.4})", base.mean);
+    assert!(svg.contains(&legend), "{legend} not in Fig. 4");
     for k in [4, 9, 10] {
         for r in rows_of(&md, k) {
             assert!(r.contains("| no data |"), "claim {k}: {r}");
@@ -185,4 +203,26 @@ fn compare_refuses_a_missing_empty_or_unfilled_database_naming_it() {
         !dir.join("missing.sqlite").exists(),
         "compare created the file"
     );
+}
+
+#[test]
+fn compare_help_lists_every_claim_of_the_paper_file_and_an_unknown_paper_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let help = ok(&["compare", "--help"], tmp.path());
+    let paper = fbpack_paper::paper("bargiel2008").unwrap();
+    assert_eq!(paper.claims.len(), 10);
+    for c in &paper.claims {
+        let label = &paper.dataset(&c.datasets[0]).unwrap().label;
+        let line = format!("{}. {}", c.number, c.text_for(label));
+        assert!(help.contains(&line), "{line:?} not in\n{help}");
+    }
+    // each claim's sources, as the file states them
+    assert!(
+        help.contains("from study fig5 (eps=0.1, eps_r=0.02, gamma2!=null)"),
+        "{help}"
+    );
+    let out = fbpack(&["compare", "--paper", "nope"], tmp.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("nope") && err.contains("bargiel2008"), "{err}");
 }

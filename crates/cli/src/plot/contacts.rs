@@ -11,8 +11,8 @@ use fbpack_scheduler::analysis::{query_contacts, ContactGroup};
 use fbpack_scheduler::query::{query, Selection, Stats};
 use fbpack_scheduler::Store;
 
+use super::args::PlotArgs;
 use super::draw::draw;
-use super::PlotArgs;
 use crate::analyze::gap_text;
 use crate::contacts::{same_key, table_gaps};
 use crate::study::resolve_study;

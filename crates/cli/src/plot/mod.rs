@@ -3,108 +3,23 @@
 //! data come from `fbpack_paper::figures` ([`cost`] and [`contacts`] make fbpack's own);
 //! [`input`] reads `--rows` files; [`draw`] draws with plotters.
 
+mod args;
 pub mod contacts;
 pub mod cost;
 pub mod draw;
 pub mod input;
 
-use std::path::{Path, PathBuf};
+pub use args::{PlotArgs, PlotWhat};
+
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use clap::{Args, ValueEnum};
-use fbpack_paper::figures::{rows_of, Figure, PaperFigure, Row, FIGURE_BY};
+use fbpack_paper::figures::{rows_of, Row, FIGURE_BY};
 use fbpack_scheduler::query::{query, Selection};
 use fbpack_scheduler::Store;
 
 use crate::study::resolve_study;
-
-/// What `fbpack plot` draws.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PlotWhat {
-    /// φ against γ for several (ε, ε_r) (Fig. 2 of the paper).
-    Fig2,
-    /// φ against γ up to γ = 80, with φ = 4.5/γ (Fig. 3).
-    Fig3,
-    /// S against γ (Fig. 4).
-    Fig4,
-    /// Bidisperse mixtures (Fig. 5).
-    Fig5,
-    /// Error of one packing's φ against its CPU seconds, the front marked (see `fbpack
-    /// cost`); needs --db.
-    Cost,
-    /// Mean contact number <z> against γ (stored analyses, one series per --gap), and,
-    /// where the study has rods with γ >= 5, φ·γ against <c>/2 beside the random contact
-    /// equation into OUT-rce.EXT; needs --db.
-    Contacts,
-}
-
-impl PlotWhat {
-    fn paper(self) -> Option<PaperFigure> {
-        match self {
-            PlotWhat::Fig2 => Some(PaperFigure::Fig2),
-            PlotWhat::Fig3 => Some(PaperFigure::Fig3),
-            PlotWhat::Fig4 => Some(PaperFigure::Fig4),
-            PlotWhat::Fig5 => Some(PaperFigure::Fig5),
-            PlotWhat::Cost | PlotWhat::Contacts => None,
-        }
-    }
-}
-
-/// Flags of `fbpack plot`.
-#[derive(Args, Debug)]
-pub struct PlotArgs {
-    /// Which figure: one of the paper's, or `cost`.
-    #[arg(value_enum)]
-    pub figure: PlotWhat,
-    /// Output file: .svg or .png.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Aggregated rows (one per grid point) as a JSON array or a CSV file with a header:
-    /// gamma1, gamma2, x1, eps, eps_r, n, phi_mean, phi_stderr, s_mean, s_stderr, count. The
-    /// output of `fbpack query --by gamma1,gamma2,x1,eps,eps_r,n --format json|csv` works.
-    #[arg(long)]
-    pub rows: Option<PathBuf>,
-    /// Results database to read the rows from (instead of --rows).
-    #[arg(long, conflicts_with = "rows")]
-    pub db: Option<PathBuf>,
-    /// Study (sweep name) in the database; default: the figure's own (fig2 … fig5,
-    /// accuracy for cost), or the database's only study when it has just one. A point
-    /// the study holds at several n_tau or eta0 is drawn at the one with the most seeds.
-    #[arg(long)]
-    pub study: Option<String>,
-    /// Logarithmic gamma axis (points at gamma = 0 are then left out).
-    #[arg(long)]
-    pub log_x: bool,
-    /// Replace the figure's caption.
-    #[arg(long)]
-    pub title: Option<String>,
-    /// Image size in pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "900x650", value_parser = parse_size)]
-    pub size: (u32, u32),
-    /// plot contacts: the stored gap tolerances delta to draw <z> at (1e-4, 1e-3, 1e-2,
-    /// 3e-2, 1e-1); repeat for several [default: 1e-3, 1e-2, 3e-2, 1e-1].
-    #[arg(long = "gap", value_name = "DELTA", allow_hyphen_values = true)]
-    pub gaps: Vec<f64>,
-}
-
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("{s:?} is not WIDTHxHEIGHT"))?;
-    let w: u32 = w
-        .trim()
-        .parse()
-        .map_err(|_| format!("width {w:?} is not a whole number"))?;
-    let h: u32 = h
-        .trim()
-        .parse()
-        .map_err(|_| format!("height {h:?} is not a whole number"))?;
-    if !(100..=10_000).contains(&w) || !(100..=10_000).contains(&h) {
-        return Err(format!("{w}x{h}: each side must be 100 to 10000 pixels"));
-    }
-    Ok((w, h))
-}
 
 /// The rows of study `study`, read from the results database: mean and standard error
 /// of φ and S per (γ1, γ2, x1, ε, ε_r, N), seeds folded; where the study holds several
@@ -134,20 +49,6 @@ pub fn rows_from_store(store: &Store, study: &str) -> Result<Vec<Row>> {
 
 fn open(db: &Path) -> Result<Store> {
     Store::open_existing(db).with_context(|| format!("opening {}", db.display()))
-}
-
-impl PlotArgs {
-    /// Applies the flags that shape every figure: the size; on the `main` figure also a
-    /// logarithmic abscissa and the caption.
-    pub fn style(&self, fig: &mut Figure, main: bool) {
-        fig.size = self.size;
-        if main {
-            fig.log_x |= self.log_x;
-            if let Some(t) = &self.title {
-                fig.title = t.clone();
-            }
-        }
-    }
 }
 
 /// Runs `fbpack plot`.

@@ -463,3 +463,114 @@ fn missing_data_says_no_data_and_names_the_study() {
     // 7 says it has no data rather than comparing with a missing row 6
     assert_eq!(rows_of(&rep, 7).len(), 1);
 }
+
+/// A new claim is a few lines of data: appended to the paper's file, it is measured with
+/// no change of code.
+#[test]
+fn a_claim_added_to_the_file_is_measured() {
+    let text = format!(
+        "{}\n{}",
+        include_str!("../../../data/bargiel2008.toml"),
+        r#"
+[[claim]]
+number = 11
+text = "φ(γ = 1) ≈ 0.68 ({label})"
+datasets = ["rotation"]
+statistic = "at_point"
+quantity = "phi"
+at = [1.0]
+test = "near"
+value = 0.68
+
+[[claim]]
+number = 12
+text = "S at γ = 2 below 0.05 ({label})"
+datasets = ["rotation"]
+statistic = "at_point"
+quantity = "s"
+at = [2.0]
+test = "below"
+value = 0.05
+"#
+    );
+    let paper = crate::claims::Paper::parse(&text).unwrap();
+    let rot = [
+        empty(study("fig2"), "fig2"),
+        ds(study("fig2"), "fig2", &parabola(0.4)),
+        empty(study("fig2"), "fig2"),
+    ];
+    let inp = inputs(
+        empty(study("fig3"), "fig3"),
+        empty(study("fig3"), "fig3"),
+        rot,
+        empty(study("fig5"), "fig5"),
+    );
+    let rep = super::assess(&paper, &inp);
+    // φ(1) = 0.70 − 0.36 = 0.34 ± 0.001: 0.34 below 0.68, 340 se
+    let r11 = rows_of(&rep, 11);
+    assert_eq!(r11.len(), 1);
+    assert_eq!(r11[0].what, "φ(γ = 1) ≈ 0.68 (ε = 0.1, ε_r = 0.02)");
+    assert_eq!(r11[0].paper, "0.68");
+    assert!(close(r11[0].value.unwrap().value, 0.34));
+    assert_eq!(r11[0].fbpack, "0.3400 ± 0.0010");
+    assert_eq!(r11[0].difference, "-0.3400 ± 0.0010");
+    assert_eq!(r11[0].verdict, "outside (340.0 se)");
+    assert_eq!(r11[0].data, "study fig2, N 2000, n_tau 100000, 10 seeds");
+    // S(2) = 0.012 ± 0.001: 0.014 < 0.05
+    let r12 = rows_of(&rep, 12)[0];
+    assert_eq!(r12.paper, "< 0.05");
+    assert_eq!(r12.verdict, "holds: S + 2 se = 0.0140 < 0.05");
+    // the ten claims before them are untouched
+    assert_eq!(rows_of(&rep, 1).len(), 1);
+}
+
+/// A second paper is a second file: its own datasets, claims and notes.
+#[test]
+fn a_second_paper_has_its_own_datasets_claims_and_notes() {
+    let paper = crate::claims::Paper::parse(
+        r#"
+id = "other"
+citation = "Someone, 2030"
+notes = ["φ of spheres only."]
+[[dataset]]
+name = "spheres"
+label = "spheres"
+studies = ["balls"]
+where = ["gamma1=0"]
+[[claim]]
+number = 1
+text = "RCP of {label}"
+datasets = ["spheres"]
+statistic = "max"
+quantity = "phi"
+test = "near"
+value = 0.64
+"#,
+    )
+    .unwrap();
+    let inp: Inputs = vec![(
+        "spheres".into(),
+        ds(study("balls"), "balls", &[(0.0, None, 0.641, 0.001, None)]),
+    )];
+    let rep = super::assess(&paper, &inp);
+    assert_eq!(rep.notes, vec!["φ of spheres only.".to_string()]);
+    assert_eq!(rep.rows.len(), 1);
+    let r = &rep.rows[0];
+    assert_eq!(r.what, "RCP of spheres");
+    assert_eq!(r.fbpack, "0.6410 ± 0.0010 (γ1 = 0; the only γ1 measured)");
+    assert_eq!(r.verdict, "within 1 se");
+    assert!(
+        r.data.starts_with("study balls, N 2000, n_tau 100000"),
+        "{}",
+        r.data
+    );
+    // no data: the study that would provide it is named
+    let none: Inputs = vec![("spheres".into(), empty(Source::AllJobs, "balls"))];
+    let rep = super::assess(&paper, &none);
+    assert_eq!(rep.rows[0].fbpack, "no data");
+    assert!(
+        rep.rows[0].data.contains("sweeps/balls.toml"),
+        "{}",
+        rep.rows[0].data
+    );
+}
