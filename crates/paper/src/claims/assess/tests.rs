@@ -550,14 +550,14 @@ value = 0.64
     .unwrap();
     let inp: Inputs = vec![(
         "spheres".into(),
-        ds(study("balls"), "balls", &[(0.0, None, 0.641, 0.001, None)]),
+        ds(study("balls"), "balls", &[(0.0, None, 0.6405, 0.001, None)]),
     )];
     let rep = super::assess(&paper, &inp);
     assert_eq!(rep.notes, vec!["φ of spheres only.".to_string()]);
     assert_eq!(rep.rows.len(), 1);
     let r = &rep.rows[0];
     assert_eq!(r.what, "RCP of spheres");
-    assert_eq!(r.fbpack, "0.6410 ± 0.0010 (γ1 = 0; the only γ1 measured)");
+    assert_eq!(r.fbpack, "0.6405 ± 0.0010 (γ1 = 0; the only γ1 measured)");
     assert_eq!(r.verdict, "within 1 se");
     assert!(
         r.data.starts_with("study balls, N 2000, n_tau 100000"),
