@@ -5,8 +5,11 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use fbpack_scheduler::analysis::ContactGroup;
 use fbpack_scheduler::query::{self, Filter, QueryTable, Selection, Stats};
 use fbpack_scheduler::{Param, Store};
+
+use crate::table::Columns;
 
 /// Output formats of `query` and `export`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -92,7 +95,7 @@ pub fn run(a: QueryArgs) -> Result<ExitCode> {
     let gaps = crate::contacts::table_gaps(&a.gaps)?;
     print!(
         "{}",
-        crate::contacts::render_query(&table, &contacts, &gaps, a.format, by.is_none())
+        render_query(&table, &contacts, &gaps, a.format, by.is_none())
     );
     Ok(ExitCode::SUCCESS)
 }
@@ -109,86 +112,33 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
 }
 
-/// Renders a query table. With `hide_constant`, the table format leaves out the
-/// grouping columns that hold one value in every row.
-pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
+/// `fbpack query`'s output with the stored contacts of each grid point
+/// ([`crate::contacts`]): in the table a `⟨z⟩` column per δ of `gaps`, in CSV and JSON
+/// every stored δ. With `hide_constant`, the table leaves out the grouping columns that
+/// hold one value in every row.
+pub fn render_query(
+    t: &QueryTable,
+    contacts: &[ContactGroup],
+    gaps: &[f64],
+    format: Format,
+    hide_constant: bool,
+) -> String {
     match format {
-        Format::Table => render_table(t, hide_constant),
-        Format::Csv => {
-            let mut s = String::new();
-            let mut head: Vec<String> = t.by.iter().map(|p| p.name().to_string()).collect();
-            head.extend(
-                [
-                    "count",
-                    "phi_mean",
-                    "phi_std",
-                    "phi_sem",
-                    "s_mean",
-                    "s_std",
-                    "s_sem",
-                    "iterations_mean",
-                    "cpu_seconds_mean",
-                ]
-                .map(String::from),
-            );
-            s.push_str(&head.join(","));
-            s.push('\n');
-            for r in &t.rows {
-                let mut cells: Vec<String> =
-                    t.by.iter()
-                        .zip(&r.key)
-                        .map(|(p, v)| {
-                            if v.is_none() {
-                                String::new()
-                            } else {
-                                key_text(*p, *v)
-                            }
-                        })
-                        .collect();
-                cells.push(r.count.to_string());
-                cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
-                let s3 = r
-                    .nematic_s
-                    .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
-                cells.extend(s3.map(opt));
-                cells.push(format!("{}", r.iterations_mean));
-                cells.push(format!("{}", r.cpu_seconds_mean));
-                s.push_str(&cells.join(","));
-                s.push('\n');
+        Format::Table => match table_columns(t, hide_constant) {
+            None => NO_ROWS.into(),
+            Some(mut cols) => {
+                crate::contacts::table_columns(&mut cols, t, contacts, gaps);
+                cols.right_aligned()
             }
-            s
+        },
+        Format::Csv => {
+            let mut cols = csv_columns(t);
+            crate::contacts::csv_columns(&mut cols, t, contacts);
+            cols.csv()
         }
         Format::Json => {
-            let stats = |st: Option<Stats>| {
-                st.map_or(serde_json::Value::Null, |st| serde_json::json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}))
-            };
-            let rows: Vec<serde_json::Value> = t
-                .rows
-                .iter()
-                .map(|r| {
-                    let mut o = serde_json::Map::new();
-                    for (p, v) in t.by.iter().zip(&r.key) {
-                        let val = match v {
-                            None => serde_json::Value::Null,
-                            Some(x) if p.is_integer() => serde_json::json!(*x as i64),
-                            Some(x) => serde_json::json!(x),
-                        };
-                        o.insert(p.name().to_string(), val);
-                    }
-                    o.insert("count".into(), serde_json::json!(r.count));
-                    o.insert("phi".into(), stats(Some(r.phi)));
-                    o.insert("s".into(), stats(r.nematic_s));
-                    o.insert(
-                        "iterations_mean".into(),
-                        serde_json::json!(r.iterations_mean),
-                    );
-                    o.insert(
-                        "cpu_seconds_mean".into(),
-                        serde_json::json!(r.cpu_seconds_mean),
-                    );
-                    serde_json::Value::Object(o)
-                })
-                .collect();
+            let mut rows = json_rows(t);
+            crate::contacts::json_rows(&mut rows, t, contacts);
             let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
             s.push('\n');
             s
@@ -196,9 +146,90 @@ pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
     }
 }
 
-fn render_table(t: &QueryTable, hide_constant: bool) -> String {
+/// Renders a query table without contacts (`fbpack run`'s summary).
+pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
+    render_query(t, &[], &[], format, hide_constant)
+}
+
+/// What the table format prints when no finished job matches.
+pub const NO_ROWS: &str = "no finished jobs match\n";
+
+/// The CSV columns of a query table: the grouping parameters, then the statistics.
+pub fn csv_columns(t: &QueryTable) -> Columns {
+    let mut c = Columns::new(t.by.iter().map(|p| p.name()).chain([
+        "count",
+        "phi_mean",
+        "phi_std",
+        "phi_sem",
+        "s_mean",
+        "s_std",
+        "s_sem",
+        "iterations_mean",
+        "cpu_seconds_mean",
+    ]));
+    for r in &t.rows {
+        let mut cells: Vec<String> =
+            t.by.iter()
+                .zip(&r.key)
+                .map(|(p, v)| {
+                    if v.is_none() {
+                        String::new()
+                    } else {
+                        key_text(*p, *v)
+                    }
+                })
+                .collect();
+        cells.push(r.count.to_string());
+        cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
+        let s3 = r
+            .nematic_s
+            .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
+        cells.extend(s3.map(opt));
+        cells.push(format!("{}", r.iterations_mean));
+        cells.push(format!("{}", r.cpu_seconds_mean));
+        c.rows.push(cells);
+    }
+    c
+}
+
+/// The JSON objects of a query table, one per row.
+pub fn json_rows(t: &QueryTable) -> Vec<serde_json::Value> {
+    let stats = |st: Option<Stats>| {
+        st.map_or(serde_json::Value::Null, |st| serde_json::json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}))
+    };
+    t.rows
+        .iter()
+        .map(|r| {
+            let mut o = serde_json::Map::new();
+            for (p, v) in t.by.iter().zip(&r.key) {
+                let val = match v {
+                    None => serde_json::Value::Null,
+                    Some(x) if p.is_integer() => serde_json::json!(*x as i64),
+                    Some(x) => serde_json::json!(x),
+                };
+                o.insert(p.name().to_string(), val);
+            }
+            o.insert("count".into(), serde_json::json!(r.count));
+            o.insert("phi".into(), stats(Some(r.phi)));
+            o.insert("s".into(), stats(r.nematic_s));
+            o.insert(
+                "iterations_mean".into(),
+                serde_json::json!(r.iterations_mean),
+            );
+            o.insert(
+                "cpu_seconds_mean".into(),
+                serde_json::json!(r.cpu_seconds_mean),
+            );
+            serde_json::Value::Object(o)
+        })
+        .collect()
+}
+
+/// The columns of the table format (`None`: no rows). With `hide_constant`, the
+/// grouping columns that hold one value in every row are left out.
+pub fn table_columns(t: &QueryTable, hide_constant: bool) -> Option<Columns> {
     if t.rows.is_empty() {
-        return "no finished jobs match\n".into();
+        return None;
     }
     let shown: Vec<usize> = (0..t.by.len())
         .filter(|&i| {
@@ -215,20 +246,15 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
             None => format!("{:.digits$}", st.mean),
         },
     };
-    let mut head: Vec<String> = shown.iter().map(|&i| t.by[i].name().to_string()).collect();
-    head.extend(
-        [
-            "count",
-            "phi (mean ± sem)",
-            "phi std",
-            "S (mean ± sem)",
-            "S std",
-            "iterations",
-            "cpu s",
-        ]
-        .map(String::from),
-    );
-    let mut rows = vec![head];
+    let mut c = Columns::new(shown.iter().map(|&i| t.by[i].name()).chain([
+        "count",
+        "phi (mean ± sem)",
+        "phi std",
+        "S (mean ± sem)",
+        "S std",
+        "iterations",
+        "cpu s",
+    ]));
     for r in &t.rows {
         let mut cells: Vec<String> = shown.iter().map(|&i| key_text(t.by[i], r.key[i])).collect();
         cells.push(r.count.to_string());
@@ -242,20 +268,7 @@ fn render_table(t: &QueryTable, hide_constant: bool) -> String {
         );
         cells.push(format!("{:.0}", r.iterations_mean));
         cells.push(format!("{:.3}", r.cpu_seconds_mean));
-        rows.push(cells);
+        c.rows.push(cells);
     }
-    let widths: Vec<usize> = (0..rows[0].len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
-        .collect();
-    let mut s = String::new();
-    for r in &rows {
-        let line: Vec<String> = r
-            .iter()
-            .zip(&widths)
-            .map(|(c, w)| format!("{c:>w$}"))
-            .collect();
-        s.push_str(line.join("  ").trim_end());
-        s.push('\n');
-    }
-    s
+    Some(c)
 }
