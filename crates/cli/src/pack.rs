@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use fbpack_kernel::scene::defaults;
 use fbpack_kernel::{Growth, Packer, Packing, Params, RunState};
 
 /// Flags of `fbpack pack`.
@@ -26,18 +27,18 @@ pub struct PackArgs {
     /// Number fraction of species 1 in a mixture (with --gamma2), in [0, 1] (0: species 2
     /// only, 1: species 1 only); strictly between, round(x1 * n) must leave both species a
     /// particle.
-    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = defaults::X1, allow_hyphen_values = true)]
     pub x1: f64,
     /// Translation factor epsilon (eq. 1), in (0, 0.5]: above 0.5 the pushes overshoot and
     /// the packings fall apart.
-    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = defaults::EPS, allow_hyphen_values = true)]
     pub eps: f64,
     /// Rotation factor epsilon_r (eq. 11), in [0, 1] (0: no rotation).
-    #[arg(long = "eps-r", default_value_t = 0.02, allow_hyphen_values = true)]
+    #[arg(long = "eps-r", default_value_t = defaults::EPS_R, allow_hyphen_values = true)]
     pub eps_r: f64,
     /// Contraction parameter N_tau, in [100, 1e9]: the first step is 1/(2 N_tau); larger
     /// is slower and denser.
-    #[arg(long = "n-tau", default_value_t = 10000.0, allow_hyphen_values = true)]
+    #[arg(long = "n-tau", default_value_t = defaults::N_TAU, allow_hyphen_values = true)]
     pub n_tau: f64,
     /// Nominal (initial) density eta_0, in (0, 1], dense enough that the start overlaps
     /// (see docs/PARAMETERS.md): at least the density a random packing of the scene
@@ -54,15 +55,15 @@ pub struct PackArgs {
     #[arg(long = "max-iter")]
     pub max_iter: Option<u64>,
     /// Growth phase for rods: first growth factor g_0, in [0, 1] (0: no growth phase).
-    #[arg(long = "growth-g0", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long = "growth-g0", default_value_t = defaults::GROWTH_G0, allow_hyphen_values = true)]
     pub growth_g0: f64,
     /// Growth phase: iterations allowed to one growth attempt, an integer in [1, 1000000].
-    #[arg(long = "growth-iter", default_value_t = 200)]
+    #[arg(long = "growth-iter", default_value_t = defaults::GROWTH_ITER)]
     pub growth_iter: u64,
     /// Growth phase: stop when the growth factor falls below this, in (0, 1].
     #[arg(
         long = "growth-tol",
-        default_value_t = 1e-4,
+        default_value_t = defaults::GROWTH_TOL,
         allow_hyphen_values = true
     )]
     pub growth_tol: f64,

@@ -62,9 +62,9 @@ impl Growth {
 impl Default for Growth {
     fn default() -> Self {
         Growth {
-            g0: 0.0,
-            max_iter: 200,
-            tol: 1e-4,
+            g0: defaults::GROWTH_G0,
+            max_iter: defaults::GROWTH_ITER,
+            tol: defaults::GROWTH_TOL,
         }
     }
 }
@@ -98,19 +98,43 @@ pub struct Params {
 /// Default nominal density `η_0` where eq. (17) allows it.
 pub const DEFAULT_ETA0: f64 = 0.8;
 
+/// The defaults of every parameter, defined once: [`Params::with_species`], the sweep
+/// files' absent keys (scheduler `grid.rs`) and `fbpack pack`'s flags all take them from
+/// here.
+pub mod defaults {
+    /// Translation factor ε.
+    pub const EPS: f64 = 0.1;
+    /// Rotation factor ε_r.
+    pub const EPS_R: f64 = 0.02;
+    /// Contraction parameter N_τ.
+    pub const N_TAU: f64 = 1e4;
+    /// Nominal initial density η_0 (where eq. 17 allows it).
+    pub const ETA0: f64 = super::DEFAULT_ETA0;
+    /// Number fraction of species 1 in a mixture.
+    pub const X1: f64 = 0.5;
+    /// Growth phase: first factor (0: off).
+    pub const GROWTH_G0: f64 = 0.0;
+    /// Growth phase: iterations per attempt.
+    pub const GROWTH_ITER: u64 = 200;
+    /// Growth phase: stop below this factor.
+    pub const GROWTH_TOL: f64 = 1e-4;
+    /// A history point every this many iterations.
+    pub const HISTORY_STRIDE: u64 = 50;
+}
+
 impl Params {
     /// Defaults of everything but the particles: `η_0 = 0.8`, `ε = 0.1`, `ε_r = 0.02`,
     /// `N_τ = 10⁴`, no growth phase.
     pub fn with_species(species: Vec<Species>) -> Params {
         Params {
             species,
-            eta0: DEFAULT_ETA0,
-            eps: 0.1,
-            eps_r: 0.02,
-            n_tau: 1e4,
+            eta0: defaults::ETA0,
+            eps: defaults::EPS,
+            eps_r: defaults::EPS_R,
+            n_tau: defaults::N_TAU,
             max_iter: 0,
             growth: Growth::default(),
-            history_stride: 50,
+            history_stride: defaults::HISTORY_STRIDE,
             x1: None,
         }
         .with_default_max_iter()

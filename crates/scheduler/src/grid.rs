@@ -11,6 +11,7 @@
 
 use std::collections::{BTreeMap, HashSet};
 
+use fbpack_kernel::scene::defaults;
 use fbpack_kernel::{ParamError, Params};
 
 use crate::job::{JobParams, JobSpec, CANONICAL_FORMAT, HISTORY_STRIDE};
@@ -120,10 +121,10 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
                 why: "x1 (the number fraction of species 1) is meaningful only with gamma2",
             })
         }
-        (_, Some(_)) => Some(float(pt, Param::X1, 0.5)),
+        (_, Some(_)) => Some(float(pt, Param::X1, defaults::X1)),
         (None, None) => None,
     };
-    let n_tau = float(pt, Param::NTau, 1e4);
+    let n_tau = float(pt, Param::NTau, defaults::N_TAU);
     let eta0_given = match pt.get(&Param::Eta0) {
         Some((Value::Float(x), _)) => Some(*x),
         _ => None,
@@ -132,8 +133,13 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
         Some(n) => n,
         None => {
             // the number fractions are what matter to eq. (17): take them at N = 2000
-            let species =
-                kernel_params(AUTO_N_MIN as usize, gamma1, gamma2, x1.unwrap_or(0.5)).species;
+            let species = kernel_params(
+                AUTO_N_MIN as usize,
+                gamma1,
+                gamma2,
+                x1.unwrap_or(defaults::X1),
+            )
+            .species;
             let eta = eta0_given.unwrap_or(fbpack_kernel::scene::DEFAULT_ETA0);
             let (_, min_n) = fbpack_kernel::min_n_eq17(&species, eta);
             (min_n as u64).max(AUTO_N_MIN)
@@ -145,19 +151,19 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
         gamma1,
         gamma2,
         x1,
-        eps: float(pt, Param::Eps, 0.1),
-        eps_r: float(pt, Param::EpsR, 0.02),
+        eps: float(pt, Param::Eps, defaults::EPS),
+        eps_r: float(pt, Param::EpsR, defaults::EPS_R),
         n_tau,
         eta0: 0.0,
         max_iter: int(pt, Param::MaxIter)
             .unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(n_tau)),
-        growth_g0: float(pt, Param::GrowthG0, 0.0),
-        growth_iter: int(pt, Param::GrowthIter).unwrap_or(200),
-        growth_tol: float(pt, Param::GrowthTol, 1e-4),
+        growth_g0: float(pt, Param::GrowthG0, defaults::GROWTH_G0),
+        growth_iter: int(pt, Param::GrowthIter).unwrap_or(defaults::GROWTH_ITER),
+        growth_tol: float(pt, Param::GrowthTol, defaults::GROWTH_TOL),
         history_stride: HISTORY_STRIDE,
         seed: int(pt, Param::Seed).unwrap_or(0),
     };
-    let species = kernel_params(n as usize, gamma1, gamma2, x1.unwrap_or(0.5)).species;
+    let species = kernel_params(n as usize, gamma1, gamma2, x1.unwrap_or(defaults::X1)).species;
     params.eta0 = eta0_given.unwrap_or_else(|| fbpack_kernel::auto_eta0(&species));
     if int(pt, Param::N).is_none() {
         // rounding x1·N may shift the fractions a little: step N up until eq. (17) holds

@@ -12,7 +12,7 @@ use sha2::{Digest, Sha256};
 pub const CANONICAL_FORMAT: u32 = 1;
 
 /// History stride every job uses (a point every this many iterations).
-pub const HISTORY_STRIDE: u64 = 50;
+pub const HISTORY_STRIDE: u64 = fbpack_kernel::scene::defaults::HISTORY_STRIDE;
 
 /// Every parameter of one packing, resolved to numbers (no "auto" left).
 ///

@@ -23,6 +23,13 @@ use crate::job::{setting_key, JobParams, JobSpec};
 use crate::sweep::{Param, Study};
 
 /// The schema migrations, in order. Never remove or edit an entry: append.
+///
+/// They are applied by [`Store::migrate`], not by the `rusqlite_migration` crate: several
+/// runners open one database at once, so the migration takes SQLite's exclusive lock
+/// *before* it reads `user_version`, and applies every missing step inside that one
+/// transaction. The crate opens its own transaction inside `to_latest`, which cannot be
+/// nested in ours, so two runners starting together could both read the old version.
+/// The hand-rolled loop is 40 lines and keeps the crate's `user_version` convention.
 pub const MIGRATIONS: &[(&str, &str)] = &[
     (
         "0001_init",
