@@ -75,6 +75,14 @@ pub struct PackArgs {
     /// Check the final packing for overlaps over all N(N-1)/2 pairs (slow for large N).
     #[arg(long)]
     pub check: bool,
+    /// Threads inside each iteration, an integer >= 1. The packing is bit-identical for
+    /// any number; cpu_seconds sums the CPU time of all threads.
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// Re-sort the particles' storage along a space-filling curve every this many
+    /// iterations (0: never). Changes the speed, never the packing.
+    #[arg(long = "sort-period", default_value_t = fbpack_kernel::fb::DEFAULT_SORT_PERIOD)]
+    pub sort_period: u64,
 }
 
 /// Parameters from the flags.
@@ -110,6 +118,8 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     let start = cpu_time::ProcessTime::now();
     let wall = std::time::Instant::now();
     let mut packer = Packer::new(scene, a.seed);
+    packer.set_threads(a.threads.max(1));
+    packer.set_sort_period(a.sort_period);
     let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let progress = loop {
         let pr = packer.step(500);

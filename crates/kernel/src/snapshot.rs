@@ -6,7 +6,18 @@
 //! never changes a result. How to encode it is the caller's business; with the `serde`
 //! feature it derives `Serialize`/`Deserialize` (use a format that keeps every f64 bit).
 
-use crate::fb::HistoryPoint;
+/// One point of the convergence history.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct HistoryPoint {
+    /// Iteration number.
+    pub iteration: u64,
+    /// Nominal density `η_nom` (outer scale).
+    pub eta_nom: f64,
+    /// Actual density `η_act` (inner scale, overlap-free).
+    pub eta_act: f64,
+}
+
 
 /// The snapshot layout version.
 pub const SNAPSHOT_VERSION: u32 = 1;

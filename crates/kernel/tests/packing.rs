@@ -369,3 +369,64 @@ fn threads_inside_an_iteration_are_bit_identical_to_one() {
         }
     }
 }
+
+/// The storage order changes nothing: packing with the spatial re-sort off, at every
+/// list rebuild, and at two periods (on one thread and two) gives the same bits, the
+/// same snapshots mid-run (in the original order), and a snapshot of a sorted run
+/// resumes under another period to the same packing.
+#[test]
+fn storage_order_and_sort_period_change_no_result() {
+    let mut poly = Params::with_species(vec![
+        fbpack_kernel::Species {
+            count: 200,
+            gamma: 0.0,
+            diameter: 1.0,
+        },
+        fbpack_kernel::Species {
+            count: 200,
+            gamma: 0.0,
+            diameter: 1.6,
+        },
+    ]);
+    poly.n_tau = 1000.0;
+    let mut grow = quick(400, 3.0);
+    grow.growth = fbpack_kernel::Growth {
+        g0: 0.01,
+        max_iter: 50,
+        tol: 1e-3,
+    };
+    let mut mix = Params::bidisperse_equal_volume(400, 0.0, 1.5, 0.5);
+    mix.n_tau = 1000.0;
+    let mut fast = quick(1500, 0.0);
+    fast.eps = 0.4;
+    let cases = [quick(1500, 0.0), poly, quick(600, 0.4), grow, mix, fast];
+    for (k, p) in cases.into_iter().enumerate() {
+        let scene = p.validate().unwrap();
+        let run = |period: u64, threads: usize, snap_at: u64| {
+            let mut packer = Packer::new(scene.clone(), 5);
+            packer.set_sort_period(period);
+            packer.set_threads(threads);
+            packer.step(snap_at);
+            let snap = packer.snapshot();
+            packer.run_to_end();
+            (packer.packing().expect("converged"), snap)
+        };
+        let (off, snap_off) = run(0, 1, 40);
+        let species: Vec<usize> = off.particles.iter().map(|q| q.species).collect();
+        let lengths: Vec<u64> = off.particles.iter().map(|q| q.length.to_bits()).collect();
+        for (period, threads) in [(1, 1), (7, 1), (50, 2), (1, 2)] {
+            let (on, snap_on) = run(period, threads, 40);
+            assert_eq!(bits(&on), bits(&off), "case {k}, period {period}, {threads} threads");
+            assert_eq!(on.history, off.history, "case {k}");
+            assert!(snap_on.bit_identical(&snap_off), "case {k}, period {period}: snapshot");
+            let sp: Vec<usize> = on.particles.iter().map(|q| q.species).collect();
+            let ln: Vec<u64> = on.particles.iter().map(|q| q.length.to_bits()).collect();
+            assert_eq!((sp, ln), (species.clone(), lengths.clone()), "case {k}: order");
+            // Resume the sorted run's snapshot under another period.
+            let mut resumed = Packer::from_snapshot(scene.clone(), &snap_on).expect("restore");
+            resumed.set_sort_period(period + 3);
+            resumed.run_to_end();
+            assert_eq!(bits(&resumed.packing().unwrap()), bits(&off), "case {k}: resumed");
+        }
+    }
+}

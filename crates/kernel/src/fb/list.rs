@@ -1,0 +1,335 @@
+//! The packer's neighbour list: for every stored particle, all its partners within
+//! contact + skin, in increasing *original* index, in chunks of consecutive particles.
+//!
+//! Each particle gathers its own forces from its own entries (so chunks of particles
+//! are independent work for threads, and every particle adds its contributions in the
+//! one order fixed by the original indices). Each pair is listed twice, once per
+//! particle. The build samples each shaft every diameter (see [`crate::cells`] for the
+//! argument), sorts the samples into cells of edge `d_max + skin + 2 e_max`, and
+//! collects a particle's partners from the 27 cells around each of its samples. The
+//! chunks keep their buffers between builds: no allocation once they have grown.
+//!
+//! The list is valid while every shaft has moved less than `skin / 2` since the build
+//! and the scale has not grown. It holds every pair within contact + skin, and only
+//! overlapping pairs contribute, so which extra pairs it holds, and when it is rebuilt,
+//! changes the cost and never a result.
+
+use nalgebra::Vector3;
+
+use super::root::Candidate;
+use crate::distance::shaft_shaft;
+use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
+
+/// Particles per chunk: at least 64 and at most 4096, about a sixteenth of the scene
+/// (so small scenes still split into several chunks). Not a result-changing choice.
+pub(super) fn chunk_len(n: usize) -> usize {
+    n.div_ceil(16).clamp(64, 4096)
+}
+
+/// The list entries of particles `begin..end`, and the scratch of the work on them.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Chunk {
+    pub begin: usize,
+    pub end: usize,
+    /// Entries of particle `begin + k`: `nbr[offs[k]..offs[k + 1]]`.
+    pub offs: Vec<u32>,
+    /// Partners (storage indices), by increasing original index per particle.
+    pub nbr: Vec<u32>,
+    /// Build scratch: candidate partners keyed by original index.
+    cand: Vec<u64>,
+    /// Build scratch: cells to visit.
+    cells: Vec<u32>,
+    /// Iteration scratch: the chunk's overlapping rod pairs for the ρ_in search.
+    pub cands: Vec<Candidate>,
+    /// Iteration result: the smallest contact scale found (spheres) and whether any
+    /// pair overlaps.
+    pub rho_min: f64,
+    pub any: bool,
+}
+
+/// The positions, axes and sizes a build or validity check reads (storage order).
+pub(super) struct ListGeometry<'a> {
+    pub box_len: f64,
+    pub pos: &'a [Vector3<f64>],
+    pub axis: &'a [Vector3<f64>],
+    pub diam: &'a [f64],
+    pub len: &'a [f64],
+    pub orig: &'a [u32],
+    pub d_max: f64,
+    pub l_max: f64,
+}
+
+/// A chunked, full neighbour list.
+#[derive(Clone, Debug, Default)]
+pub(super) struct NeighbourList {
+    pub chunks: Vec<Chunk>,
+    pub chunk: usize,
+    ref_pos: Vec<Vector3<f64>>,
+    ref_axis: Vec<Vector3<f64>>,
+    ref_scale: f64,
+    skin: f64,
+    builds: u64,
+    cell_start: Vec<u32>,
+    cell_fill: Vec<u32>,
+    items: Vec<u32>,
+    sample_cell: Vec<u32>,
+    sample_start: Vec<u32>,
+}
+
+impl NeighbourList {
+    /// An empty list that must be built before use.
+    pub fn new() -> Self {
+        NeighbourList {
+            ref_scale: f64::NEG_INFINITY,
+            ..Default::default()
+        }
+    }
+
+    /// Number of builds so far.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Entries (twice the pairs).
+    pub fn entries(&self) -> usize {
+        self.chunks.iter().map(|c| c.nbr.len()).sum()
+    }
+
+    /// Forgets the list (the next check rebuilds it).
+    pub fn invalidate(&mut self) {
+        self.ref_pos.clear();
+    }
+
+    /// Whether the list still holds every pair closer than contact at `scale`. With
+    /// `parallel`, on the current rayon pool (the answer is the same).
+    pub fn is_valid(&self, g: &ListGeometry, scale: f64, rods: bool, parallel: bool) -> bool {
+        use rayon::prelude::*;
+        if self.ref_pos.len() != g.pos.len() || scale > self.ref_scale {
+            return false;
+        }
+        let limit = 0.5 * self.skin;
+        let limit2 = limit * limit;
+        let l = g.box_len;
+        // The packer keeps its centres in the box: then the cheap minimum image applies.
+        let image = |d: Vector3<f64>| {
+            if d.amax() < l {
+                minimum_image_inside(d, l)
+            } else {
+                minimum_image(d, l)
+            }
+        };
+        if !rods {
+            let ok = |(p, q): (&Vector3<f64>, &Vector3<f64>)| image(p - q).norm_squared() <= limit2;
+            return if parallel {
+                g.pos.par_iter().zip(&self.ref_pos).all(ok)
+            } else {
+                g.pos.iter().zip(&self.ref_pos).all(ok)
+            };
+        }
+        let grow = self.ref_scale / scale;
+        let ok = |i: usize| {
+            let dr = image(g.pos[i] - self.ref_pos[i]).norm();
+            let du = (g.axis[i] - self.ref_axis[i]).norm();
+            dr + 0.5 * g.len[i] * grow * du <= limit
+        };
+        if parallel {
+            (0..g.pos.len()).into_par_iter().all(ok)
+        } else {
+            (0..g.pos.len()).all(ok)
+        }
+    }
+
+    /// Rebuilds the list at `scale` with the given skin; with `parallel`, the chunks are
+    /// filled on the current rayon pool (the list is the same).
+    pub fn build(&mut self, g: &ListGeometry, scale: f64, skin: f64, rods: bool, parallel: bool) {
+        use rayon::prelude::*;
+        let n = g.pos.len();
+        self.skin = skin;
+        self.ref_scale = scale;
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(g.pos);
+        self.ref_axis.clear();
+        if rods {
+            self.ref_axis.extend_from_slice(g.axis);
+        }
+        self.builds += 1;
+        let c = chunk_len(n);
+        let nchunks = n.div_ceil(c);
+        if self.chunk != c || self.chunks.len() != nchunks {
+            self.chunk = c;
+            self.chunks = (0..nchunks)
+                .map(|k| Chunk {
+                    begin: k * c,
+                    end: ((k + 1) * c).min(n),
+                    ..Default::default()
+                })
+                .collect();
+        }
+        let l = g.box_len;
+        let (d_max, l_max) = (g.d_max, g.l_max);
+        // Sample spacing: one diameter, or the whole shaft when that is shorter.
+        let h = d_max.max(1e-300);
+        let pieces = |li: f64| {
+            if li <= h {
+                1usize
+            } else {
+                (li / h).ceil() as usize
+            }
+        };
+        let e_max = if l_max <= h {
+            0.5 * l_max
+        } else {
+            0.5 * l_max / pieces(l_max) as f64
+        };
+        let cutoff = d_max + skin + 2.0 * e_max;
+        let ncell = (l / cutoff).floor() as usize;
+        let brute = ncell < 3;
+        let multi = l_max > h;
+
+        // Samples and their cells; a counting sort of the samples into cells (stored
+        // as their owners, in storage order inside a cell).
+        let ncells = if brute { 0 } else { ncell * ncell * ncell };
+        let f = ncell as f64 / l;
+        let cell_of = |p: &Vector3<f64>| -> u32 {
+            let cx = ((p.x * f) as usize).min(ncell - 1);
+            let cy = ((p.y * f) as usize).min(ncell - 1);
+            let cz = ((p.z * f) as usize).min(ncell - 1);
+            ((cx * ncell + cy) * ncell + cz) as u32
+        };
+        self.sample_cell.clear();
+        self.sample_start.clear();
+        if !brute {
+            self.sample_start.push(0);
+            for i in 0..n {
+                let m = if multi { pieces(g.len[i]) } else { 1 };
+                if m == 1 {
+                    self.sample_cell.push(cell_of(&wrap_vec(g.pos[i], l)));
+                } else {
+                    for k in 0..m {
+                        let lam = g.len[i] * (-0.5 + (k as f64 + 0.5) / m as f64);
+                        self.sample_cell
+                            .push(cell_of(&wrap_vec(g.pos[i] + g.axis[i] * lam, l)));
+                    }
+                }
+                self.sample_start.push(self.sample_cell.len() as u32);
+            }
+            self.cell_start.clear();
+            self.cell_start.resize(ncells + 1, 0);
+            for &c in &self.sample_cell {
+                self.cell_start[c as usize + 1] += 1;
+            }
+            for c in 0..ncells {
+                self.cell_start[c + 1] += self.cell_start[c];
+            }
+            self.cell_fill.clear();
+            self.cell_fill.extend_from_slice(&self.cell_start[..ncells]);
+            self.items.clear();
+            self.items.resize(self.sample_cell.len(), 0);
+            for i in 0..n {
+                for k in self.sample_start[i]..self.sample_start[i + 1] {
+                    let c = self.sample_cell[k as usize] as usize;
+                    self.items[self.cell_fill[c] as usize] = i as u32;
+                    self.cell_fill[c] += 1;
+                }
+            }
+        }
+
+        // The pair is within contact + skin (tested in its canonical orientation).
+        let keep = |s: usize, t: usize| -> bool {
+            let (a, b) = if g.orig[s] < g.orig[t] { (s, t) } else { (t, s) };
+            let r = minimum_image_inside(g.pos[b] - g.pos[a], l);
+            let sigma = 0.5 * (g.diam[a] + g.diam[b]);
+            let reach = sigma + skin;
+            if rods {
+                let ext = 0.5 * (g.len[a] + g.len[b]) + reach;
+                if r.norm_squared() >= ext * ext {
+                    return false;
+                }
+                let c = shaft_shaft(r, g.axis[a], 0.5 * g.len[a], g.axis[b], 0.5 * g.len[b]);
+                c.dist2 < reach * reach
+            } else {
+                r.norm_squared() < reach * reach
+            }
+        };
+        let cells = (&self.cell_start, &self.items, &self.sample_cell, &self.sample_start);
+        let nc = ncell as isize;
+        let fill = |ch: &mut Chunk| {
+            let (cell_start, items, sample_cell, sample_start) = cells;
+            ch.offs.clear();
+            ch.nbr.clear();
+            ch.offs.push(0);
+            for s in ch.begin..ch.end {
+                ch.cand.clear();
+                if brute {
+                    ch.cand.extend(
+                        (0..n)
+                            .filter(|&t| t != s)
+                            .map(|t| ((g.orig[t] as u64) << 32) | t as u64),
+                    );
+                } else {
+                    ch.cells.clear();
+                    let samples = &sample_cell
+                        [sample_start[s] as usize..sample_start[s + 1] as usize];
+                    for &c in samples {
+                        let c = c as usize;
+                        let (cx, cy, cz) = (
+                            (c / (ncell * ncell)) as isize,
+                            ((c / ncell) % ncell) as isize,
+                            (c % ncell) as isize,
+                        );
+                        for dx in -1..=1isize {
+                            let x = (cx + dx).rem_euclid(nc);
+                            for dy in -1..=1isize {
+                                let y = (cy + dy).rem_euclid(nc);
+                                for dz in -1..=1isize {
+                                    let z = (cz + dz).rem_euclid(nc);
+                                    ch.cells.push(((x * nc + y) * nc + z) as u32);
+                                }
+                            }
+                        }
+                    }
+                    if samples.len() > 1 {
+                        ch.cells.sort_unstable();
+                        ch.cells.dedup();
+                    }
+                    for &cc in &ch.cells {
+                        let cc = cc as usize;
+                        for &t in &items[cell_start[cc] as usize..cell_start[cc + 1] as usize] {
+                            if t as usize != s {
+                                ch.cand.push(((g.orig[t as usize] as u64) << 32) | t as u64);
+                            }
+                        }
+                    }
+                }
+                if multi || brute {
+                    // A long rod's samples meet a partner in several cells.
+                    ch.cand.sort_unstable();
+                    ch.cand.dedup();
+                    for &key in &ch.cand {
+                        let t = key as u32;
+                        if keep(s, t as usize) {
+                            ch.nbr.push(t);
+                        }
+                    }
+                } else {
+                    // One sample each: no repeats. Test first (compacting in place
+                    // without branching on the outcome), then sort the few kept.
+                    let mut m = 0;
+                    for q in 0..ch.cand.len() {
+                        let key = ch.cand[q];
+                        ch.cand[m] = key;
+                        m += keep(s, key as u32 as usize) as usize;
+                    }
+                    ch.cand[..m].sort_unstable();
+                    ch.nbr.extend(ch.cand[..m].iter().map(|&key| key as u32));
+                }
+                ch.offs.push(ch.nbr.len() as u32);
+            }
+        };
+        if parallel {
+            self.chunks.par_iter_mut().for_each(fill);
+        } else {
+            self.chunks.iter_mut().for_each(fill);
+        }
+    }
+}

@@ -1,0 +1,379 @@
+//! The state machine: one overlap-elimination iteration, the contraction schedule
+//! (Bargieł's ratchet), the growth phase and the stop.
+
+use nalgebra::Vector3;
+
+use super::layout;
+use super::list::ListGeometry;
+use super::output;
+use super::pair::PairView;
+use super::reduce::{self, ThreadPool};
+use super::{
+    Packer, GAP_THRESHOLDS, SKIN_ADAPT_MAX_GAMMA, SKIN_FACTOR_MAX, SKIN_LONG, SKIN_MAX_ENTRIES,
+    SKIN_SHORT, SKIN_STEP,
+};
+use crate::periodic::wrap_vec;
+use crate::snapshot::{HistoryPoint, Phase};
+
+impl Packer {
+    pub(super) fn run<const RODS: bool, const POLY: bool, const ROT: bool>(&mut self, budget: u64) {
+        let p = &self.scene.params;
+        let (max_iter, stride) = (p.max_iter, p.history_stride);
+        let growth = p.growth.clone();
+        let grows = self.scene.grows();
+        for _ in 0..budget {
+            if matches!(self.phase, Phase::Done { .. }) {
+                return;
+            }
+            if self.iteration >= max_iter {
+                self.finish_at_limit();
+                return;
+            }
+            // The contraction is done when no pair overlaps at ρ_out. A growth attempt
+            // approaches its target only geometrically (the push vanishes with the
+            // overlap), so it succeeds once the overlap-free scale has gained half the
+            // attempted growth, and the state is accepted at that scale.
+            let accept_at = match &self.phase {
+                Phase::Grow { g, rho_acc, .. } => *rho_acc * (1.0 + 0.5 * *g),
+                _ => self.rho_out,
+            };
+            let free = self.iterate::<RODS, POLY, ROT>(accept_at);
+            if !free && self.iteration.is_multiple_of(stride) {
+                self.push_history();
+            }
+            match &mut self.phase {
+                Phase::Contract => {
+                    if free {
+                        self.push_history();
+                        let rho = self.rho_out;
+                        let it = self.iteration;
+                        if grows {
+                            self.phase = Phase::Grow {
+                                g: growth.g0,
+                                k: 0,
+                                rho_acc: rho,
+                                contraction_iterations: it,
+                                rho_contraction: rho,
+                                saved_pos: output::to_arrays(&self.pos, &self.orig),
+                                saved_axis: output::to_arrays(&self.axis, &self.orig),
+                            };
+                            self.rho_out = rho * (1.0 + growth.g0);
+                        } else {
+                            self.phase = Phase::Done {
+                                converged: true,
+                                rho,
+                                contraction_iterations: it,
+                                rho_contraction: rho,
+                            };
+                        }
+                    } else {
+                        self.contract();
+                    }
+                }
+                Phase::Grow {
+                    g,
+                    k,
+                    rho_acc,
+                    saved_pos,
+                    saved_axis,
+                    ..
+                } => {
+                    if free {
+                        *rho_acc = self.rho_in;
+                        *k = 0;
+                        *saved_pos = output::to_arrays(&self.pos, &self.orig);
+                        *saved_axis = output::to_arrays(&self.axis, &self.orig);
+                        self.rho_out = *rho_acc * (1.0 + *g);
+                    } else {
+                        *k += 1;
+                        if *k >= growth.max_iter {
+                            self.pos = output::from_arrays(saved_pos, &self.orig);
+                            self.axis = output::from_arrays(saved_axis, &self.orig);
+                            *g *= 0.5;
+                            *k = 0;
+                            if *g < growth.tol {
+                                self.end_growth();
+                            } else {
+                                self.rho_out = *rho_acc * (1.0 + *g);
+                            }
+                        }
+                    }
+                }
+                Phase::Done { .. } => unreachable!("checked at the top of the loop"),
+            }
+        }
+    }
+
+    fn end_growth(&mut self) {
+        if let Phase::Grow {
+            rho_acc,
+            contraction_iterations,
+            rho_contraction,
+            saved_pos,
+            saved_axis,
+            ..
+        } = std::mem::replace(&mut self.phase, Phase::Contract)
+        {
+            self.pos = output::from_arrays(&saved_pos, &self.orig);
+            self.axis = output::from_arrays(&saved_axis, &self.orig);
+            self.rho_out = rho_acc;
+            self.rho_in = rho_acc;
+            self.push_history();
+            self.phase = Phase::Done {
+                converged: true,
+                rho: rho_acc,
+                contraction_iterations,
+                rho_contraction,
+            };
+        }
+    }
+
+    fn finish_at_limit(&mut self) {
+        match &self.phase {
+            // The contraction converged: the last accepted growth state is a valid packing.
+            Phase::Grow { .. } => self.end_growth(),
+            _ => {
+                self.push_history();
+                let rho = self.rho_in;
+                self.phase = Phase::Done {
+                    converged: false,
+                    rho,
+                    contraction_iterations: self.iteration,
+                    rho_contraction: rho,
+                };
+            }
+        }
+    }
+
+    fn push_history(&mut self) {
+        let h = HistoryPoint {
+            iteration: self.iteration,
+            eta_nom: self.eta(self.rho_out),
+            eta_act: self.eta(self.rho_in),
+        };
+        if self.history.last() != Some(&h) {
+            self.history.push(h);
+        }
+    }
+
+    /// Bargieł's ratchet: halve the step as the gap passes each power of ten, then shrink.
+    fn contract(&mut self) {
+        let gap = self.eta(self.rho_out) - self.eta(self.rho_in);
+        while (self.halvings as usize) < GAP_THRESHOLDS.len()
+            && gap < GAP_THRESHOLDS[self.halvings as usize]
+        {
+            self.step *= 0.5;
+            self.halvings += 1;
+        }
+        self.rho_out = (self.rho_out - self.step).max(self.rho_in);
+    }
+
+    fn update_sizes(&mut self) {
+        if self.size_scale == self.rho_out {
+            return;
+        }
+        let rho = self.rho_out;
+        self.diam.clear();
+        self.diam.extend(self.d_ref.iter().map(|d| rho * d));
+        self.len.clear();
+        self.len.extend(self.l_ref.iter().map(|l| rho * l));
+        self.size_scale = rho;
+    }
+
+    /// The pool of the threads inside one iteration (`None` for one thread).
+    fn pool(&mut self) -> Option<std::sync::Arc<rayon::ThreadPool>> {
+        if self.threads <= 1 {
+            return None;
+        }
+        let threads = self.threads;
+        Some(std::sync::Arc::clone(
+            &self.pool.get_or_insert_with(|| ThreadPool::new(threads)).0,
+        ))
+    }
+
+    /// Re-sorts the storage along the Morton curve ([`layout`]); the list must be
+    /// rebuilt after it.
+    fn sort_storage(&mut self, parallel: bool) {
+        let cell = self.rho_out * self.scene.d_max;
+        let perm = layout::morton_order(&self.pos, self.scene.box_len, cell, parallel);
+        layout::permute(&mut self.pos, &perm);
+        layout::permute(&mut self.axis, &perm);
+        layout::permute(&mut self.d_ref, &perm);
+        layout::permute(&mut self.l_ref, &perm);
+        layout::permute(&mut self.d_over_l, &perm);
+        layout::permute(&mut self.species, &perm);
+        layout::permute(&mut self.orig, &perm);
+        layout::permute(&mut self.diam, &perm);
+        layout::permute(&mut self.len, &perm);
+        self.list.invalidate();
+        self.sorted_at = Some(self.iteration);
+    }
+
+    /// Rebuilds the neighbour list when it has expired (or a grown skin has aged), first
+    /// re-sorting the storage when the sort period has passed.
+    fn refresh_list<const RODS: bool>(&mut self, pool: Option<&rayon::ThreadPool>) {
+        let rho = self.rho_out;
+        let parallel = pool.is_some();
+        let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
+            Some(p) => p.install(f),
+            None => f(),
+        };
+        let age = self.built_at.map(|b| self.iteration - b);
+        let stale = self.skin_factor > 1.0 && age.is_some_and(|a| a >= SKIN_LONG);
+        let mut valid = false;
+        if !stale {
+            let g = self.geometry();
+            let list = &self.list;
+            in_pool(&mut || valid = list.is_valid(&g, rho, RODS, parallel));
+        }
+        if valid {
+            return;
+        }
+        // Spheres and short rods only ([`SKIN_ADAPT_MAX_GAMMA`]).
+        let adapts = self.skin_adapts
+            && (!RODS || self.scene.l_max <= SKIN_ADAPT_MAX_GAMMA * self.scene.d_max);
+        if let Some(age) = age.filter(|_| adapts) {
+            let roomy = self.list.entries() < SKIN_MAX_ENTRIES * self.pos.len();
+            if age < SKIN_SHORT && roomy {
+                self.skin_factor = (self.skin_factor * SKIN_STEP).min(SKIN_FACTOR_MAX);
+            } else if age >= SKIN_LONG || !roomy {
+                self.skin_factor = (self.skin_factor / SKIN_STEP).max(1.0);
+            }
+        }
+        self.built_at = Some(self.iteration);
+        let due = self.sort_period > 0
+            && self
+                .sorted_at
+                .is_none_or(|t| self.iteration - t >= self.sort_period);
+        if due {
+            let mut sort = || self.sort_storage(parallel);
+            match pool {
+                Some(p) => p.install(sort),
+                None => sort(),
+            }
+        }
+        let skin = rho
+            * (self.skin_factor * self.skin.0 * self.scene.d_max + self.skin.1 * self.scene.l_max);
+        let g = ListGeometry {
+            box_len: self.scene.box_len,
+            pos: &self.pos,
+            axis: &self.axis,
+            diam: &self.diam,
+            len: &self.len,
+            orig: &self.orig,
+            d_max: rho * self.scene.d_max,
+            l_max: rho * self.scene.l_max,
+        };
+        let list = &mut self.list;
+        in_pool(&mut || list.build(&g, rho, skin, RODS, parallel));
+    }
+
+    fn geometry(&self) -> ListGeometry<'_> {
+        let rho = self.rho_out;
+        ListGeometry {
+            box_len: self.scene.box_len,
+            pos: &self.pos,
+            axis: &self.axis,
+            diam: &self.diam,
+            len: &self.len,
+            orig: &self.orig,
+            d_max: rho * self.scene.d_max,
+            l_max: rho * self.scene.l_max,
+        }
+    }
+
+    /// One overlap-elimination iteration at `ρ_out`. Updates `ρ_in` of the current
+    /// configuration; returns whether `ρ_in ≥ accept_at` (then nothing moves).
+    pub(super) fn iterate<const RODS: bool, const POLY: bool, const ROT: bool>(
+        &mut self,
+        accept_at: f64,
+    ) -> bool {
+        use rayon::prelude::*;
+        self.update_sizes();
+        let pool = self.pool();
+        let pool = pool.as_deref();
+        let parallel = pool.is_some();
+        self.refresh_list::<RODS>(pool);
+        let l = self.scene.box_len;
+        let rho = self.rho_out;
+        let n = self.pos.len();
+        if ROT {
+            self.du.resize(n, Vector3::zeros());
+        }
+        let d_mono = rho * self.scene.d_min;
+        let view = PairView {
+            pos: &self.pos,
+            axis: &self.axis,
+            diam: &self.diam,
+            len: &self.len,
+            l_ref: &self.l_ref,
+            d_over_l: &self.d_over_l,
+            orig: &self.orig,
+            rho,
+            box_len: l,
+            eps: self.scene.params.eps,
+            eps_r: self.scene.params.eps_r,
+            d_mono,
+            d_mono2: d_mono * d_mono,
+            d1: d_mono,
+        };
+        let chunk = self.list.chunk;
+        let chunks = &mut self.list.chunks;
+        let (dr, du) = (&mut self.dr, &mut self.du);
+        let mut run = || reduce::forces::<RODS, POLY, ROT>(&view, chunks, chunk, dr, du, parallel);
+        match pool {
+            Some(p) => p.install(run),
+            None => run(),
+        }
+        // Minima and "any" are exact whatever order the chunks are folded in.
+        let mut rho_min = rho;
+        let mut any = false;
+        for ch in self.list.chunks.iter() {
+            rho_min = rho_min.min(ch.rho_min);
+            any |= ch.any;
+        }
+        if RODS {
+            let mut cands = std::mem::take(&mut self.cands);
+            cands.clear();
+            for ch in self.list.chunks.iter() {
+                cands.extend_from_slice(&ch.cands);
+            }
+            rho_min = view.rho_in_of(&mut cands, rho_min);
+            self.cands = cands;
+        }
+        self.rho_in = rho_min;
+        if !any || rho_min >= accept_at {
+            return true;
+        }
+        let (pos, axis, dr, du) = (&mut self.pos, &mut self.axis, &self.dr, &self.du);
+        let mut moves = || {
+            let step = |(p, d): (&mut Vector3<f64>, &Vector3<f64>)| *p = wrap_vec(*p + d, l);
+            let turn = |(u, d): (&mut Vector3<f64>, &Vector3<f64>)| {
+                if *d != Vector3::zeros() {
+                    let v = *u + d;
+                    let n = v.norm();
+                    if n > 0.0 && n.is_finite() {
+                        *u = v / n;
+                    }
+                }
+            };
+            if parallel {
+                pos.par_iter_mut().zip(dr.par_iter()).for_each(step);
+                if ROT {
+                    axis.par_iter_mut().zip(du.par_iter()).for_each(turn);
+                }
+            } else {
+                pos.iter_mut().zip(dr.iter()).for_each(step);
+                if ROT {
+                    axis.iter_mut().zip(du.iter()).for_each(turn);
+                }
+            }
+        };
+        match pool {
+            Some(p) => p.install(moves),
+            None => moves(),
+        }
+        self.iteration += 1;
+        false
+    }
+}

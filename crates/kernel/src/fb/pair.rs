@@ -1,0 +1,187 @@
+//! Pair physics: the push, torques and contact scale of one overlapping pair (eq. 1–6,
+//! 11–13), read from the packer's arrays through a [`PairView`].
+//!
+//! A pair is always computed in its canonical orientation `(a, b)` with
+//! `orig[a] < orig[b]` (original particle indices), whatever the storage order, so that
+//! its floating-point values never depend on where the particles are stored.
+
+use nalgebra::Vector3;
+
+use crate::distance::{shaft_shaft, Contact};
+use crate::periodic::minimum_image_inside;
+use crate::rng::pair_direction;
+
+/// What the pair loop reads: the hot per-particle arrays (storage order) and the
+/// per-iteration constants.
+pub(super) struct PairView<'a> {
+    pub pos: &'a [Vector3<f64>],
+    pub axis: &'a [Vector3<f64>],
+    /// Diameters at `ρ_out` (polydisperse scenes).
+    pub diam: &'a [f64],
+    /// Shaft lengths at `ρ_out` (rods).
+    pub len: &'a [f64],
+    /// Shaft lengths at the reference scale (the ρ_in search).
+    pub l_ref: &'a [f64],
+    /// `d/l = 1/γ` per particle (0 for spheres): the torque arm `s/l` times `d`.
+    pub d_over_l: &'a [f64],
+    /// Original index of each stored particle.
+    pub orig: &'a [u32],
+    pub rho: f64,
+    pub box_len: f64,
+    pub eps: f64,
+    pub eps_r: f64,
+    pub d_mono: f64,
+    pub d_mono2: f64,
+    pub d1: f64,
+}
+
+/// One overlapping pair's contribution: pushes on `a` and `b`, axis changes, and the
+/// scale at which it just touches: exact for spheres; for rods ∞, with the pair's
+/// bracket in `cand` (searched after the loop, see [`PairView::rho_in_of`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PairOut {
+    pub scale: f64,
+    pub cand: Option<(f64, f64, f64)>,
+    pub fi: Vector3<f64>,
+    pub fj: Vector3<f64>,
+    pub ti: Option<Vector3<f64>>,
+    pub tj: Option<Vector3<f64>>,
+}
+
+impl PairView<'_> {
+    /// Whether `s` comes first in its pair with `t` (smaller original index).
+    #[inline(always)]
+    pub fn first(&self, s: usize, t: usize) -> bool {
+        self.orig[s] < self.orig[t]
+    }
+
+    /// The sphere pair `(a, b)` (canonical): push and contact scale, `None` when it does
+    /// not overlap at `ρ_out`.
+    #[inline(always)]
+    pub fn sphere_pair<const POLY: bool>(&self, a: usize, b: usize) -> Option<PairOut> {
+        let rho = self.rho;
+        let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
+        let (sigma, sigma2) = if POLY {
+            let s = 0.5 * (self.diam[a] + self.diam[b]);
+            (s, s * s)
+        } else {
+            (self.d_mono, self.d_mono2)
+        };
+        let dist2 = r.norm_squared();
+        if dist2 >= sigma2 {
+            return None;
+        }
+        let dir = if dist2 > 1e-24 * sigma2 {
+            r / dist2.sqrt()
+        } else {
+            pair_direction(self.orig[a] as usize, self.orig[b] as usize)
+        };
+        let scale = rho * dist2.sqrt() / sigma;
+        let overlap = 1.0 - dist2 / sigma2;
+        let (pi, pj) = if POLY {
+            let (di, dj) = (self.diam[a], self.diam[b]);
+            (self.d1 * (dj / di) * overlap, self.d1 * (di / dj) * overlap)
+        } else {
+            (self.d_mono * overlap, self.d_mono * overlap)
+        };
+        Some(PairOut {
+            scale,
+            cand: None,
+            fi: -(dir * (self.eps * pi)),
+            fj: dir * (self.eps * pj),
+            ti: None,
+            tj: None,
+        })
+    }
+
+    /// The shaft contact of the rod pair `(a, b)` (canonical) and its contact diameter
+    /// `σ`, `σ²`.
+    #[inline(always)]
+    pub fn rod_contact<const POLY: bool>(&self, a: usize, b: usize) -> (Contact, f64, f64) {
+        let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
+        let (sigma, sigma2) = if POLY {
+            let s = 0.5 * (self.diam[a] + self.diam[b]);
+            (s, s * s)
+        } else {
+            (self.d_mono, self.d_mono2)
+        };
+        let c = shaft_shaft(
+            r,
+            self.axis[a],
+            0.5 * self.len[a],
+            self.axis[b],
+            0.5 * self.len[b],
+        );
+        (c, sigma, sigma2)
+    }
+
+    /// The push and torques of an overlapping rod pair `(a, b)` from its contact `c`.
+    /// Written for a short chain of dependent operations (the loop is latency-bound):
+    /// one reciprocal square root for the direction, torques from the unnormalised
+    /// contact vector (the same vector as from the unit direction), the torque arm as
+    /// `s · (d/l)` with `d/l` per particle, and the contact-scale bracket left to
+    /// [`PairView::rho_in_of`].
+    #[inline(always)]
+    pub fn rod_push<const POLY: bool, const ROT: bool>(
+        &self,
+        a: usize,
+        b: usize,
+        c: &Contact,
+        sigma: f64,
+        sigma2: f64,
+    ) -> PairOut {
+        let (li, lj) = (self.len[a], self.len[b]);
+        let (ui, uj) = (self.axis[a], self.axis[b]);
+        let q = c.dist2 / sigma2;
+        let overlap = 1.0 - q;
+        let n2 = c.delta.norm_squared();
+        // `base` points along the push; `base2` is its squared length.
+        let (dir, base, base2) = if n2 > 1e-24 * sigma2 {
+            (c.delta * (1.0 / n2.sqrt()), c.delta, n2)
+        } else {
+            let w = ui.cross(&uj);
+            let w2 = w.norm_squared();
+            let d = if w2 > 1e-20 {
+                w / w2.sqrt()
+            } else {
+                pair_direction(self.orig[a] as usize, self.orig[b] as usize)
+            };
+            (d, d, 1.0)
+        };
+        let (pi, pj) = if POLY {
+            let (di, dj) = (self.diam[a], self.diam[b]);
+            (self.d1 * (dj / di) * overlap, self.d1 * (di / dj) * overlap)
+        } else {
+            (self.d_mono * overlap, self.d_mono * overlap)
+        };
+        let mut out = PairOut {
+            scale: f64::INFINITY,
+            cand: Some((c.dist2, sigma, q)),
+            fi: -(dir * (self.eps * pi)),
+            fj: dir * (self.eps * pj),
+            ti: None,
+            tj: None,
+        };
+        if ROT {
+            // The push on a is along −base; its part normal to u_a turns a by eq. (12).
+            let tiny = 1e-24 * base2;
+            if li > 0.0 {
+                let nr = base - ui * base.dot(&ui);
+                let nr2 = nr.norm_squared();
+                if nr2 > tiny {
+                    let m = self.eps_r * overlap * c.s * self.d_over_l[a];
+                    out.ti = Some(nr * (-m / nr2.sqrt()));
+                }
+            }
+            if lj > 0.0 {
+                let nr = base - uj * base.dot(&uj);
+                let nr2 = nr.norm_squared();
+                if nr2 > tiny {
+                    let m = self.eps_r * overlap * c.t * self.d_over_l[b];
+                    out.tj = Some(nr * (m / nr2.sqrt()));
+                }
+            }
+        }
+        out
+    }
+}
