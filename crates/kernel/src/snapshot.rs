@@ -18,7 +18,6 @@ pub struct HistoryPoint {
     pub eta_act: f64,
 }
 
-
 /// The snapshot layout version.
 pub const SNAPSHOT_VERSION: u32 = 1;
 

@@ -416,17 +416,32 @@ fn storage_order_and_sort_period_change_no_result() {
         let lengths: Vec<u64> = off.particles.iter().map(|q| q.length.to_bits()).collect();
         for (period, threads) in [(1, 1), (7, 1), (50, 2), (1, 2)] {
             let (on, snap_on) = run(period, threads, 40);
-            assert_eq!(bits(&on), bits(&off), "case {k}, period {period}, {threads} threads");
+            assert_eq!(
+                bits(&on),
+                bits(&off),
+                "case {k}, period {period}, {threads} threads"
+            );
             assert_eq!(on.history, off.history, "case {k}");
-            assert!(snap_on.bit_identical(&snap_off), "case {k}, period {period}: snapshot");
+            assert!(
+                snap_on.bit_identical(&snap_off),
+                "case {k}, period {period}: snapshot"
+            );
             let sp: Vec<usize> = on.particles.iter().map(|q| q.species).collect();
             let ln: Vec<u64> = on.particles.iter().map(|q| q.length.to_bits()).collect();
-            assert_eq!((sp, ln), (species.clone(), lengths.clone()), "case {k}: order");
+            assert_eq!(
+                (sp, ln),
+                (species.clone(), lengths.clone()),
+                "case {k}: order"
+            );
             // Resume the sorted run's snapshot under another period.
             let mut resumed = Packer::from_snapshot(scene.clone(), &snap_on).expect("restore");
             resumed.set_sort_period(period + 3);
             resumed.run_to_end();
-            assert_eq!(bits(&resumed.packing().unwrap()), bits(&off), "case {k}: resumed");
+            assert_eq!(
+                bits(&resumed.packing().unwrap()),
+                bits(&off),
+                "case {k}: resumed"
+            );
         }
     }
 }

@@ -35,6 +35,9 @@ pub(super) struct Chunk {
     pub offs: Vec<u32>,
     /// Partners (storage indices), by increasing original index per particle.
     pub nbr: Vec<u32>,
+    /// How many of particle `begin + k`'s entries come before it in the original order
+    /// (the pairs it is second in): they lead its entries.
+    pub lower: Vec<u32>,
     /// Build scratch: candidate partners keyed by original index.
     cand: Vec<u64>,
     /// Build scratch: cells to visit.
@@ -236,7 +239,11 @@ impl NeighbourList {
 
         // The pair is within contact + skin (tested in its canonical orientation).
         let keep = |s: usize, t: usize| -> bool {
-            let (a, b) = if g.orig[s] < g.orig[t] { (s, t) } else { (t, s) };
+            let (a, b) = if g.orig[s] < g.orig[t] {
+                (s, t)
+            } else {
+                (t, s)
+            };
             let r = minimum_image_inside(g.pos[b] - g.pos[a], l);
             let sigma = 0.5 * (g.diam[a] + g.diam[b]);
             let reach = sigma + skin;
@@ -251,12 +258,18 @@ impl NeighbourList {
                 r.norm_squared() < reach * reach
             }
         };
-        let cells = (&self.cell_start, &self.items, &self.sample_cell, &self.sample_start);
+        let cells = (
+            &self.cell_start,
+            &self.items,
+            &self.sample_cell,
+            &self.sample_start,
+        );
         let nc = ncell as isize;
         let fill = |ch: &mut Chunk| {
             let (cell_start, items, sample_cell, sample_start) = cells;
             ch.offs.clear();
             ch.nbr.clear();
+            ch.lower.clear();
             ch.offs.push(0);
             for s in ch.begin..ch.end {
                 ch.cand.clear();
@@ -268,8 +281,8 @@ impl NeighbourList {
                     );
                 } else {
                     ch.cells.clear();
-                    let samples = &sample_cell
-                        [sample_start[s] as usize..sample_start[s + 1] as usize];
+                    let samples =
+                        &sample_cell[sample_start[s] as usize..sample_start[s + 1] as usize];
                     for &c in samples {
                         let c = c as usize;
                         let (cx, cy, cz) = (
@@ -301,16 +314,20 @@ impl NeighbourList {
                         }
                     }
                 }
+                let below = (g.orig[s] as u64) << 32;
                 if multi || brute {
                     // A long rod's samples meet a partner in several cells.
                     ch.cand.sort_unstable();
                     ch.cand.dedup();
+                    let mut lower = 0;
                     for &key in &ch.cand {
                         let t = key as u32;
                         if keep(s, t as usize) {
                             ch.nbr.push(t);
+                            lower += (key < below) as u32;
                         }
                     }
+                    ch.lower.push(lower);
                 } else {
                     // One sample each: no repeats. Test first (compacting in place
                     // without branching on the outcome), then sort the few kept.
@@ -322,6 +339,8 @@ impl NeighbourList {
                     }
                     ch.cand[..m].sort_unstable();
                     ch.nbr.extend(ch.cand[..m].iter().map(|&key| key as u32));
+                    ch.lower
+                        .push(ch.cand[..m].partition_point(|&key| key < below) as u32);
                 }
                 ch.offs.push(ch.nbr.len() as u32);
             }

@@ -234,9 +234,13 @@ impl Packer {
             && (!RODS || self.scene.l_max <= SKIN_ADAPT_MAX_GAMMA * self.scene.d_max);
         if let Some(age) = age.filter(|_| adapts) {
             let roomy = self.list.entries() < SKIN_MAX_ENTRIES * self.pos.len();
-            if age < SKIN_SHORT && roomy {
+            // A list that lasted one iteration although the skin has grown three times: the
+            // moves outrun any skin (ε near 0.5), and a larger one only makes each
+            // rebuild dearer (its cost grows with the cube of the cutoff).
+            let outrun = age <= 1 && self.skin_factor >= SKIN_STEP * SKIN_STEP * SKIN_STEP;
+            if age < SKIN_SHORT && roomy && !outrun {
                 self.skin_factor = (self.skin_factor * SKIN_STEP).min(SKIN_FACTOR_MAX);
-            } else if age >= SKIN_LONG || !roomy {
+            } else if age >= SKIN_LONG || !roomy || outrun {
                 self.skin_factor = (self.skin_factor / SKIN_STEP).max(1.0);
             }
         }

@@ -572,5 +572,4 @@ impl Packer {
             }
         }
     }
-
 }

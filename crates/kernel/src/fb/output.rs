@@ -4,9 +4,9 @@
 use nalgebra::Vector3;
 
 use super::{Packer, Packing, Particle, SnapshotError};
-use crate::scene::Scene;
 use crate::order::nematic_order;
 use crate::periodic::wrap_vec;
+use crate::scene::Scene;
 use crate::snapshot::{Phase, Snapshot, SNAPSHOT_VERSION};
 
 impl Packer {
@@ -154,7 +154,6 @@ pub fn packing_fraction(particles: &[Particle], box_len: f64) -> f64 {
         .sum();
     v / (box_len * box_len * box_len)
 }
-
 
 /// For each original index, where it is stored.
 fn storage_slots(orig: &[u32]) -> Vec<u32> {

@@ -49,12 +49,6 @@ pub(super) struct PairOut {
 }
 
 impl PairView<'_> {
-    /// Whether `s` comes first in its pair with `t` (smaller original index).
-    #[inline(always)]
-    pub fn first(&self, s: usize, t: usize) -> bool {
-        self.orig[s] < self.orig[t]
-    }
-
     /// The sphere pair `(a, b)` (canonical): push and contact scale, `None` when it does
     /// not overlap at `ρ_out`.
     #[inline(always)]

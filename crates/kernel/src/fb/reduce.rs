@@ -7,8 +7,8 @@
 use nalgebra::Vector3;
 
 use super::list::Chunk;
-use super::root::Candidate;
 use super::pair::PairView;
+use super::root::Candidate;
 use crate::distance::Contact;
 
 /// A rayon pool owned by one packer (threads inside one iteration).
@@ -79,15 +79,20 @@ pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
 }
 
 /// Spheres: each particle's partners in order, the push of each overlapping one added.
+/// Each pair is computed from both of its sides (a chunk-local lookup of the other
+/// side's result was measured no faster for rods, and spheres' pairs are cheaper still).
 #[inline(always)]
 fn sphere_chunk<const POLY: bool>(v: &PairView, ch: &mut Chunk, dr: &mut [Vector3<f64>]) {
     let mut m = v.rho;
     let mut any = false;
     for (k, s) in (ch.begin..ch.end).enumerate() {
         let mut acc = Vector3::zeros();
-        for &t in &ch.nbr[ch.offs[k] as usize..ch.offs[k + 1] as usize] {
+        let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
+        let mid = from + ch.lower[k] as usize;
+        for (e, &t) in ch.nbr[from..to].iter().enumerate() {
             let t = t as usize;
-            let first = v.first(s, t);
+            // The entries before `mid` are the pairs where s comes second.
+            let first = from + e >= mid;
             let (a, b) = if first { (s, t) } else { (t, s) };
             if let Some(o) = v.sphere_pair::<POLY>(a, b) {
                 any = true;
@@ -144,7 +149,7 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
         sigma: 0.0,
         sigma2: 0.0,
     };
-    let mut batch = [(0u32, 0u32); B];
+    let mut batch = [(0u32, 0u32, false); B];
     let mut hit = [zero; B];
     let mut nb = 0;
     let mut any = false;
@@ -158,12 +163,11 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
         }
     }
     let begin = ch.begin;
-    let mut flush = |batch: &[(u32, u32)], cands: &mut Vec<Candidate>| {
+    let mut flush = |batch: &[(u32, u32, bool)], cands: &mut Vec<Candidate>| {
         let mut nh = 0;
-        for &(k, t) in batch {
+        for &(k, t, first) in batch {
             let s = begin + k as usize;
             let t = t as usize;
-            let first = v.first(s, t);
             let (a, b) = if first { (s, t) } else { (t, s) };
             let (c, sigma, sigma2) = v.rod_contact::<POLY>(a, b);
             hit[nh] = Hit {
@@ -202,8 +206,10 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
         }
     };
     for k in 0..ch.end - ch.begin {
-        for &t in &ch.nbr[ch.offs[k] as usize..ch.offs[k + 1] as usize] {
-            batch[nb] = (k as u32, t);
+        let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
+        let mid = from + ch.lower[k] as usize;
+        for e in from..to {
+            batch[nb] = (k as u32, ch.nbr[e], e >= mid);
             nb += 1;
             if nb == B {
                 flush(&batch, &mut ch.cands);
