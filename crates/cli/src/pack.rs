@@ -80,7 +80,8 @@ pub struct PackArgs {
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
     /// Re-sort the particles' storage along a space-filling curve every this many
-    /// iterations (0: never). Changes the speed, never the packing.
+    /// iterations (0: never; scenes of at most 30000 particles on one thread keep the
+    /// original order). Changes the speed, never the packing.
     #[arg(long = "sort-period", default_value_t = fbpack_kernel::fb::DEFAULT_SORT_PERIOD)]
     pub sort_period: u64,
 }

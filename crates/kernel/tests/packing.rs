@@ -279,7 +279,7 @@ fn the_verlet_skin_changes_no_result() {
 /// The adaptive skin of sphere and short-rod scenes (it grows where lists last only a
 /// few iterations, as at ε = 0.4) changes no result: bit-identical with it off, and after a resume from
 /// a snapshot taken with a grown skin (the resumed packer starts from the base skin).
-/// And it engages: fewer list builds than with it off.
+/// And it engages: under two thirds of the list builds with it off.
 #[test]
 fn the_adaptive_skin_changes_no_result() {
     let mut fast = quick(400, 0.0);
@@ -316,7 +316,7 @@ fn the_adaptive_skin_changes_no_result() {
         assert_eq!(on.history, off.history);
         if k < 3 {
             assert!(
-                2 * builds_on < builds_off,
+                3 * builds_on < 2 * builds_off,
                 "case {k}: {builds_on} builds adapting, {builds_off} without"
             );
         }
@@ -370,8 +370,9 @@ fn threads_inside_an_iteration_are_bit_identical_to_one() {
     }
 }
 
-/// The storage order changes nothing: packing with the spatial re-sort off, at every
-/// list rebuild, and at two periods (on one thread and two) gives the same bits, the
+/// The storage order changes nothing: packing with the spatial re-sort off (the half
+/// list in the original order), at every list rebuild, and at two periods (the full
+/// list, on one thread and two) gives the same bits, the
 /// same snapshots mid-run (in the original order), and a snapshot of a sorted run
 /// resumes under another period to the same packing.
 #[test]
@@ -402,9 +403,14 @@ fn storage_order_and_sort_period_change_no_result() {
     let cases = [quick(1500, 0.0), poly, quick(600, 0.4), grow, mix, fast];
     for (k, p) in cases.into_iter().enumerate() {
         let scene = p.validate().unwrap();
+        // Period 0 on one thread: the half list in the original order; otherwise the
+        // sorted storage and the full list (the half list is turned off).
         let run = |period: u64, threads: usize, snap_at: u64| {
             let mut packer = Packer::new(scene.clone(), 5);
             packer.set_sort_period(period);
+            if period > 0 {
+                packer.set_half_list_limit(0);
+            }
             packer.set_threads(threads);
             packer.step(snap_at);
             let snap = packer.snapshot();
@@ -436,6 +442,7 @@ fn storage_order_and_sort_period_change_no_result() {
             // Resume the sorted run's snapshot under another period.
             let mut resumed = Packer::from_snapshot(scene.clone(), &snap_on).expect("restore");
             resumed.set_sort_period(period + 3);
+            resumed.set_half_list_limit(0);
             resumed.run_to_end();
             assert_eq!(
                 bits(&resumed.packing().unwrap()),

@@ -55,7 +55,9 @@ pub(super) struct ListGeometry<'a> {
     pub box_len: f64,
     pub pos: &'a [Vector3<f64>],
     pub axis: &'a [Vector3<f64>],
+    /// Diameters, or empty when they are all `d_max`.
     pub diam: &'a [f64],
+    /// Shaft lengths (read for rods only).
     pub len: &'a [f64],
     pub orig: &'a [u32],
     pub d_max: f64,
@@ -245,7 +247,11 @@ impl NeighbourList {
                 (t, s)
             };
             let r = minimum_image_inside(g.pos[b] - g.pos[a], l);
-            let sigma = 0.5 * (g.diam[a] + g.diam[b]);
+            let sigma = if g.diam.is_empty() {
+                d_max
+            } else {
+                0.5 * (g.diam[a] + g.diam[b])
+            };
             let reach = sigma + skin;
             if rods {
                 let ext = 0.5 * (g.len[a] + g.len[b]) + reach;

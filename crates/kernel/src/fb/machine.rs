@@ -168,15 +168,25 @@ impl Packer {
         self.rho_out = (self.rho_out - self.step).max(self.rho_in);
     }
 
-    fn update_sizes(&mut self) {
-        if self.size_scale == self.rho_out {
+    /// Diameters (polydisperse loops) and shaft lengths (rod loops) at `ρ_out`; left
+    /// empty where the loop does not read them (memory: 16 bytes a particle).
+    fn update_sizes(&mut self, rods: bool, poly: bool) {
+        let n = self.pos.len();
+        if self.size_scale == self.rho_out
+            && (!rods || self.len.len() == n)
+            && (!poly || self.diam.len() == n)
+        {
             return;
         }
         let rho = self.rho_out;
         self.diam.clear();
-        self.diam.extend(self.d_ref.iter().map(|d| rho * d));
+        if poly {
+            self.diam.extend(self.d_ref.iter().map(|d| rho * d));
+        }
         self.len.clear();
-        self.len.extend(self.l_ref.iter().map(|l| rho * l));
+        if rods {
+            self.len.extend(self.l_ref.iter().map(|l| rho * l));
+        }
         self.size_scale = rho;
     }
 
@@ -211,7 +221,9 @@ impl Packer {
 
     /// Rebuilds the neighbour list when it has expired (or a grown skin has aged), first
     /// re-sorting the storage when the sort period has passed.
-    fn refresh_list<const RODS: bool>(&mut self, pool: Option<&rayon::ThreadPool>) {
+    /// With `half`, the one-thread half list of the original order
+    /// ([`reduce::forces_half`]) instead of the chunked full list.
+    fn refresh_list<const RODS: bool>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
         let rho = self.rho_out;
         let parallel = pool.is_some();
         let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
@@ -221,7 +233,10 @@ impl Packer {
         let age = self.built_at.map(|b| self.iteration - b);
         let stale = self.skin_factor > 1.0 && age.is_some_and(|a| a >= SKIN_LONG);
         let mut valid = false;
-        if !stale {
+        if !stale && half {
+            let g = self.half_geometry();
+            valid = self.half.is_valid(&g, rho, RODS);
+        } else if !stale {
             let g = self.geometry();
             let list = &self.list;
             in_pool(&mut || valid = list.is_valid(&g, rho, RODS, parallel));
@@ -233,7 +248,12 @@ impl Packer {
         let adapts = self.skin_adapts
             && (!RODS || self.scene.l_max <= SKIN_ADAPT_MAX_GAMMA * self.scene.d_max);
         if let Some(age) = age.filter(|_| adapts) {
-            let roomy = self.list.entries() < SKIN_MAX_ENTRIES * self.pos.len();
+            let entries = if half {
+                2 * self.half.pairs.len()
+            } else {
+                self.list.entries()
+            };
+            let roomy = entries < SKIN_MAX_ENTRIES * self.pos.len();
             // A list that lasted one iteration although the skin has grown three times: the
             // moves outrun any skin (ε near 0.5), and a larger one only makes each
             // rebuild dearer (its cost grows with the cube of the cutoff).
@@ -245,7 +265,8 @@ impl Packer {
             }
         }
         self.built_at = Some(self.iteration);
-        let due = self.sort_period > 0
+        let due = !half
+            && self.sort_period > 0
             && self
                 .sorted_at
                 .is_none_or(|t| self.iteration - t >= self.sort_period);
@@ -258,6 +279,17 @@ impl Packer {
         }
         let skin = rho
             * (self.skin_factor * self.skin.0 * self.scene.d_max + self.skin.1 * self.scene.l_max);
+        if half {
+            let g = crate::cells::Geometry {
+                box_len: self.scene.box_len,
+                pos: &self.pos,
+                axis: &self.axis,
+                diam: &self.diam,
+                len: &self.len,
+            };
+            self.half.build(&g, rho, skin, RODS);
+            return;
+        }
         let g = ListGeometry {
             box_len: self.scene.box_len,
             pos: &self.pos,
@@ -270,6 +302,16 @@ impl Packer {
         };
         let list = &mut self.list;
         in_pool(&mut || list.build(&g, rho, skin, RODS, parallel));
+    }
+
+    fn half_geometry(&self) -> crate::cells::Geometry<'_> {
+        crate::cells::Geometry {
+            box_len: self.scene.box_len,
+            pos: &self.pos,
+            axis: &self.axis,
+            diam: &self.diam,
+            len: &self.len,
+        }
     }
 
     fn geometry(&self) -> ListGeometry<'_> {
@@ -292,15 +334,16 @@ impl Packer {
         &mut self,
         accept_at: f64,
     ) -> bool {
-        use rayon::prelude::*;
-        self.update_sizes();
+        let n = self.pos.len();
+        // Small scenes on one thread, still in the original order: the half list.
+        let half = self.threads <= 1 && n <= self.half_max_n && self.sorted_at.is_none();
+        self.update_sizes(RODS || half, POLY || half);
         let pool = self.pool();
         let pool = pool.as_deref();
         let parallel = pool.is_some();
-        self.refresh_list::<RODS>(pool);
+        self.refresh_list::<RODS>(pool, half);
         let l = self.scene.box_len;
         let rho = self.rho_out;
-        let n = self.pos.len();
         if ROT {
             self.du.resize(n, Vector3::zeros());
         }
@@ -321,6 +364,32 @@ impl Packer {
             d_mono2: d_mono * d_mono,
             d1: d_mono,
         };
+        if half {
+            for v in self.dr.iter_mut() {
+                *v = Vector3::zeros();
+            }
+            if ROT {
+                for v in self.du.iter_mut() {
+                    *v = Vector3::zeros();
+                }
+            }
+            let mut cands = std::mem::take(&mut self.cands);
+            cands.clear();
+            let (m, any) = reduce::forces_half::<RODS, POLY, ROT>(
+                &view,
+                &self.half.pairs,
+                &mut self.dr,
+                &mut self.du,
+                &mut cands,
+            );
+            let rho_min = if RODS {
+                view.rho_in_of(&mut cands, m)
+            } else {
+                m
+            };
+            self.cands = cands;
+            return self.finish_iteration::<ROT>(rho_min, any, accept_at, false);
+        }
         let chunk = self.list.chunk;
         let chunks = &mut self.list.chunks;
         let (dr, du) = (&mut self.dr, &mut self.du);
@@ -345,6 +414,22 @@ impl Packer {
             rho_min = view.rho_in_of(&mut cands, rho_min);
             self.cands = cands;
         }
+        self.finish_iteration::<ROT>(rho_min, any, accept_at, parallel)
+    }
+
+    /// The end of an iteration: `ρ_in` is `rho_min`; unless the configuration is
+    /// accepted, every particle moves by its push (and turns).
+    fn finish_iteration<const ROT: bool>(
+        &mut self,
+        rho_min: f64,
+        any: bool,
+        accept_at: f64,
+        parallel: bool,
+    ) -> bool {
+        use rayon::prelude::*;
+        let pool = if parallel { self.pool() } else { None };
+        let pool = pool.as_deref();
+        let l = self.scene.box_len;
         self.rho_in = rho_min;
         if !any || rho_min >= accept_at {
             return true;

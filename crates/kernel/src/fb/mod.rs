@@ -76,11 +76,18 @@ const SKIN_FACTOR_MAX: f64 = 8.0;
 const SKIN_ADAPT_MAX_GAMMA: f64 = 1.5;
 
 /// The adaptive skin grows only while the list holds fewer than this many entries per
-/// particle (each pair is listed twice): a skin of about 0.8 d for dense spheres. It bounds
+/// particle (each pair is listed twice): a skin of about 0.7 d for dense spheres. It bounds
 /// the list's memory (4 bytes an entry) in the deep overlaps of the first iterations,
 /// where the factor would otherwise reach 8 and the list 200 entries a particle. Like
 /// the skin, it changes the cost and never a result.
-const SKIN_MAX_ENTRIES: usize = 32;
+const SKIN_MAX_ENTRIES: usize = 24;
+
+/// Scenes up to this many particles, on one thread, keep the original storage order and
+/// a half pair list (each pair computed once, [`reduce::forces_half`]); larger ones, or
+/// any on several threads, the Morton order and the chunked full list. Both give the
+/// same bits; the crossover was measured with `scripts/bench-scale` (docs/PERFORMANCE.md,
+/// "Scale").
+pub const HALF_LIST_MAX_N: usize = 30_000;
 
 /// Default storage re-sort period in iterations (at the first list rebuild after it has
 /// passed); see [`Packer::set_sort_period`].
@@ -242,6 +249,8 @@ pub struct Packer {
     diam: Vec<f64>,
     len: Vec<f64>,
     list: NeighbourList,
+    /// The half list of small one-thread scenes (see [`HALF_LIST_MAX_N`]).
+    half: crate::cells::PairList,
     dr: Vec<Vector3<f64>>,
     du: Vec<Vector3<f64>>,
     threads: usize,
@@ -261,6 +270,8 @@ pub struct Packer {
     /// last sort.
     sort_period: u64,
     sorted_at: Option<u64>,
+    /// [`HALF_LIST_MAX_N`] unless [`Packer::set_half_list_limit`] changed it.
+    half_max_n: usize,
 }
 
 /// Which effects a pair loop simulates (see [`Packer::loop_kind`]).
@@ -390,6 +401,7 @@ impl Packer {
             diam: Vec::new(),
             len: Vec::new(),
             list: NeighbourList::new(),
+            half: crate::cells::PairList::new(),
             dr: vec![Vector3::zeros(); n],
             du: Vec::new(),
             threads: 1,
@@ -401,6 +413,7 @@ impl Packer {
             skin_adapts: true,
             sort_period: DEFAULT_SORT_PERIOD,
             sorted_at: None,
+            half_max_n: HALF_LIST_MAX_N,
         }
     }
 
@@ -423,6 +436,7 @@ impl Packer {
         assert!(per_diameter >= 0.0 && per_length >= 0.0, "skin must be ≥ 0");
         self.skin = (per_diameter, per_length);
         self.list = NeighbourList::new();
+        self.half = crate::cells::PairList::new();
         self.skin_factor = 1.0;
         self.built_at = None;
     }
@@ -451,15 +465,25 @@ impl Packer {
 
     /// Re-sorts the particles' storage along a space-filling curve every `period`
     /// iterations (at the first neighbour-list rebuild after it; 0: never; default
-    /// [`DEFAULT_SORT_PERIOD`]). The storage order is not part of the state: results are
+    /// [`DEFAULT_SORT_PERIOD`]). Scenes of at most [`HALF_LIST_MAX_N`] particles on one
+    /// thread are never sorted (see there). The storage order is not part of the state: results are
     /// bit-identical for any period, and everything handed out is in the original order.
     pub fn set_sort_period(&mut self, period: u64) {
         self.sort_period = period;
     }
 
+    /// Scenes up to `n` particles on one thread use the half list in the original order
+    /// (default [`HALF_LIST_MAX_N`]; 0: always the sorted storage and the full list).
+    /// Changes the speed, never a result. For tests and benchmarks.
+    #[doc(hidden)]
+    pub fn set_half_list_limit(&mut self, n: usize) {
+        self.half_max_n = n;
+    }
+
     /// Neighbour-list entries per particle (a diagnostic; each pair counts twice).
     pub fn list_entries_per_particle(&self) -> f64 {
-        self.list.entries() as f64 / self.pos.len().max(1) as f64
+        let e = self.list.entries().max(2 * self.half.pairs.len());
+        e as f64 / self.pos.len().max(1) as f64
     }
 
     /// The scene.
@@ -499,7 +523,7 @@ impl Packer {
 
     /// Number of neighbour-list builds so far (a diagnostic; not part of the state).
     pub fn list_builds(&self) -> u64 {
-        self.list.builds()
+        self.list.builds() + self.half.builds()
     }
 
     /// Current centres and axes (the contraction's state, overlapping at `ρ_out`), in

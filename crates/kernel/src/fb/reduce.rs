@@ -7,7 +7,7 @@
 use nalgebra::Vector3;
 
 use super::list::Chunk;
-use super::pair::PairView;
+use super::pair::{PairOut, PairView};
 use super::root::Candidate;
 use crate::distance::Contact;
 
@@ -109,25 +109,57 @@ fn sphere_chunk<const POLY: bool>(v: &PairView, ch: &mut Chunk, dr: &mut [Vector
 /// Entries of a rod batch.
 const B: usize = 64;
 
-/// An overlapping listed rod pair of a batch: local particle, canonical pair, whether the
-/// particle is its first, the contact.
-#[derive(Clone, Copy)]
-struct Hit {
-    k: u32,
-    a: u32,
-    b: u32,
-    first: bool,
-    c: Contact,
-    sigma: f64,
-    sigma2: f64,
+/// The one rod batch loop: the listed pairs `(a, b, tag)` (canonical orientation) in
+/// batches of [`B`], two passes per batch: first every pair's shaft distance
+/// (independent work with no unpredictable branch, so the CPU overlaps several pairs),
+/// kept when it overlaps; then `on_hit` with the push and torques of each kept pair, in
+/// the order the pairs came. A NaN distance is kept, so that it shows as NaN downstream
+/// instead of vanishing. Returns whether any pair overlaps.
+#[inline(always)]
+fn rod_batches<const POLY: bool, const ROT: bool, T: Copy + Default>(
+    v: &PairView,
+    pairs: impl Iterator<Item = (usize, usize, T)>,
+    mut on_hit: impl FnMut(usize, usize, T, &PairOut),
+) -> bool {
+    let none = Contact {
+        dist2: 0.0,
+        s: 0.0,
+        t: 0.0,
+        delta: Vector3::zeros(),
+    };
+    let mut batch = [(0u32, 0u32, T::default()); B];
+    let mut hit = [(0u32, 0u32, T::default(), none, 0.0f64, 0.0f64); B];
+    let mut any = false;
+    let mut flush = |batch: &[(u32, u32, T)]| {
+        let mut nh = 0;
+        for &(a, b, tag) in batch {
+            let (c, sigma, sigma2) = v.rod_contact::<POLY>(a as usize, b as usize);
+            hit[nh] = (a, b, tag, c, sigma, sigma2);
+            nh += ((c.dist2 < sigma2) | c.dist2.is_nan()) as usize;
+        }
+        any |= nh > 0;
+        for &(a, b, tag, c, sigma, sigma2) in &hit[..nh] {
+            let (a, b) = (a as usize, b as usize);
+            let o = v.rod_push::<POLY, ROT>(a, b, &c, sigma, sigma2);
+            on_hit(a, b, tag, &o);
+        }
+    };
+    let mut nb = 0;
+    for (a, b, tag) in pairs {
+        batch[nb] = (a as u32, b as u32, tag);
+        nb += 1;
+        if nb == B {
+            flush(&batch);
+            nb = 0;
+        }
+    }
+    flush(&batch[..nb]);
+    any
 }
 
-/// Rods: the chunk's entries in batches of [`B`], in two passes per batch: first every
-/// entry's shaft distance (independent work with no unpredictable branch, so the CPU
-/// overlaps several pairs), kept when it overlaps; then the pushes and torques of the
-/// kept ones, added in entry order (so each particle's sum has the order of
-/// [`sphere_chunk`]). Overlapping pairs go to the ρ_in search once, from their first
-/// particle.
+/// Rods: the chunk's entries through [`rod_batches`], each particle's contributions
+/// added in entry order (so its sum has the order of [`sphere_chunk`]). Overlapping
+/// pairs go to the ρ_in search once, from their first particle.
 #[inline(always)]
 fn rod_chunk<const POLY: bool, const ROT: bool>(
     v: &PairView,
@@ -135,24 +167,6 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
     dr: &mut [Vector3<f64>],
     du: &mut [Vector3<f64>],
 ) {
-    let zero = Hit {
-        k: 0,
-        a: 0,
-        b: 0,
-        first: false,
-        c: Contact {
-            dist2: 0.0,
-            s: 0.0,
-            t: 0.0,
-            delta: Vector3::zeros(),
-        },
-        sigma: 0.0,
-        sigma2: 0.0,
-    };
-    let mut batch = [(0u32, 0u32, false); B];
-    let mut hit = [zero; B];
-    let mut nb = 0;
-    let mut any = false;
     ch.cands.clear();
     for d in dr.iter_mut() {
         *d = Vector3::zeros();
@@ -163,61 +177,81 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
         }
     }
     let begin = ch.begin;
-    let mut flush = |batch: &[(u32, u32, bool)], cands: &mut Vec<Candidate>| {
-        let mut nh = 0;
-        for &(k, t, first) in batch {
-            let s = begin + k as usize;
-            let t = t as usize;
+    let (offs, lower, nbr, cands) = (&ch.offs, &ch.lower, &ch.nbr, &mut ch.cands);
+    let entries = (0..ch.end - ch.begin).flat_map(|k| {
+        let (from, to) = (offs[k] as usize, offs[k + 1] as usize);
+        let mid = from + lower[k] as usize;
+        (from..to).map(move |e| {
+            let (s, t) = (begin + k, nbr[e] as usize);
+            let first = e >= mid;
             let (a, b) = if first { (s, t) } else { (t, s) };
-            let (c, sigma, sigma2) = v.rod_contact::<POLY>(a, b);
-            hit[nh] = Hit {
-                k,
-                a: a as u32,
-                b: b as u32,
-                first,
-                c,
-                sigma,
-                sigma2,
-            };
-            // A NaN distance is kept, so that it shows as NaN downstream instead of
-            // vanishing.
-            nh += ((c.dist2 < sigma2) | c.dist2.is_nan()) as usize;
-        }
-        any |= nh > 0;
-        for h in &hit[..nh] {
-            let (a, b, k) = (h.a as usize, h.b as usize, h.k as usize);
-            let o = v.rod_push::<POLY, ROT>(a, b, &h.c, h.sigma, h.sigma2);
-            if h.first {
-                cands.extend(o.candidate(a, b));
-                dr[k] += o.fi;
-                if ROT {
-                    if let Some(t) = o.ti {
-                        du[k] += t;
-                    }
+            (a, b, (k as u32, first))
+        })
+    });
+    let any = rod_batches::<POLY, ROT, _>(v, entries, |a, b, (k, first), o| {
+        let k = k as usize;
+        if first {
+            cands.extend(o.candidate(a, b));
+            dr[k] += o.fi;
+            if ROT {
+                if let Some(t) = o.ti {
+                    du[k] += t;
                 }
-            } else {
-                dr[k] += o.fj;
-                if ROT {
-                    if let Some(t) = o.tj {
-                        du[k] += t;
-                    }
+            }
+        } else {
+            dr[k] += o.fj;
+            if ROT {
+                if let Some(t) = o.tj {
+                    du[k] += t;
                 }
             }
         }
-    };
-    for k in 0..ch.end - ch.begin {
-        let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
-        let mid = from + ch.lower[k] as usize;
-        for e in from..to {
-            batch[nb] = (k as u32, ch.nbr[e], e >= mid);
-            nb += 1;
-            if nb == B {
-                flush(&batch, &mut ch.cands);
-                nb = 0;
-            }
-        }
-    }
-    flush(&batch[..nb], &mut ch.cands);
+    });
     ch.rho_min = v.rho;
     ch.any = any;
+}
+
+/// The one-thread path of small scenes stored in the original order: one pass over a
+/// half list of pairs `(i, j)`, `i < j`, sorted, each pair computed once and its
+/// contributions added to both particles as it comes. Each particle's sum then has the
+/// order of the gather (partners by increasing index), at half the pair work; the
+/// gather wins once the scene outgrows the caches ([`super::HALF_LIST_MAX_N`]). `dr`
+/// (and `du`) must be zero. Returns (the smallest sphere contact scale or `ρ_out`,
+/// whether any pair overlaps) and fills `cands` (rods).
+pub(super) fn forces_half<const RODS: bool, const POLY: bool, const ROT: bool>(
+    v: &PairView,
+    pairs: &[(u32, u32)],
+    dr: &mut [Vector3<f64>],
+    du: &mut [Vector3<f64>],
+    cands: &mut Vec<Candidate>,
+) -> (f64, bool) {
+    if RODS {
+        let it = pairs.iter().map(|&(i, j)| (i as usize, j as usize, ()));
+        let any = rod_batches::<POLY, ROT, ()>(v, it, |i, j, (), o| {
+            cands.extend(o.candidate(i, j));
+            dr[i] += o.fi;
+            dr[j] += o.fj;
+            if ROT {
+                if let Some(t) = o.ti {
+                    du[i] += t;
+                }
+                if let Some(t) = o.tj {
+                    du[j] += t;
+                }
+            }
+        });
+        return (v.rho, any);
+    }
+    let mut m = v.rho;
+    let mut any = false;
+    for &(i, j) in pairs {
+        let (i, j) = (i as usize, j as usize);
+        if let Some(o) = v.sphere_pair::<POLY>(i, j) {
+            any = true;
+            m = m.min(o.scale);
+            dr[i] += o.fi;
+            dr[j] += o.fj;
+        }
+    }
+    (m, any)
 }
