@@ -521,18 +521,19 @@ pub fn check_packing(packing: &crate::Packing, eta0: f64) -> Result<(), NotPacke
 
 /// Peak bytes a packing of `n` particles needs, `gamma_max` the largest aspect ratio (0
 /// for spheres): the peak resident memory per particle of `fbpack pack` (N = 2·10⁵, one
-/// iteration's lists built: 383 bytes for spheres, 564 at γ = 0.4, 1345 at γ = 10; the
-/// neighbour lists grow with the rods' length) with a margin of about 15 %, plus a fixed
+/// iteration's lists built, at `4bacf3e`: 384 bytes for spheres, 727 at γ = 0.4, 1326 at
+/// γ = 10; the neighbour lists grow with the rods' length; at N = 10⁶, 20 iterations, at
+/// `b3bab83`: 354 for spheres, 632 at γ = 0.4) with a margin of about 15 %, plus a fixed
 /// 32 MiB for the process. Measured with `/usr/bin/time -f %M fbpack pack --n 200000
-/// --gamma G --n-tau 100 --max-iter 30`.
+/// --gamma G --n-tau 100 --max-iter 30` (docs/PERFORMANCE.md, "Scale").
 pub fn memory_bytes(n: usize, gamma_max: f64) -> u64 {
     (n as u64).saturating_mul(bytes_per_particle(gamma_max)) + (32 << 20)
 }
 
-/// Bytes per particle in [`memory_bytes`]: 450 for spheres, `650 + 95 γ` for rods.
+/// Bytes per particle in [`memory_bytes`]: 450 for spheres, `800 + 95 γ` for rods.
 pub fn bytes_per_particle(gamma_max: f64) -> u64 {
     if gamma_max > 0.0 {
-        650 + (95.0 * gamma_max).ceil() as u64
+        800 + (95.0 * gamma_max).ceil() as u64
     } else {
         450
     }
