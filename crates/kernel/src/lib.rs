@@ -2,7 +2,7 @@
 //!
 //! Dense random packings of hard spheres and spherocylinders with the force-biased
 //! algorithm (Mościński & Bargieł; Bargiel, ICCS 2008), as specified in
-//! `shared/docs/fb-algorithm.md`.
+//! docs/ALGORITHM.md (in the repository).
 //!
 //! **Architecture invariant:** the kernel never does I/O and never fails inside its
 //! loops. Parameters are validated up front ([`Params::validate`]); the packer is then a

@@ -36,7 +36,7 @@ impl Species {
 }
 
 /// The growth phase run after the contraction has converged (spherocylinders only; see
-/// `fb-algorithm.md`): try `ρ_out = ρ_in (1 + g)`, eliminate overlaps for at most
+/// docs/ALGORITHM.md, "Growth phase"): try `ρ_out = ρ_in (1 + g)`, eliminate overlaps for at most
 /// `max_iter` iterations; accept on success, otherwise restore and halve `g`; stop when
 /// `g < tol`.
 #[derive(Clone, Debug, PartialEq)]

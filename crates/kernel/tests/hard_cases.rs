@@ -1,4 +1,4 @@
-//! The numerical hard cases of `shared/docs/fb-algorithm.md` ("Numerical hard cases"), one
+//! The numerical hard cases of docs/ALGORITHM.md ("Numerical hard cases"), one
 //! named test per case, each with the tolerance it holds and why.
 //!
 //! Public API only. Two references that the kernel does not share code with:

@@ -1,4 +1,4 @@
-//! Property tests against brute-force oracles (see `shared/docs/style.md`, "Tests"):
+//! Property tests against brute-force oracles:
 //! - the neighbour structure's pair set equals the all-pairs minimum-image set, for
 //!   spheres, short rods, long rods (γ up to 80 at small N) and mixtures, with polydisperse
 //!   diameters, centres outside the box and a random skin;

@@ -160,7 +160,7 @@ fn stepping_in_chunks_equals_one_run() {
 }
 
 /// Issue 2: N = 2000 monodisperse spheres with the default schedule end in
-/// 0.63 ≤ φ ≤ 0.66 (random close packing; fb-algorithm.md measured 0.634).
+/// 0.63 ≤ φ ≤ 0.66 (random close packing; a plain single-threaded FB code measured 0.634 at this setting).
 #[test]
 fn spheres_n2000_default_schedule_reach_rcp() {
     let p = Params::monodisperse(2000, 0.0);

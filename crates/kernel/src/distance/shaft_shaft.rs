@@ -4,7 +4,7 @@
 //! is centred at `r` (the minimum-image vector `r_j − r_i`) with axis `u_j`, half-length
 //! `b`. Points are `λ_i u_i` and `r + λ_j u_j` with `|λ_i| ≤ a`, `|λ_j| ≤ b`.
 //!
-//! Numerics (see `fb-algorithm.md`, "Numerical hard cases"):
+//! Numerics (see docs/ALGORITHM.md, "Numerical hard cases"):
 //! - `1 − (u_i·u_j)²` is computed as `|u_i × u_j|²` and the unconstrained line parameter
 //!   as `r·(u_j × (u_i × u_j)) / |u_i × u_j|²`: both keep their relative accuracy as the
 //!   shafts turn parallel, where `1 − c²` would cancel catastrophically.
