@@ -1,6 +1,5 @@
 //! `fbpack run`: expand a sweep file, store its jobs, run what is not done yet.
 
-use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -8,7 +7,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbpack_scheduler::job::{setting_key, JobParams, JobSpec, COST_SECONDS_PER_UNIT};
+use fbpack_scheduler::estimate;
+use fbpack_scheduler::job::JobSpec;
 use fbpack_scheduler::pool::{self, Event, PoolOptions};
 use fbpack_scheduler::query::{self as q, Selection};
 use fbpack_scheduler::store::JobStatus;
@@ -125,7 +125,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let total = before.total();
     // the bar advances by each finished job's estimated CPU time (in ms), so that its ETA
     // weighs the long jobs, which run first, by their length and not as one job each
-    let estimator = Estimator::load(Some(&store))?;
+    let estimator = estimate::Estimator::load(Some(&store))?;
     let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
     let states = store.job_states(&ids)?;
     let ms = |j: &JobSpec| (estimator.of(&j.params).0 * 1000.0).round() as u64;
@@ -258,109 +258,39 @@ fn study_status(store: &Store, name: &str) -> Result<fbpack_scheduler::store::St
         .with_context(|| format!("study `{name}` vanished from the database"))
 }
 
-/// The CPU seconds a job is expected to take: the mean of the finished replicas of its
-/// setting where the database has any, else N · n_tau · (1 + γ) at the database's
-/// calibration (or the built-in one).
-struct Estimator {
-    per_unit: f64,
-    calibrated: bool,
-    by_setting: HashMap<String, (f64, u64)>,
-}
-
-impl Estimator {
-    fn load(store: Option<&Store>) -> Result<Estimator> {
-        let calibrated = match store {
-            Some(s) => s.seconds_per_cost()?,
-            None => None,
-        };
-        Ok(Estimator {
-            per_unit: calibrated.unwrap_or(COST_SECONDS_PER_UNIT),
-            calibrated: calibrated.is_some(),
-            by_setting: match store {
-                Some(s) => s.cpu_by_setting()?,
-                None => HashMap::new(),
-            },
-        })
-    }
-
-    /// The estimate, and whether it comes from replicas.
-    fn of(&self, p: &JobParams) -> (f64, bool) {
-        match self.by_setting.get(&setting_key(p)) {
-            Some(&(mean, _)) => (mean, true),
-            None => (p.cost() * self.per_unit, false),
-        }
-    }
-}
-
 fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Result<ExitCode> {
     let store = Store::open_read_only(&a.db)?;
-    let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
-    let states = match &store {
-        Some(s) => s.job_states(&ids)?,
-        None => Default::default(),
-    };
-    let estimator = Estimator::load(store.as_ref())?;
-    let mut sorted: Vec<&JobSpec> = jobs.iter().collect();
-    sorted.sort_by(|x, y| {
-        y.params
-            .cost()
-            .total_cmp(&x.params.cost())
-            .then_with(|| x.id.cmp(&y.id))
-    });
+    let plan = estimate::plan(store.as_ref(), jobs)?;
     println!(
         "{:<12}  {:<8}  {:>10}  parameters",
         "job", "state", "est. cpu s"
     );
-    let mut todo = 0.0;
-    let mut counts = [0usize; 5];
-    // jobs to run estimated from finished replicas of their setting, and from the model
-    let (mut from_replicas, mut from_model) = (0usize, 0usize);
-    for j in &sorted {
-        let state = states.get(&j.id).copied();
-        let (est, replicas) = estimator.of(&j.params);
-        let label = match state {
-            None => "new",
-            Some(s) => s.as_str(),
-        };
-        counts[match state {
-            None => 0,
-            Some(JobStatus::Pending) => 1,
-            Some(JobStatus::Running) => 2,
-            Some(JobStatus::Done) => 3,
-            Some(JobStatus::Failed) => 4,
-        }] += 1;
-        if matches!(state, None | Some(JobStatus::Pending | JobStatus::Running)) {
-            todo += est;
-            if replicas {
-                from_replicas += 1;
-            } else {
-                from_model += 1;
-            }
-        }
+    for p in &plan.jobs {
         println!(
             "{:<12}  {:<8}  {:>10.1}  {}",
-            j.short_id(),
-            label,
-            est,
-            describe(j)
+            p.job.short_id(),
+            p.state.map_or("new", JobStatus::as_str),
+            p.cpu_seconds,
+            describe(p.job)
         );
     }
+    let c = plan.counts;
     println!(
         "{}: {} jobs ({} new, {} pending, {} running, {} done, {} failed)",
         study.name,
         jobs.len(),
-        counts[0],
-        counts[1],
-        counts[2],
-        counts[3],
-        counts[4]
+        c[0],
+        c[1],
+        c[2],
+        c[3],
+        c[4]
     );
-    let model = if estimator.calibrated {
+    let model = if plan.calibrated {
         "N · n_tau · (1 + γ) calibrated on the finished jobs in the database"
     } else {
         "the built-in N · n_tau · (1 + γ) estimate"
     };
-    let source = match (from_replicas, from_model) {
+    let source = match (plan.from_replicas, plan.from_model) {
         (0, _) => model.to_string(),
         (r, 0) => format!("the mean CPU seconds of finished replicas, for all {r} jobs to run"),
         (r, m) => format!(
@@ -369,8 +299,8 @@ fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Resu
     };
     println!(
         "estimated CPU time to run: {:.0} s, about {:.0} s of wall time on {workers} workers ({source}); nothing was run or written",
-        todo,
-        todo / workers as f64
+        plan.cpu_seconds_to_run,
+        plan.cpu_seconds_to_run / workers as f64
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -200,7 +200,7 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
     } else {
         let mut store = Store::open(&a.db)?;
         store.sync_study(&study, &jobs)?;
-        store.reclaim_stale(None, 120.0)?;
+        store.reclaim_stale(None, fbpack_scheduler::pool::STALE_AFTER.as_secs_f64())?;
         // finished work of earlier submissions counts before the split (idempotent)
         let (_, dirs) = merge_all(&mut store, &root, &[])?;
         if dirs > 0 {

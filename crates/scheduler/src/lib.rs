@@ -15,6 +15,7 @@
 pub mod analysis;
 pub mod cost;
 pub mod dataset;
+pub mod estimate;
 pub mod grid;
 pub mod job;
 pub mod memory;

@@ -47,13 +47,17 @@ pub struct PoolOptions {
     pub all_pairs_check: bool,
 }
 
+/// A running job whose runner has not reported for this long is taken to be dead, and
+/// its job is requeued (from its last checkpoint).
+pub const STALE_AFTER: Duration = Duration::from_secs(120);
+
 impl Default for PoolOptions {
     fn default() -> Self {
         PoolOptions {
             workers: default_workers(),
             checkpoint_every: Duration::from_secs(30),
             heartbeat_every: Duration::from_secs(2),
-            stale_after: Duration::from_secs(120),
+            stale_after: STALE_AFTER,
             tail_threads: false,
             all_pairs_check: false,
         }
