@@ -410,6 +410,7 @@ pub fn dataset_files(path: &Path) -> Result<(PathBuf, Option<PathBuf>), ImportEr
 struct CheckedStudy {
     line: usize,
     row: StudyRow,
+    study: Study,
     jobs: Vec<JobSpec>,
 }
 
@@ -449,7 +450,12 @@ fn check_studies(path: &Path) -> Result<Vec<CheckedStudy>, ImportError> {
                 listed.len()
             )));
         }
-        out.push(CheckedStudy { line, row, jobs });
+        out.push(CheckedStudy {
+            line,
+            row,
+            study,
+            jobs,
+        });
     }
     Ok(out)
 }
@@ -522,9 +528,7 @@ pub fn import(store: &mut Store, dataset: &Path) -> Result<ImportReport, ImportE
                 })
             }
             None => {
-                let study = Study::parse(&s.row.source, &s.row.sweep)
-                    .expect("checked above: the sweep parses");
-                let keys: Vec<&str> = study.grid_keys().iter().map(|k| k.name()).collect();
+                let keys: Vec<&str> = s.study.grid_keys().iter().map(|k| k.name()).collect();
                 tx.execute(
                     "INSERT INTO studies (name, description, origin, source, grid_keys, created_at, updated_at)
                      VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?6)",

@@ -5,12 +5,11 @@
 //! Nothing here writes; every function reads through one statement (one read transaction
 //! in WAL mode), so it sees a consistent state while `fbpack run` workers write.
 
-use std::collections::HashMap;
-
 use rusqlite::types::Value as SqlValue;
 use rusqlite::OptionalExtension;
 
-use crate::job::{setting_key, JobParams, COST_SECONDS_PER_UNIT};
+use crate::estimate::Estimator;
+use crate::job::JobParams;
 use crate::store::{now, JobStatus, ResultRow, Store, StoreError};
 
 /// One job of a study, as the database holds it now.
@@ -222,30 +221,20 @@ pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
     })
 }
 
-/// The CPU seconds a job will take, by the rule of `fbpack run --dry-run`: the mean of
-/// the finished replicas of its setting where there are any, else `N · n_tau · (1 + γ)`
-/// times the seconds per unit calibrated on the finished jobs (or the default unit).
+/// The CPU seconds still to run, by the rule of `fbpack run --dry-run`
+/// ([`crate::estimate::Estimator`]).
 #[derive(Clone, Debug)]
-pub struct Estimate {
-    per_unit: f64,
-    by_setting: HashMap<String, (f64, u64)>,
-}
+pub struct Estimate(Estimator);
 
 impl Estimate {
     /// Calibrates on the finished jobs of the database.
     pub fn load(store: &Store) -> Result<Estimate, StoreError> {
-        Ok(Estimate {
-            per_unit: store.seconds_per_cost()?.unwrap_or(COST_SECONDS_PER_UNIT),
-            by_setting: store.cpu_by_setting()?,
-        })
+        Estimator::load(Some(store)).map(Estimate)
     }
 
     /// The estimated CPU seconds of a job with these parameters.
     pub fn of(&self, p: &JobParams) -> f64 {
-        match self.by_setting.get(&setting_key(p)) {
-            Some(&(mean, _)) => mean,
-            None => p.cost() * self.per_unit,
-        }
+        self.0.of(p).0
     }
 
     /// The CPU seconds still to run of these jobs: the estimate of each pending job, and
