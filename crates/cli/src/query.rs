@@ -74,7 +74,7 @@ pub fn parse_by(by: &str) -> Result<Vec<Param>> {
             Param::from_name(name).with_context(|| {
                 format!(
                     "in --by: unknown parameter `{name}`: the parameters are {}",
-                    Param::ALL
+                    Param::SETTABLE
                         .iter()
                         .map(|p| p.name())
                         .collect::<Vec<_>>()

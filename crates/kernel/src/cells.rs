@@ -20,6 +20,101 @@ use nalgebra::Vector3;
 use crate::distance::shaft_shaft;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 
+/// How shafts are sampled for a cell list, and the grid of cells that finds every pair
+/// within contact + skin among the 27 cells around each sample (see the module text).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sampling {
+    /// Sample spacing: one diameter (the largest).
+    h: f64,
+    /// Cells per box edge; below 3 the grid finds nothing the brute force would not.
+    pub(crate) ncell: usize,
+    /// `ncell / box_len`.
+    f: f64,
+}
+
+impl Sampling {
+    /// The sampling of shafts up to `l_max` long for diameters up to `d_max`, with the
+    /// given skin, in a periodic box of edge `box_len`.
+    pub(crate) fn new(d_max: f64, l_max: f64, skin: f64, box_len: f64) -> Self {
+        let h = d_max.max(1e-300);
+        let mut s = Sampling {
+            h,
+            ncell: 0,
+            f: 0.0,
+        };
+        let e_max = if l_max <= h {
+            0.5 * l_max
+        } else {
+            0.5 * l_max / s.pieces(l_max) as f64
+        };
+        let cutoff = d_max + skin + 2.0 * e_max;
+        s.ncell = (box_len / cutoff).floor() as usize;
+        s.f = s.ncell as f64 / box_len;
+        s
+    }
+
+    /// True when the grid is too coarse to use (fewer than 3 cells per edge).
+    pub(crate) fn brute(&self) -> bool {
+        self.ncell < 3
+    }
+
+    /// True when some shaft is longer than the spacing (it has several samples).
+    pub(crate) fn multi(&self, l_max: f64) -> bool {
+        l_max > self.h
+    }
+
+    /// The number of samples of a shaft of length `li`: one, or `⌈li / h⌉`.
+    pub(crate) fn pieces(&self, li: f64) -> usize {
+        if li <= self.h {
+            1
+        } else {
+            (li / self.h).ceil() as usize
+        }
+    }
+
+    /// The offset along the axis of sample `k` of `m` on a shaft of length `li`.
+    pub(crate) fn offset(li: f64, k: usize, m: usize) -> f64 {
+        li * (-0.5 + (k as f64 + 0.5) / m as f64)
+    }
+
+    /// The number of cells.
+    pub(crate) fn ncells(&self) -> usize {
+        self.ncell * self.ncell * self.ncell
+    }
+
+    /// The cell of a point inside the box.
+    pub(crate) fn cell_of(&self, p: &Vector3<f64>) -> usize {
+        let n = self.ncell;
+        let cx = ((p.x * self.f) as usize).min(n - 1);
+        let cy = ((p.y * self.f) as usize).min(n - 1);
+        let cz = ((p.z * self.f) as usize).min(n - 1);
+        (cx * n + cy) * n + cz
+    }
+
+    /// Calls `visit` with each of the 27 cells around cell `c` (itself included), across
+    /// the periodic boundary, in a fixed order.
+    #[inline]
+    pub(crate) fn around(&self, c: usize, mut visit: impl FnMut(usize)) {
+        let n = self.ncell;
+        let nc = n as isize;
+        let (cx, cy, cz) = (
+            (c / (n * n)) as isize,
+            ((c / n) % n) as isize,
+            (c % n) as isize,
+        );
+        for dx in -1..=1isize {
+            let x = (cx + dx).rem_euclid(nc);
+            for dy in -1..=1isize {
+                let y = (cy + dy).rem_euclid(nc);
+                for dz in -1..=1isize {
+                    let z = (cz + dz).rem_euclid(nc);
+                    visit(((x * nc + y) * nc + z) as usize);
+                }
+            }
+        }
+    }
+}
+
 /// The geometry the neighbour search needs.
 pub struct Geometry<'a> {
     /// Box edge.
@@ -159,30 +254,15 @@ impl PairList {
         let l = g.box_len;
         let d_max = g.diam.iter().cloned().fold(0.0, f64::max);
         let l_max = g.len.iter().cloned().fold(0.0, f64::max);
-        // Sample spacing: one diameter, or the whole shaft when that is shorter.
-        let h = d_max.max(1e-300);
-        let pieces = |li: f64| {
-            if li <= h {
-                1usize
-            } else {
-                (li / h).ceil() as usize
-            }
-        };
-        let e_max = if l_max <= h {
-            0.5 * l_max
-        } else {
-            0.5 * l_max / pieces(l_max) as f64
-        };
-        let cutoff = d_max + skin + 2.0 * e_max;
-        let ncell = (l / cutoff).floor() as usize;
+        let grid = Sampling::new(d_max, l_max, skin, l);
 
         // Samples: (particle, point).
         let mut owner: Vec<u32> = Vec::with_capacity(n);
         let mut pts: Vec<Vector3<f64>> = Vec::with_capacity(n);
         for i in 0..n {
-            let m = pieces(g.len[i]);
+            let m = grid.pieces(g.len[i]);
             for k in 0..m {
-                let lam = g.len[i] * (-0.5 + (k as f64 + 0.5) / m as f64);
+                let lam = Sampling::offset(g.len[i], k, m);
                 owner.push(i as u32);
                 pts.push(wrap_vec(g.pos[i] + g.axis[i] * lam, l));
             }
@@ -210,7 +290,7 @@ impl PairList {
             }
         };
 
-        if ncell < 3 {
+        if grid.brute() {
             for i in 0..n {
                 for j in i + 1..n {
                     if keep(i, j) {
@@ -222,16 +302,9 @@ impl PairList {
         }
 
         // Counting sort of samples into cells (keeps particle order inside a cell).
-        let cell_of = |p: &Vector3<f64>| -> usize {
-            let f = ncell as f64 / l;
-            let cx = ((p.x * f) as usize).min(ncell - 1);
-            let cy = ((p.y * f) as usize).min(ncell - 1);
-            let cz = ((p.z * f) as usize).min(ncell - 1);
-            (cx * ncell + cy) * ncell + cz
-        };
-        let ncells = ncell * ncell * ncell;
+        let ncells = grid.ncells();
         let mut start = vec![0u32; ncells + 1];
-        let cells: Vec<usize> = pts.iter().map(cell_of).collect();
+        let cells: Vec<usize> = pts.iter().map(|p| grid.cell_of(p)).collect();
         for &c in &cells {
             start[c + 1] += 1;
         }
@@ -257,7 +330,6 @@ impl PairList {
 
         // Each cell and each partner is visited once per particle: stamps instead of a
         // sort of duplicates (a long rod's samples share most of their neighbour cells).
-        let nc = ncell as isize;
         let collect = |range: std::ops::Range<usize>, out: &mut Vec<(u32, u32)>| {
             let mut cand: Vec<u32> = Vec::new();
             let mut cell_stamp = vec![u32::MAX; ncells];
@@ -273,31 +345,18 @@ impl PairList {
                         continue;
                     }
                     prev = c;
-                    let (cx, cy, cz) = (
-                        (c / (ncell * ncell)) as isize,
-                        ((c / ncell) % ncell) as isize,
-                        (c % ncell) as isize,
-                    );
-                    for dx in -1..=1isize {
-                        let x = (cx + dx).rem_euclid(nc);
-                        for dy in -1..=1isize {
-                            let y = (cy + dy).rem_euclid(nc);
-                            for dz in -1..=1isize {
-                                let z = (cz + dz).rem_euclid(nc);
-                                let cc = ((x * nc + y) * nc + z) as usize;
-                                if cell_stamp[cc] == stamp {
-                                    continue;
-                                }
-                                cell_stamp[cc] = stamp;
-                                for &j in &items[start[cc] as usize..start[cc + 1] as usize] {
-                                    if j > stamp && partner_stamp[j as usize] != stamp {
-                                        partner_stamp[j as usize] = stamp;
-                                        cand.push(j);
-                                    }
-                                }
+                    grid.around(c, |cc| {
+                        if cell_stamp[cc] == stamp {
+                            return;
+                        }
+                        cell_stamp[cc] = stamp;
+                        for &j in &items[start[cc] as usize..start[cc + 1] as usize] {
+                            if j > stamp && partner_stamp[j as usize] != stamp {
+                                partner_stamp[j as usize] = stamp;
+                                cand.push(j);
                             }
                         }
-                    }
+                    });
                 }
                 // Test first, then sort the few that are kept. The tests compact the
                 // candidates in place without branching on the outcome (which is random

@@ -77,6 +77,42 @@ impl Knob {
     }
 }
 
+impl Knob {
+    /// The parameters a user sets (`pack` flags, sweep files, stored jobs), in canonical
+    /// order: every knob but the study-level `replicas` and the derived ones.
+    pub const SETTABLE: [Knob; 13] = [
+        Knob::N,
+        Knob::Gamma1,
+        Knob::Gamma2,
+        Knob::X1,
+        Knob::Eps,
+        Knob::EpsR,
+        Knob::NTau,
+        Knob::Eta0,
+        Knob::Seed,
+        Knob::MaxIter,
+        Knob::GrowthG0,
+        Knob::GrowthIter,
+        Knob::GrowthTol,
+    ];
+
+    /// The settable parameter of a name (`"gamma1"`, `"n_tau"`, ...).
+    pub fn from_name(name: &str) -> Option<Knob> {
+        Knob::SETTABLE.into_iter().find(|k| k.name() == name)
+    }
+
+    /// Whether the parameter takes only integers (its row of [`DOMAINS`] says so).
+    pub fn is_integer(self) -> bool {
+        domain(self).is_some_and(|d| d.integer)
+    }
+
+    /// Whether a sweep may leave the value to the kernel with `"auto"` (`n`, `eta0` and
+    /// `max_iter`, whose defaults depend on the scene: eq. 17 and the iteration budget).
+    pub fn takes_auto(self) -> bool {
+        matches!(self, Knob::N | Knob::Eta0 | Knob::MaxIter)
+    }
+}
+
 impl fmt::Display for Knob {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

@@ -184,7 +184,9 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
 /// Maps a kernel refusal to the key responsible for it.
 fn invalid(origin: &str, pt: &Point, params: &JobParams, e: ParamError) -> SweepError {
     // the kernel names the parameter; species-level values map to gamma1/gamma2
-    let mut param = Param::from_knob(e.param()).unwrap_or(Param::N);
+    let mut param = Some(e.param())
+        .filter(|k| Param::SETTABLE.contains(k))
+        .unwrap_or(Param::N);
     // a start too dilute for an automatic eta0 is the fault of n (eq. 17 caps eta0)
     if matches!(e, ParamError::StartTooDilute { .. })
         && pt.get(&Param::Eta0).is_none_or(|(v, _)| *v == Value::Auto)

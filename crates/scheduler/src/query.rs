@@ -101,7 +101,7 @@ impl FromStr for Filter {
         let param = Param::from_name(key).ok_or_else(|| {
             err(format!(
                 "unknown parameter `{key}`: the parameters are {}",
-                Param::ALL
+                Param::SETTABLE
                     .iter()
                     .map(|p| p.name())
                     .collect::<Vec<_>>()
@@ -241,7 +241,7 @@ pub struct QueryTable {
 pub fn default_by(store: &Store, sel: &Selection) -> Result<Vec<Param>, StoreError> {
     match &sel.study {
         Some(s) => store.grid_keys(s),
-        None => Ok(Param::ALL
+        None => Ok(Param::SETTABLE
             .into_iter()
             .filter(|p| *p != Param::Seed)
             .collect()),

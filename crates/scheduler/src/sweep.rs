@@ -25,38 +25,12 @@ use std::path::Path;
 use fbpack_kernel::Knob;
 use thiserror::Error;
 
-/// A parameter a sweep file may set, at top level or in a grid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Param {
-    /// Number of particles (an integer or `"auto"`).
-    N,
-    /// Aspect ratio of species 1.
-    Gamma1,
-    /// Aspect ratio of species 2 (equal particle volume).
-    Gamma2,
-    /// Number fraction of species 1 (with `gamma2`).
-    X1,
-    /// Translation factor ε.
-    Eps,
-    /// Rotation factor ε_r.
-    EpsR,
-    /// Contraction parameter N_τ.
-    NTau,
-    /// Nominal initial density (a number or `"auto"`).
-    Eta0,
-    /// Seed of the initial configuration.
-    Seed,
-    /// Iteration limit (an integer or `"auto"`).
-    MaxIter,
-    /// Growth phase: first growth factor.
-    GrowthG0,
-    /// Growth phase: iterations per attempt.
-    GrowthIter,
-    /// Growth phase: stop below this factor.
-    GrowthTol,
-}
+/// A parameter a sweep file may set, at top level or in a grid: one of the kernel's
+/// [`Knob::SETTABLE`], so that `pack` flags, sweep files and stored jobs name their
+/// parameters with one type.
+pub type Param = Knob;
 
-/// What kind of value a parameter takes.
+/// What kind of value a sweep file gives a parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
     /// A number (an integer is read as a float).
@@ -69,113 +43,34 @@ enum Kind {
     IntOrAuto,
 }
 
-impl Param {
-    /// Every parameter, in canonical order.
-    pub const ALL: [Param; 13] = [
-        Param::N,
-        Param::Gamma1,
-        Param::Gamma2,
-        Param::X1,
-        Param::Eps,
-        Param::EpsR,
-        Param::NTau,
-        Param::Eta0,
-        Param::Seed,
-        Param::MaxIter,
-        Param::GrowthG0,
-        Param::GrowthIter,
-        Param::GrowthTol,
-    ];
-
-    /// The key of the parameter in a sweep file (and its column in the database).
-    pub fn name(self) -> &'static str {
-        match self {
-            Param::N => "n",
-            Param::Gamma1 => "gamma1",
-            Param::Gamma2 => "gamma2",
-            Param::X1 => "x1",
-            Param::Eps => "eps",
-            Param::EpsR => "eps_r",
-            Param::NTau => "n_tau",
-            Param::Eta0 => "eta0",
-            Param::Seed => "seed",
-            Param::MaxIter => "max_iter",
-            Param::GrowthG0 => "growth_g0",
-            Param::GrowthIter => "growth_iter",
-            Param::GrowthTol => "growth_tol",
-        }
-    }
-
-    /// The parameter of a key.
-    pub fn from_name(name: &str) -> Option<Param> {
-        Param::ALL.into_iter().find(|p| p.name() == name)
-    }
-
-    /// Whether the parameter is an integer (as opposed to a float).
-    pub fn is_integer(self) -> bool {
-        matches!(self.kind(), Kind::Int | Kind::IntOrAuto)
-    }
-
-    fn kind(self) -> Kind {
-        match self {
-            Param::N | Param::MaxIter => Kind::IntOrAuto,
-            Param::Eta0 => Kind::FloatOrAuto,
-            Param::Seed | Param::GrowthIter => Kind::Int,
-            _ => Kind::Float,
-        }
-    }
-
-    fn expected_type(self) -> &'static str {
-        match self.kind() {
-            Kind::Float => "a number",
-            Kind::FloatOrAuto => "a number or \"auto\"",
-            Kind::Int => "a non-negative integer",
-            Kind::IntOrAuto => "a non-negative integer or \"auto\"",
-        }
-    }
-
-    /// The kernel's name for the parameter, whose row of the domain table
-    /// ([`fbpack_kernel::domain::DOMAINS`]) checks its values.
-    pub fn knob(self) -> Knob {
-        match self {
-            Param::N => Knob::N,
-            Param::Gamma1 => Knob::Gamma1,
-            Param::Gamma2 => Knob::Gamma2,
-            Param::X1 => Knob::X1,
-            Param::Eps => Knob::Eps,
-            Param::EpsR => Knob::EpsR,
-            Param::NTau => Knob::NTau,
-            Param::Eta0 => Knob::Eta0,
-            Param::Seed => Knob::Seed,
-            Param::MaxIter => Knob::MaxIter,
-            Param::GrowthG0 => Knob::GrowthG0,
-            Param::GrowthIter => Knob::GrowthIter,
-            Param::GrowthTol => Knob::GrowthTol,
-        }
-    }
-
-    /// The sweep-file parameter of a kernel parameter, where it has one.
-    pub fn from_knob(k: Knob) -> Option<Param> {
-        Param::ALL.into_iter().find(|p| p.knob() == k)
-    }
-
-    /// Checks a value against the kernel's domain table; `Err` holds the domain in words.
-    fn check(self, v: Value) -> Result<(), &'static str> {
-        let x = match v {
-            Value::Auto => return Ok(()),
-            Value::Int(n) => n as f64,
-            Value::Float(x) => x,
-        };
-        match fbpack_kernel::domain::domain(self.knob()) {
-            Some(d) if !d.contains(x) => Err(d.text),
-            _ => Ok(()),
-        }
+fn kind(p: Param) -> Kind {
+    match (p.is_integer(), p.takes_auto()) {
+        (true, true) => Kind::IntOrAuto,
+        (true, false) => Kind::Int,
+        (false, true) => Kind::FloatOrAuto,
+        (false, false) => Kind::Float,
     }
 }
 
-impl fmt::Display for Param {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+fn expected_type(p: Param) -> &'static str {
+    match kind(p) {
+        Kind::Float => "a number",
+        Kind::FloatOrAuto => "a number or \"auto\"",
+        Kind::Int => "a non-negative integer",
+        Kind::IntOrAuto => "a non-negative integer or \"auto\"",
+    }
+}
+
+/// Checks a value against the kernel's domain table; `Err` holds the domain in words.
+fn check(p: Param, v: Value) -> Result<(), &'static str> {
+    let x = match v {
+        Value::Auto => return Ok(()),
+        Value::Int(n) => n as f64,
+        Value::Float(x) => x,
+    };
+    match fbpack_kernel::domain::domain(p) {
+        Some(d) if !d.contains(x) => Err(d.text),
+        _ => Ok(()),
     }
 }
 
@@ -473,7 +368,7 @@ const TOP_KEYS: [&str; 5] = ["name", "description", "replicas", "seeds", "grid"]
 
 fn unknown(origin: &str, key: &str, prefix: &str) -> SweepError {
     let bare = key.rsplit('.').next().unwrap_or(key);
-    let mut valid: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
+    let mut valid: Vec<&str> = Param::SETTABLE.iter().map(|p| p.name()).collect();
     if prefix.is_empty() {
         valid.extend(TOP_KEYS);
     }
@@ -536,7 +431,7 @@ fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, S
         value: show(v),
         expected,
     };
-    let value = match (p.kind(), v) {
+    let value = match (kind(p), v) {
         (Kind::FloatOrAuto | Kind::IntOrAuto, toml::Value::String(s)) if s == "auto" => Value::Auto,
         (Kind::Float | Kind::FloatOrAuto, toml::Value::Float(x)) => Value::Float(*x),
         (Kind::Float | Kind::FloatOrAuto, toml::Value::Integer(i)) => Value::Float(*i as f64),
@@ -554,12 +449,12 @@ fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, S
         (_, toml::Value::Array(_)) => {
             return Err(wrong(format!(
                 "{} (a list of values belongs under [grid])",
-                p.expected_type()
+                expected_type(p)
             )));
         }
-        _ => return Err(wrong(p.expected_type().to_string())),
+        _ => return Err(wrong(expected_type(p).to_string())),
     };
-    p.check(value).map_err(|expected| SweepError::OutOfRange {
+    check(p, value).map_err(|expected| SweepError::OutOfRange {
         origin: origin.into(),
         key: key.into(),
         value: value.to_string(),

@@ -53,7 +53,7 @@ pub fn parse(raw: Option<&str>, allowed: &[&str], figures: &[&str]) -> Result<Ur
                     let p = Param::from_name(name).ok_or_else(|| {
                         format!(
                             "URL parameter `by`: unknown parameter `{name}`: the parameters are {}",
-                            Param::ALL.map(|p| p.name()).join(", ")
+                            Param::SETTABLE.map(|p| p.name()).join(", ")
                         )
                     })?;
                     if !by.contains(&p) {

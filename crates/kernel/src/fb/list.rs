@@ -17,6 +17,7 @@
 use nalgebra::Vector3;
 
 use super::root::Candidate;
+use crate::cells::Sampling;
 use crate::distance::shaft_shaft;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 
@@ -172,46 +173,25 @@ impl NeighbourList {
         }
         let l = g.box_len;
         let (d_max, l_max) = (g.d_max, g.l_max);
-        // Sample spacing: one diameter, or the whole shaft when that is shorter.
-        let h = d_max.max(1e-300);
-        let pieces = |li: f64| {
-            if li <= h {
-                1usize
-            } else {
-                (li / h).ceil() as usize
-            }
-        };
-        let e_max = if l_max <= h {
-            0.5 * l_max
-        } else {
-            0.5 * l_max / pieces(l_max) as f64
-        };
-        let cutoff = d_max + skin + 2.0 * e_max;
-        let ncell = (l / cutoff).floor() as usize;
-        let brute = ncell < 3;
-        let multi = l_max > h;
+        let grid = Sampling::new(d_max, l_max, skin, l);
+        let brute = grid.brute();
+        let multi = grid.multi(l_max);
 
         // Samples and their cells; a counting sort of the samples into cells (stored
         // as their owners, in storage order inside a cell).
-        let ncells = if brute { 0 } else { ncell * ncell * ncell };
-        let f = ncell as f64 / l;
-        let cell_of = |p: &Vector3<f64>| -> u32 {
-            let cx = ((p.x * f) as usize).min(ncell - 1);
-            let cy = ((p.y * f) as usize).min(ncell - 1);
-            let cz = ((p.z * f) as usize).min(ncell - 1);
-            ((cx * ncell + cy) * ncell + cz) as u32
-        };
+        let ncells = if brute { 0 } else { grid.ncells() };
+        let cell_of = |p: &Vector3<f64>| grid.cell_of(p) as u32;
         self.sample_cell.clear();
         self.sample_start.clear();
         if !brute {
             self.sample_start.push(0);
             for i in 0..n {
-                let m = if multi { pieces(g.len[i]) } else { 1 };
+                let m = if multi { grid.pieces(g.len[i]) } else { 1 };
                 if m == 1 {
                     self.sample_cell.push(cell_of(&wrap_vec(g.pos[i], l)));
                 } else {
                     for k in 0..m {
-                        let lam = g.len[i] * (-0.5 + (k as f64 + 0.5) / m as f64);
+                        let lam = Sampling::offset(g.len[i], k, m);
                         self.sample_cell
                             .push(cell_of(&wrap_vec(g.pos[i] + g.axis[i] * lam, l)));
                     }
@@ -270,7 +250,6 @@ impl NeighbourList {
             &self.sample_cell,
             &self.sample_start,
         );
-        let nc = ncell as isize;
         let fill = |ch: &mut Chunk| {
             let (cell_start, items, sample_cell, sample_start) = cells;
             ch.offs.clear();
@@ -290,22 +269,7 @@ impl NeighbourList {
                     let samples =
                         &sample_cell[sample_start[s] as usize..sample_start[s + 1] as usize];
                     for &c in samples {
-                        let c = c as usize;
-                        let (cx, cy, cz) = (
-                            (c / (ncell * ncell)) as isize,
-                            ((c / ncell) % ncell) as isize,
-                            (c % ncell) as isize,
-                        );
-                        for dx in -1..=1isize {
-                            let x = (cx + dx).rem_euclid(nc);
-                            for dy in -1..=1isize {
-                                let y = (cy + dy).rem_euclid(nc);
-                                for dz in -1..=1isize {
-                                    let z = (cz + dz).rem_euclid(nc);
-                                    ch.cells.push(((x * nc + y) * nc + z) as u32);
-                                }
-                            }
-                        }
+                        grid.around(c as usize, |cc| ch.cells.push(cc as u32));
                     }
                     if samples.len() > 1 {
                         ch.cells.sort_unstable();
