@@ -60,20 +60,6 @@ static SIGNALS: AtomicUsize = AtomicUsize::new(0);
 /// Exit code after a stop on Ctrl-C / SIGTERM (as shells report SIGINT).
 const EXIT_STOPPED: u8 = 130;
 
-/// A one-line description of a job's parameters.
-pub fn describe(j: &JobSpec) -> String {
-    let p = &j.params;
-    let mut s = format!("n={} gamma1={}", p.n, p.gamma1);
-    if let Some(g2) = p.gamma2 {
-        s.push_str(&format!(" gamma2={g2} x1={}", p.x1.unwrap_or(0.5)));
-    }
-    s.push_str(&format!(
-        " eps={} eps_r={} n_tau={} eta0={:.4} seed={}",
-        p.eps, p.eps_r, p.n_tau, p.eta0, p.seed
-    ));
-    s
-}
-
 /// `--checkpoint-every` must be a positive, finite number of seconds (run and worker).
 pub fn check_checkpoint_every(seconds: f64) -> Result<()> {
     if !(seconds.is_finite() && seconds > 0.0) {
@@ -92,18 +78,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let study = Study::load(&a.sweep)?;
     let jobs = study.expand()?;
     // every job must fit this machine before anything is stored
-    for j in &jobs {
-        if let Ok(scene) = j.params.to_kernel().validate() {
-            fbpack_scheduler::memory::check_machine(&scene).with_context(|| {
-                format!(
-                    "{}: job {} ({})",
-                    a.sweep.display(),
-                    &j.id[..12],
-                    describe(j)
-                )
-            })?;
-        }
-    }
+    fbpack_scheduler::memory::check_jobs(&jobs).with_context(|| a.sweep.display().to_string())?;
     let workers = a.jobs.unwrap_or_else(pool::default_workers);
     if a.dry_run {
         return dry_run(&a, &study, &jobs, workers);
@@ -204,7 +179,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
                 format!(
                     "job {} failed ({}): {error}",
                     job.short_id(),
-                    describe(&job)
+                    job.describe()
                 ),
             );
         }
@@ -271,7 +246,7 @@ fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Resu
             p.job.short_id(),
             p.state.map_or("new", JobStatus::as_str),
             p.cpu_seconds,
-            describe(p.job)
+            p.job.describe()
         );
     }
     let c = plan.counts;

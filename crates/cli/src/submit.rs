@@ -2,7 +2,6 @@
 //! `fbpack worker` (what each array task runs) and `fbpack merge` (shards into the main
 //! database, idempotently).
 
-use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,14 +10,11 @@ use std::time::Duration;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbpack_scheduler::job::JobSpec;
 use fbpack_scheduler::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::shard::{self, MergeReport, Submission};
+use fbpack_scheduler::shard::{self, Submission};
 use fbpack_scheduler::slurm::{self, SbatchOptions, SIGNAL_SECONDS};
-use fbpack_scheduler::store::{now, JobStatus};
+use fbpack_scheduler::submit::{self as plan, Request};
 use fbpack_scheduler::{Store, Study};
-
-use crate::run::describe;
 
 /// Flags of `fbpack submit`.
 #[derive(Args, Debug)]
@@ -102,56 +98,8 @@ pub struct MergeArgs {
     pub shards: Option<PathBuf>,
 }
 
-fn shard_root(db: &Path, shards: &Option<PathBuf>) -> PathBuf {
-    shards
-        .clone()
-        .unwrap_or_else(|| slurm::default_shard_root(db))
-}
-
 fn absolute(p: &Path) -> Result<PathBuf> {
     std::path::absolute(p).with_context(|| format!("making {} absolute", p.display()))
-}
-
-/// The submissions under `root` whose array is still in Slurm's queue, with the queue.
-fn live_submissions(root: &Path) -> Result<Vec<(PathBuf, Submission, Vec<slurm::QueuedTask>)>> {
-    let mut out = Vec::new();
-    let subs: Vec<(PathBuf, Submission)> = shard::submissions(root)?
-        .into_iter()
-        .map(|d| Submission::load(&d).map(|s| (d, s)))
-        .collect::<Result<_, _>>()?;
-    let ids: Vec<String> = subs
-        .iter()
-        .flat_map(|(_, s)| s.array_job.iter().chain(s.merge_job.iter()).cloned())
-        .collect();
-    if ids.is_empty() {
-        return Ok(out);
-    }
-    let queue = slurm::squeue(&ids).context("asking Slurm which submissions are still queued")?;
-    for (dir, sub) in subs {
-        let mine: Vec<slurm::QueuedTask> = queue
-            .iter()
-            .filter(|t| {
-                Some(&t.job) == sub.array_job.as_ref() || Some(&t.job) == sub.merge_job.as_ref()
-            })
-            .cloned()
-            .collect();
-        if !mine.is_empty() {
-            out.push((dir, sub, mine));
-        }
-    }
-    Ok(out)
-}
-
-fn safe_name(s: &str) -> String {
-    s.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }
 
 /// Runs `fbpack submit`.
@@ -165,32 +113,30 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
     crate::run::check_checkpoint_every(a.checkpoint_every)?;
     let study = Study::load(&a.sweep)?;
     let jobs = study.expand()?;
-    let db = absolute(&a.db)?;
-    let root = absolute(&shard_root(&a.db, &a.shards))?;
-    let fbpack =
-        std::env::current_exe().context("finding the fbpack binary to run in the tasks")?;
-    let opts = SbatchOptions {
-        partition: a.partition.clone(),
-        time: a.time.clone(),
-        array_limit: a.array_limit,
-        cpus_per_task: a.cpus_per_task,
-        checkpoint_every: a.checkpoint_every,
-        signal_seconds: a.signal_before,
+    let req = Request {
+        tasks: a.tasks,
+        root: absolute(&plan::shard_root(&a.db, a.shards.as_deref()))?,
+        db: absolute(&a.db)?,
+        fbpack: std::env::current_exe().context("finding the fbpack binary to run in the tasks")?,
+        opts: SbatchOptions {
+            partition: a.partition.clone(),
+            time: a.time.clone(),
+            array_limit: a.array_limit,
+            cpus_per_task: a.cpus_per_task,
+            checkpoint_every: a.checkpoint_every,
+            signal_seconds: a.signal_before,
+        },
     };
 
     // jobs held by a submission still in the queue are not submitted again
-    let live = live_submissions(&root)?;
-    let held: HashSet<String> = live
-        .iter()
-        .flat_map(|(_, s, _)| s.jobs.iter().flatten().cloned())
-        .collect();
-    for (dir, s, q) in &live {
+    let live = plan::live_submissions(&req.root)?;
+    for l in &live {
         eprintln!(
             "{}: submission {} (array job {}) is still in the queue ({} tasks); its jobs are left to it",
-            s.study,
-            dir.display(),
-            s.array_job.as_deref().unwrap_or("?"),
-            q.len()
+            l.submission.study,
+            l.dir.display(),
+            l.submission.array_job.as_deref().unwrap_or("?"),
+            l.queued.len()
         );
     }
 
@@ -199,10 +145,7 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
         Store::open_read_only(&a.db)?
     } else {
         let mut store = Store::open(&a.db)?;
-        store.sync_study(&study, &jobs)?;
-        store.reclaim_stale(None, fbpack_scheduler::pool::STALE_AFTER.as_secs_f64())?;
-        // finished work of earlier submissions counts before the split (idempotent)
-        let (_, dirs) = merge_all(&mut store, &root, &[])?;
+        let dirs = plan::prepare(&mut store, &study, &jobs, &req.root)?;
         if dirs > 0 {
             eprintln!("merged the shards of {dirs} earlier submissions first");
         }
@@ -212,157 +155,84 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
         Some(s) => s.job_states(&ids)?,
         None => Default::default(),
     };
-    let todo: Vec<JobSpec> = jobs
-        .iter()
-        .filter(|j| {
-            matches!(states.get(&j.id), None | Some(JobStatus::Pending)) && !held.contains(&j.id)
-        })
-        .cloned()
-        .collect();
-    let skipped = jobs.len() - todo.len();
-    if todo.is_empty() {
+    let p = plan::plan(&study, &jobs, &states, &plan::held_jobs(&live), &req);
+    if p.groups.is_empty() {
         println!(
             "{}: nothing to submit ({} jobs: done, failed, running here, or held by a queued submission)",
-            study.name,
-            jobs.len()
+            study.name, p.total
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let tasks = a.tasks.unwrap_or(todo.len().min(100));
-    let groups = shard::split(&todo, tasks);
-    let stamp = now();
-    let dir = root.join(format!(
-        "{}-{}-{}",
-        stamp as u64,
-        std::process::id(),
-        safe_name(&study.name)
-    ));
-    let array = slurm::array_script(&study.name, &fbpack, &dir, groups.len(), &opts);
-    let merge = slurm::merge_script(&study.name, &fbpack, &db, &dir, &opts);
     println!(
         "{}: {} jobs to run in {} array tasks ({} of {} not submitted: done, failed, running here or queued)",
         study.name,
-        todo.len(),
-        groups.len(),
-        skipped,
-        jobs.len()
+        p.jobs(),
+        p.groups.len(),
+        p.total - p.jobs(),
+        p.total
     );
     if a.dry_run {
-        for (k, g) in groups.iter().enumerate() {
+        for (k, g) in p.groups.iter().enumerate() {
             let cost: f64 = g.iter().map(|j| j.params.cost()).sum();
             println!("task {k}: {} jobs, cost {cost:.3e}", g.len());
             for j in g {
-                println!("  {}  {}", j.short_id(), describe(j));
+                println!("  {}  {}", j.short_id(), j.describe());
             }
         }
-        println!("\n# {}/fbpack.sbatch\n{array}", dir.display());
+        println!("\n# {}\n{}", p.array_path().display(), p.array_script);
         if !a.no_merge_job {
             println!(
-                "# {}/merge.sbatch (sbatch --dependency=afterany:<array job>)\n{merge}",
-                dir.display()
+                "# {} (sbatch --dependency=afterany:<array job>)\n{}",
+                p.merge_path().display(),
+                p.merge_script
             );
         }
         println!("dry run: nothing was written or submitted");
         return Ok(ExitCode::SUCCESS);
     }
     let store = store.expect("opened above");
-    std::fs::create_dir_all(dir.join("logs"))
-        .with_context(|| format!("creating {}", dir.display()))?;
-    shard::create_shards(&store, &study, &groups, &dir)?;
-    let mut sub = Submission {
-        study: study.name.clone(),
-        db: db.clone(),
-        tasks: groups.len(),
-        jobs: groups
-            .iter()
-            .map(|g| g.iter().map(|j| j.id.clone()).collect())
-            .collect(),
-        created_at: stamp,
-        array_job: None,
-        merge_job: None,
-    };
-    sub.save(&dir)?;
-    let array_path = dir.join("fbpack.sbatch");
-    let merge_path = dir.join("merge.sbatch");
-    std::fs::write(&array_path, &array)
-        .with_context(|| format!("writing {}", array_path.display()))?;
-    std::fs::write(&merge_path, &merge)
-        .with_context(|| format!("writing {}", merge_path.display()))?;
-    let id = slurm::sbatch(&array_path, &[]).context("submitting the job array")?;
-    sub.array_job = Some(id.clone());
-    sub.save(&dir)?;
+    let mut sub = p.write(&store, &study, &req.db)?;
+    let (id, merge) = p.submit(&mut sub, !a.no_merge_job)?;
     println!(
         "submitted array job {id} ({} tasks): {}",
-        groups.len(),
-        dir.display()
+        p.groups.len(),
+        p.dir.display()
     );
-    if !a.no_merge_job {
-        let m = slurm::sbatch(&merge_path, &[format!("--dependency=afterany:{id}")])
-            .context("submitting the merge job")?;
-        sub.merge_job = Some(m.clone());
-        sub.save(&dir)?;
-        println!(
+    match merge {
+        Some(m) => println!(
             "submitted merge job {m} (after every task of {id}); `fbpack status` shows the tasks"
-        );
-    } else {
-        println!(
+        ),
+        None => println!(
             "when the tasks are done: fbpack merge --db {}",
             slurm::shell_quote(&a.db.display().to_string())
-        );
+        ),
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// Merges the given submission directories (or every one under `root`); returns the
-/// summed report and how many directories it merged.
-fn merge_all(store: &mut Store, root: &Path, only: &[PathBuf]) -> Result<(MergeReport, usize)> {
-    let dirs = if only.is_empty() {
-        shard::submissions(root)?
-    } else {
-        only.to_vec()
-    };
-    let mut total = MergeReport::default();
-    for d in &dirs {
-        let (r, _) = shard::merge_submission(store, d)
-            .with_context(|| format!("merging submission {}", d.display()))?;
-        total.add(&r);
-    }
-    Ok((total, dirs.len()))
-}
-
 /// Runs `fbpack merge`.
 pub fn merge(a: MergeArgs) -> Result<ExitCode> {
-    let root = shard_root(&a.db, &a.shards);
+    let root = plan::shard_root(&a.db, a.shards.as_deref());
     let mut store = Store::open_existing(&a.db)?;
-    let dirs = if a.submission.is_empty() {
-        shard::submissions(&root)?
-    } else {
-        a.submission.clone()
-    };
-    if dirs.is_empty() {
+    let (total, each) = plan::merge_all(&mut store, &root, &a.submission)?;
+    if each.is_empty() {
         println!("no submissions under {}", root.display());
         return Ok(ExitCode::SUCCESS);
     }
-    let mut total = MergeReport::default();
-    for d in &dirs {
-        let (r, each) = shard::merge_submission(&mut store, d)
-            .with_context(|| format!("merging submission {}", d.display()))?;
-        for (path, r) in &each {
-            println!(
-                "{}: {} new results, {} already merged, {} checkpoints, {} failed, {} unfinished",
-                path.display(),
-                r.results,
-                r.already_done,
-                r.checkpoints,
-                r.failed,
-                r.unfinished
-            );
-        }
-        total.add(&r);
+    for (path, r) in each.iter().flat_map(|(_, _, shards)| shards) {
+        println!(
+            "{}: {} new results, {} already merged, {} checkpoints, {} failed, {} unfinished",
+            path.display(),
+            r.results,
+            r.already_done,
+            r.checkpoints,
+            r.failed,
+            r.unfinished
+        );
     }
     println!(
         "merged {} submissions into {}: {} new results, {} already merged, {} checkpoints carried, {} failures carried, {} unfinished{}",
-        dirs.len(),
+        each.len(),
         a.db.display(),
         total.results,
         total.already_done,
@@ -378,22 +248,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
 /// (Slurm's warning before the time limit), SIGTERM or SIGINT — then every running job is
 /// checkpointed into the shard and the worker exits 0.
 pub fn worker(a: WorkerArgs) -> Result<ExitCode> {
-    let (i, m) = a
-        .shard
-        .split_once('/')
-        .and_then(|(i, m)| {
-            Some((
-                i.trim().parse::<usize>().ok()?,
-                m.trim().parse::<usize>().ok()?,
-            ))
-        })
-        .with_context(|| format!("--shard {}: expected I/M, e.g. 3/16", a.shard))?;
-    if i >= m {
-        bail!(
-            "--shard {}: the task index must be below the task count",
-            a.shard
-        );
-    }
+    let (i, m) = plan::parse_shard(&a.shard)?;
     crate::run::check_checkpoint_every(a.checkpoint_every)?;
     let sub = Submission::load(&a.shard_dir)?;
     if sub.tasks != m {
@@ -440,7 +295,7 @@ pub fn worker(a: WorkerArgs) -> Result<ExitCode> {
             "started {} (attempt {attempt}{}): {}",
             job.short_id(),
             resumed_from.map_or(String::new(), |it| format!(", from iteration {it}")),
-            describe(&job)
+            job.describe()
         ),
         Event::Finished {
             job,
@@ -481,7 +336,7 @@ pub fn print_slurm(db: &Path) {
         _ => return,
     };
     println!("\nslurm submissions ({}):", root.display());
-    let live = match live_submissions(&root) {
+    let live = match plan::live_submissions(&root) {
         Ok(l) => l,
         Err(e) => {
             println!("  cannot ask Slurm: {e:#}");
@@ -493,7 +348,7 @@ pub fn print_slurm(db: &Path) {
         let name = d
             .file_name()
             .map_or(String::new(), |n| n.to_string_lossy().into_owned());
-        let queued = live.iter().find(|(ld, _, _)| ld == d);
+        let queued = live.iter().find(|l| &l.dir == d);
         println!(
             "  {name}: study {}, {} tasks, array job {}, merge job {}: {}",
             s.study,
@@ -506,12 +361,12 @@ pub fn print_slurm(db: &Path) {
                 "no longer queued (`fbpack merge` folds it in)"
             }
         );
-        if let Some((_, _, q)) = queued {
+        if let Some(l) = queued {
             println!(
                 "    {:<10}  {:<6}  {:<11}  {:>10}  {:>10}  nodes / reason",
                 "job", "task", "state", "time", "limit"
             );
-            for t in q {
+            for t in &l.queued {
                 println!(
                     "    {:<10}  {:<6}  {:<11}  {:>10}  {:>10}  {}",
                     t.job,

@@ -173,6 +173,21 @@ impl JobSpec {
     pub fn short_id(&self) -> &str {
         &self.id[..12]
     }
+
+    /// A one-line description of the parameters (`n=2000 gamma1=0.4 eps=0.1 ...`), as
+    /// progress lines and errors show a job.
+    pub fn describe(&self) -> String {
+        let p = &self.params;
+        let mut s = format!("n={} gamma1={}", p.n, p.gamma1);
+        if let Some(g2) = p.gamma2 {
+            s.push_str(&format!(" gamma2={g2} x1={}", p.x1.unwrap_or(0.5)));
+        }
+        s.push_str(&format!(
+            " eps={} eps_r={} n_tau={} eta0={:.4} seed={}",
+            p.eps, p.eps_r, p.n_tau, p.eta0, p.seed
+        ));
+        s
+    }
 }
 
 #[cfg(test)]

@@ -24,6 +24,7 @@ pub mod query;
 pub mod shard;
 pub mod slurm;
 pub mod store;
+pub mod submit;
 pub mod sweep;
 pub mod watch;
 

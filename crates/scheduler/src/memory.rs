@@ -60,6 +60,31 @@ pub fn check_machine(scene: &Scene) -> Result<(), MemoryError> {
     }
 }
 
+/// A job of a study that would not fit this machine.
+#[derive(Debug, Error)]
+#[error("job {} ({}): {why}", job.short_id(), job.describe())]
+pub struct JobTooLarge {
+    /// The job.
+    pub job: Box<crate::job::JobSpec>,
+    /// Why.
+    pub why: MemoryError,
+}
+
+/// [`check_machine`] for every job of a study whose parameters make a valid scene (an
+/// invalid one is refused elsewhere, with its parameter named): the first that would not
+/// fit is refused, before anything is stored.
+pub fn check_jobs(jobs: &[crate::job::JobSpec]) -> Result<(), JobTooLarge> {
+    for j in jobs {
+        if let Ok(scene) = j.params.to_kernel().validate() {
+            check_machine(&scene).map_err(|why| JobTooLarge {
+                job: Box::new(j.clone()),
+                why,
+            })?;
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
