@@ -51,13 +51,6 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
 }
 
-fn stats_json(st: Option<&Stats>) -> Value {
-    st.map_or(
-        Value::Null,
-        |st| json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}),
-    )
-}
-
 fn pm(st: Option<&Stats>) -> String {
     match st {
         None => "-".into(),
@@ -162,17 +155,17 @@ fn group_json(c: &ContactGroup) -> Value {
                 |v: &[(f64, Option<Stats>)]| v.iter().find(|(x, _)| x == g).and_then(|(_, s)| *s);
             json!({
                 "gap": g,
-                "z": stats_json(Some(z)),
-                "z_backbone": stats_json(find(&c.z_backbone).as_ref()),
-                "rattlers": stats_json(c.rattlers.iter().find(|(x, _)| x == g).map(|(_, s)| s)),
-                "side_side": stats_json(find(&c.side_side).as_ref()),
+                "z": fbpack_scheduler::json::stats(Some(z)),
+                "z_backbone": fbpack_scheduler::json::stats(find(&c.z_backbone).as_ref()),
+                "rattlers": fbpack_scheduler::json::stats(c.rattlers.iter().find(|(x, _)| x == g).map(|(_, s)| s)),
+                "side_side": fbpack_scheduler::json::stats(find(&c.side_side).as_ref()),
             })
         })
         .collect();
     json!({
         "analysed": c.count,
         "gaps": per_gap,
-        "crystal_share": stats_json(c.crystal_share.as_ref()),
+        "crystal_share": fbpack_scheduler::json::stats(c.crystal_share.as_ref()),
     })
 }
 

@@ -61,7 +61,9 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
             cols.csv().into_bytes()
         }
         Format::Json => {
-            let with = |r: &ResultRow| crate::contacts::export_json(json(r), an.get(&r.id));
+            let with = |r: &ResultRow| {
+                crate::contacts::export_json(fbpack_scheduler::json::result(r), an.get(&r.id))
+            };
             let mut v = serde_json::to_vec_pretty(&rows.iter().map(with).collect::<Vec<_>>())?;
             v.push(b'\n');
             v
@@ -164,24 +166,4 @@ fn columns(rows: &[ResultRow]) -> Columns {
         ]);
     }
     c
-}
-
-fn json(r: &ResultRow) -> serde_json::Value {
-    serde_json::json!({
-        "job": r.id,
-        "params": r.params,
-        "phi": r.phi,
-        "nematic_s": r.nematic_s,
-        "iterations": r.iterations,
-        "contraction_iterations": r.contraction_iterations,
-        "phi_contraction": r.phi_contraction,
-        "converged": r.converged,
-        "cpu_seconds": r.cpu_seconds,
-        "wall_seconds": r.wall_seconds,
-        "attempts": r.attempts,
-        "fbpack_version": r.fbpack_version,
-        "host": r.host,
-        "started_at": r.started_at,
-        "finished_at": r.finished_at,
-    })
 }

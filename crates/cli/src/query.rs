@@ -137,7 +137,7 @@ pub fn render_query(
             cols.csv()
         }
         Format::Json => {
-            let mut rows = json_rows(t);
+            let mut rows = fbpack_scheduler::json::table_rows(t);
             crate::contacts::json_rows(&mut rows, t, contacts);
             let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
             s.push('\n');
@@ -190,39 +190,6 @@ pub fn csv_columns(t: &QueryTable) -> Columns {
         c.rows.push(cells);
     }
     c
-}
-
-/// The JSON objects of a query table, one per row.
-pub fn json_rows(t: &QueryTable) -> Vec<serde_json::Value> {
-    let stats = |st: Option<Stats>| {
-        st.map_or(serde_json::Value::Null, |st| serde_json::json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}))
-    };
-    t.rows
-        .iter()
-        .map(|r| {
-            let mut o = serde_json::Map::new();
-            for (p, v) in t.by.iter().zip(&r.key) {
-                let val = match v {
-                    None => serde_json::Value::Null,
-                    Some(x) if p.is_integer() => serde_json::json!(*x as i64),
-                    Some(x) => serde_json::json!(x),
-                };
-                o.insert(p.name().to_string(), val);
-            }
-            o.insert("count".into(), serde_json::json!(r.count));
-            o.insert("phi".into(), stats(Some(r.phi)));
-            o.insert("s".into(), stats(r.nematic_s));
-            o.insert(
-                "iterations_mean".into(),
-                serde_json::json!(r.iterations_mean),
-            );
-            o.insert(
-                "cpu_seconds_mean".into(),
-                serde_json::json!(r.cpu_seconds_mean),
-            );
-            serde_json::Value::Object(o)
-        })
-        .collect()
 }
 
 /// The columns of the table format (`None`: no rows). With `hide_constant`, the

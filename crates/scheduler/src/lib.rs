@@ -18,6 +18,7 @@ pub mod dataset;
 pub mod estimate;
 pub mod grid;
 pub mod job;
+pub mod json;
 pub mod memory;
 pub mod pool;
 pub mod query;

@@ -43,7 +43,7 @@ use axum::routing::get;
 use axum::Router;
 use base64::Engine as _;
 use fbpack_kernel::HistoryPoint;
-use fbpack_scheduler::query::{query, QueryTable, Selection, Stats};
+use fbpack_scheduler::query::{query, QueryTable, Selection};
 use fbpack_scheduler::store::{JobStatus, StudyStatus};
 use fbpack_scheduler::watch::{self, Estimate, JobSummary};
 use fbpack_scheduler::{Store, StoreError};
@@ -643,40 +643,12 @@ async fn job_history(
 
 // --- the JSON API ----------------------------------------------------------------------
 
-fn stats_json(st: Option<Stats>) -> Value {
-    st.map_or(
-        Value::Null,
-        |st| json!({"mean": st.mean, "std": st.std, "sem": st.sem, "count": st.count}),
-    )
-}
-
-/// A query table as `fbpack query --format json` lays it out: per row the grouping
-/// parameters by name, the count, φ and S statistics, mean iterations and CPU seconds.
+/// A query table as `fbpack query --format json` lays it out: the grouping parameters
+/// and one object per row ([`fbpack_scheduler::json::table_rows`]).
 fn table_json(t: &QueryTable) -> Value {
-    let rows: Vec<Value> = t
-        .rows
-        .iter()
-        .map(|r| {
-            let mut o = serde_json::Map::new();
-            for (p, v) in t.by.iter().zip(&r.key) {
-                let val = match v {
-                    None => Value::Null,
-                    Some(x) if p.is_integer() => json!(*x as i64),
-                    Some(x) => json!(x),
-                };
-                o.insert(p.name().to_string(), val);
-            }
-            o.insert("count".into(), json!(r.count));
-            o.insert("phi".into(), stats_json(Some(r.phi)));
-            o.insert("s".into(), stats_json(r.nematic_s));
-            o.insert("iterations_mean".into(), json!(r.iterations_mean));
-            o.insert("cpu_seconds_mean".into(), json!(r.cpu_seconds_mean));
-            Value::Object(o)
-        })
-        .collect();
     json!({
         "by": t.by.iter().map(|p| p.name()).collect::<Vec<_>>(),
-        "rows": rows,
+        "rows": fbpack_scheduler::json::table_rows(t),
     })
 }
 
@@ -816,23 +788,7 @@ async fn api_job(
             app.params(q.as_deref(), &[])?;
             let id = store.find_job(&prefix)?;
             let d = watch::job_detail(store, &id)?;
-            let result = d.result.as_ref().map(|r| {
-                json!({
-                    "phi": r.phi,
-                    "nematic_s": r.nematic_s,
-                    "iterations": r.iterations,
-                    "contraction_iterations": r.contraction_iterations,
-                    "phi_contraction": r.phi_contraction,
-                    "converged": r.converged,
-                    "cpu_seconds": r.cpu_seconds,
-                    "wall_seconds": r.wall_seconds,
-                    "attempts": r.attempts,
-                    "fbpack_version": r.fbpack_version,
-                    "host": r.host,
-                    "started_at": r.started_at,
-                    "finished_at": r.finished_at,
-                })
-            });
+            let result = d.result.as_ref().map(fbpack_scheduler::json::result);
             let mut v = job_json(&d.summary);
             v["canonical"] = json!(d.canonical);
             v["studies"] = json!(d.studies);
