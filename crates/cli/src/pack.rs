@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 use fbpack_kernel::scene::defaults;
-use fbpack_kernel::{Growth, Packer, Packing, Params, RunState};
+use fbpack_kernel::{Growth, Packer, Packing, Params, RunState, Settings};
 
 /// Flags of `fbpack pack`.
 #[derive(Args, Debug)]
@@ -89,26 +89,24 @@ pub struct PackArgs {
 
 /// Parameters from the flags.
 pub fn params(a: &PackArgs) -> Params {
-    let mut p = match a.gamma2 {
-        Some(g2) => Params::bidisperse_equal_volume(a.n, a.gamma, g2, a.x1),
-        None => Params::monodisperse(a.n, a.gamma),
-    };
-    p.eps = a.eps;
-    p.eps_r = a.eps_r;
-    p.n_tau = a.n_tau;
-    p.growth = Growth {
-        g0: a.growth_g0,
-        max_iter: a.growth_iter,
-        tol: a.growth_tol,
-    };
-    p.eta0 = match a.eta0 {
-        Some(e) => e,
-        None => fbpack_kernel::scene::auto_eta0(&p.species),
-    };
-    p.max_iter = a
-        .max_iter
-        .unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(a.n_tau));
-    p
+    Settings {
+        n: a.n,
+        gamma1: a.gamma,
+        gamma2: a.gamma2,
+        x1: a.x1,
+        eps: a.eps,
+        eps_r: a.eps_r,
+        n_tau: a.n_tau,
+        eta0: a.eta0,
+        max_iter: a.max_iter,
+        growth: Growth {
+            g0: a.growth_g0,
+            max_iter: a.growth_iter,
+            tol: a.growth_tol,
+        },
+        history_stride: defaults::HISTORY_STRIDE,
+    }
+    .params()
 }
 
 /// Runs `fbpack pack`.

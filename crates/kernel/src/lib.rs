@@ -38,5 +38,7 @@ pub use fb::{
     ConfigError, HistoryPoint, LoopKind, Packer, Packing, Particle, Progress, RunState,
     SnapshotError,
 };
-pub use scene::{auto_eta0, max_eta0, min_n_eq17, Growth, ParamError, Params, Scene, Species};
+pub use scene::{
+    auto_eta0, max_eta0, min_n_eq17, Growth, ParamError, Params, Scene, Settings, Species,
+};
 pub use snapshot::{Phase, Snapshot};

@@ -122,6 +122,82 @@ pub mod defaults {
     pub const HISTORY_STRIDE: u64 = 50;
 }
 
+/// A packing's parameters as flat numbers, the way `fbpack pack` flags, sweep files and
+/// stored jobs give them; [`Settings::params`] is the one place that turns them into
+/// [`Params`]. `eta0` and `max_iter` of `None` take the scene's defaults ([`auto_eta0`],
+/// [`default_max_iter`]); the rest default to [`defaults`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Number of particles.
+    pub n: usize,
+    /// Aspect ratio of species 1.
+    pub gamma1: f64,
+    /// Aspect ratio of species 2 (`None`: one species).
+    pub gamma2: Option<f64>,
+    /// Number fraction of species 1 (with `gamma2`).
+    pub x1: f64,
+    /// Translation factor ε.
+    pub eps: f64,
+    /// Rotation factor ε_r.
+    pub eps_r: f64,
+    /// Contraction parameter N_τ.
+    pub n_tau: f64,
+    /// Nominal initial density (`None`: [`auto_eta0`]).
+    pub eta0: Option<f64>,
+    /// Iteration limit (`None`: [`default_max_iter`]).
+    pub max_iter: Option<u64>,
+    /// Growth phase.
+    pub growth: Growth,
+    /// A history point every this many iterations.
+    pub history_stride: u64,
+}
+
+impl Settings {
+    /// `n` particles of aspect ratio `gamma1`, everything else at its default.
+    pub fn new(n: usize, gamma1: f64) -> Settings {
+        Settings {
+            n,
+            gamma1,
+            gamma2: None,
+            x1: defaults::X1,
+            eps: defaults::EPS,
+            eps_r: defaults::EPS_R,
+            n_tau: defaults::N_TAU,
+            eta0: None,
+            max_iter: None,
+            growth: Growth::default(),
+            history_stride: defaults::HISTORY_STRIDE,
+        }
+    }
+
+    /// The species: one, or the equal-volume mixture of `gamma1` and `gamma2`.
+    pub fn species(&self) -> Vec<Species> {
+        self.particles().species
+    }
+
+    fn particles(&self) -> Params {
+        match self.gamma2 {
+            Some(g2) => Params::bidisperse_equal_volume(self.n, self.gamma1, g2, self.x1),
+            None => Params::monodisperse(self.n, self.gamma1),
+        }
+    }
+
+    /// The kernel parameters (not yet validated: [`Params::validate`] does that).
+    pub fn params(&self) -> Params {
+        let mut p = self.particles();
+        p.eps = self.eps;
+        p.eps_r = self.eps_r;
+        p.n_tau = self.n_tau;
+        p.growth = self.growth.clone();
+        p.eta0 = self.eta0.unwrap_or_else(|| auto_eta0(&p.species));
+        p.max_iter = self
+            .max_iter
+            .unwrap_or_else(|| default_max_iter(self.n_tau));
+        p.history_stride = self.history_stride;
+        p
+    }
+}
+
 impl Params {
     /// Defaults of everything but the particles: `η_0 = 0.8`, `ε = 0.1`, `ε_r = 0.02`,
     /// `N_τ = 10⁴`, no growth phase.

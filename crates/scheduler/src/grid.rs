@@ -12,7 +12,7 @@
 use std::collections::{BTreeMap, HashSet};
 
 use fbpack_kernel::scene::defaults;
-use fbpack_kernel::{ParamError, Params};
+use fbpack_kernel::{ParamError, Settings};
 
 use crate::job::{JobParams, JobSpec, CANONICAL_FORMAT, HISTORY_STRIDE};
 use crate::sweep::{Param, Study, SweepError, Value};
@@ -98,11 +98,14 @@ fn describe(pt: &Point) -> String {
         .join(", ")
 }
 
-fn kernel_params(n: usize, gamma1: f64, gamma2: Option<f64>, x1: f64) -> Params {
-    match gamma2 {
-        Some(g2) => Params::bidisperse_equal_volume(n, gamma1, g2, x1),
-        None => Params::monodisperse(n, gamma1),
+/// The species of `n` particles of these shapes (the mixture rule is the kernel's).
+fn species(n: usize, gamma1: f64, gamma2: Option<f64>, x1: f64) -> Vec<fbpack_kernel::Species> {
+    Settings {
+        gamma2,
+        x1,
+        ..Settings::new(n, gamma1)
     }
+    .species()
 }
 
 /// Resolves one grid point (all but the seed) to numbers and validates it.
@@ -133,13 +136,12 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
         Some(n) => n,
         None => {
             // the number fractions are what matter to eq. (17): take them at N = 2000
-            let species = kernel_params(
+            let species = species(
                 AUTO_N_MIN as usize,
                 gamma1,
                 gamma2,
                 x1.unwrap_or(defaults::X1),
-            )
-            .species;
+            );
             let eta = eta0_given.unwrap_or(fbpack_kernel::scene::DEFAULT_ETA0);
             let (_, min_n) = fbpack_kernel::min_n_eq17(&species, eta);
             (min_n as u64).max(AUTO_N_MIN)
@@ -163,7 +165,7 @@ fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
         history_stride: HISTORY_STRIDE,
         seed: int(pt, Param::Seed).unwrap_or(0),
     };
-    let species = kernel_params(n as usize, gamma1, gamma2, x1.unwrap_or(defaults::X1)).species;
+    let species = species(n as usize, gamma1, gamma2, x1.unwrap_or(defaults::X1));
     params.eta0 = eta0_given.unwrap_or_else(|| fbpack_kernel::auto_eta0(&species));
     if int(pt, Param::N).is_none() {
         // rounding x1·N may shift the fractions a little: step N up until eq. (17) holds
@@ -243,7 +245,7 @@ mod tests {
         assert_eq!((j.growth_g0, j.growth_iter, j.growth_tol), (0.0, 200, 1e-4));
         assert_eq!(
             j.eta0,
-            fbpack_kernel::auto_eta0(&Params::monodisperse(500, 0.0).species)
+            fbpack_kernel::auto_eta0(&fbpack_kernel::Params::monodisperse(500, 0.0).species)
         );
     }
 
@@ -263,7 +265,11 @@ mod tests {
         assert_eq!(
             jobs[0].n,
             2000.max(
-                fbpack_kernel::min_n_eq17(&Params::monodisperse(1, 20.0).species, 0.4).1 as u64
+                fbpack_kernel::min_n_eq17(
+                    &fbpack_kernel::Params::monodisperse(1, 20.0).species,
+                    0.4
+                )
+                .1 as u64
             )
         );
     }

@@ -3,7 +3,8 @@
 //! The id is the SHA-256 of the canonical serialisation ([`JobParams::canonical`]), so
 //! the same parameters always give the same job, whichever study or grid produced them.
 
-use fbpack_kernel::{Growth, Params};
+use fbpack_kernel::scene::defaults;
+use fbpack_kernel::{Growth, Params, Settings};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -57,23 +58,24 @@ pub struct JobParams {
 impl JobParams {
     /// The kernel parameters of this job.
     pub fn to_kernel(&self) -> Params {
-        let n = self.n as usize;
-        let mut p = match self.gamma2 {
-            Some(g2) => Params::bidisperse_equal_volume(n, self.gamma1, g2, self.x1.unwrap_or(0.5)),
-            None => Params::monodisperse(n, self.gamma1),
-        };
-        p.eps = self.eps;
-        p.eps_r = self.eps_r;
-        p.n_tau = self.n_tau;
-        p.eta0 = self.eta0;
-        p.max_iter = self.max_iter;
-        p.growth = Growth {
-            g0: self.growth_g0,
-            max_iter: self.growth_iter,
-            tol: self.growth_tol,
-        };
-        p.history_stride = self.history_stride;
-        p
+        Settings {
+            n: self.n as usize,
+            gamma1: self.gamma1,
+            gamma2: self.gamma2,
+            x1: self.x1.unwrap_or(defaults::X1),
+            eps: self.eps,
+            eps_r: self.eps_r,
+            n_tau: self.n_tau,
+            eta0: Some(self.eta0),
+            max_iter: Some(self.max_iter),
+            growth: Growth {
+                g0: self.growth_g0,
+                max_iter: self.growth_iter,
+                tol: self.growth_tol,
+            },
+            history_stride: self.history_stride,
+        }
+        .params()
     }
 
     /// The canonical serialisation: compact JSON, fields in declaration order, every
