@@ -20,6 +20,8 @@
 //! assert!(packing.phi > 0.55 && packing.phi < 0.66, "{}", packing.phi);
 //! ```
 
+// Invariant as a lint: the kernel does no I/O: it prints nothing.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
 #![warn(missing_docs)]
 
 pub mod cells;

@@ -10,6 +10,8 @@
 //! **Architecture invariant:** this is the only crate that knows about SQLite; it never
 //! touches the terminal (the CLI renders what [`pool::Event`]s and rows it gets).
 
+// Invariant as a lint: the scheduler reports through return values and `tracing` events, never by printing.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
 #![warn(missing_docs)]
 
 pub mod analysis;

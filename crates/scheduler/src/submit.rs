@@ -24,10 +24,10 @@ use crate::sweep::Study;
 pub enum SubmitError {
     /// The shards or the submission file.
     #[error(transparent)]
-    Shard(#[from] ShardError),
+    Shard(Box<ShardError>),
     /// The main database.
     #[error(transparent)]
-    Store(#[from] StoreError),
+    Store(Box<StoreError>),
     /// A Slurm command.
     #[error("{doing}: {cause}")]
     Slurm {
@@ -60,8 +60,20 @@ pub enum SubmitError {
         /// The submission directory.
         dir: PathBuf,
         /// The cause.
-        cause: ShardError,
+        cause: Box<ShardError>,
     },
+}
+
+impl From<ShardError> for SubmitError {
+    fn from(e: ShardError) -> Self {
+        SubmitError::Shard(Box::new(e))
+    }
+}
+
+impl From<StoreError> for SubmitError {
+    fn from(e: StoreError) -> Self {
+        SubmitError::Store(Box::new(e))
+    }
 }
 
 /// The shard root of a database: `shards` if given, else `DB.shards` beside it.
@@ -332,7 +344,7 @@ pub fn merge_all(
         let (r, shards) =
             shard::merge_submission(store, &dir).map_err(|cause| SubmitError::Merge {
                 dir: dir.clone(),
-                cause,
+                cause: Box::new(cause),
             })?;
         total.add(&r);
         each.push((dir, r, shards));
