@@ -83,16 +83,6 @@ pub fn analyse(p: &Packing) -> StoredAnalysis {
     StoredAnalysis::from_summary(&s, t.elapsed().as_secs_f64())
 }
 
-fn sql_err(store: &Store, doing: &str) -> impl Fn(rusqlite::Error) -> StoreError {
-    let path = store.path().to_string();
-    let doing = doing.to_string();
-    move |source| StoreError::Sqlite {
-        path: path.clone(),
-        doing: doing.clone(),
-        source,
-    }
-}
-
 /// Writes (or replaces) the analysis of the job with key `key`, inside the caller's
 /// transaction.
 pub(crate) fn write_analysis(
@@ -134,7 +124,7 @@ pub(crate) fn write_analysis(
 impl Store {
     /// Stores (or replaces) the analysis of a finished job, in one transaction.
     pub fn put_analysis(&mut self, job: &str, a: &StoredAnalysis) -> Result<(), StoreError> {
-        let e = sql_err(self, &format!("storing the analysis of job {job}"));
+        let e = self.sql_err(&format!("storing the analysis of job {job}"));
         let tx = rusqlite::Transaction::new_unchecked(self.conn(), TransactionBehavior::Immediate)
             .map_err(&e)?;
         let key: Option<i64> = tx
@@ -170,7 +160,7 @@ impl Store {
         clause: &str,
         args: &[rusqlite::types::Value],
     ) -> Result<HashMap<String, StoredAnalysis>, StoreError> {
-        let e = sql_err(self, "reading stored analyses");
+        let e = self.sql_err("reading stored analyses");
         let sql = format!(
             "SELECT j.id, a.analysis_version, a.crystal_share, a.q6_mean, a.cpu_seconds,
                     c.gap, c.z_mean, c.z_backbone, c.rattlers, c.cap_cap, c.cap_side, c.side_side
@@ -227,7 +217,7 @@ impl Store {
             filters: Vec::new(),
         };
         let (clause, args) = sel.sql(self)?;
-        let e = sql_err(self, "listing jobs to analyse");
+        let e = self.sql_err("listing jobs to analyse");
         let missing = if all {
             "1"
         } else {
@@ -259,7 +249,7 @@ impl Store {
         if clean.is_empty() || !clean.chars().all(|c| c.is_ascii_hexdigit()) {
             return Ok(Vec::new());
         }
-        let e = sql_err(self, "looking up a job");
+        let e = self.sql_err("looking up a job");
         let hi = format!("{clean}g");
         let mut stmt = self
             .conn()
@@ -317,7 +307,7 @@ pub fn query_contacts(
          JOIN analyses a ON a.job_key = j.key JOIN contacts c ON c.job_key = j.key
          WHERE {clause} ORDER BY {order}j.id, c.gap"
     );
-    let e = sql_err(store, "querying stored contacts");
+    let e = store.sql_err("querying stored contacts");
     let mut stmt = store.conn().prepare(&sql).map_err(&e)?;
     let mut rows = stmt
         .query(rusqlite::params_from_iter(args.iter()))

@@ -20,7 +20,8 @@ use std::str::FromStr;
 use rusqlite::types::Value as SqlValue;
 use thiserror::Error;
 
-use crate::store::{Store, StoreError};
+use crate::job::JobParams;
+use crate::store::{ResultRow, Store, StoreError, JOB_COLUMNS, RESULT_COLUMNS};
 use crate::sweep::Param;
 
 /// A comparison operator of a filter.
@@ -172,6 +173,34 @@ impl Selection {
     }
 }
 
+impl Store {
+    /// Finished jobs, filtered like [`query`] (study and conditions), in id order.
+    pub fn results(&self, sel: &Selection) -> Result<Vec<ResultRow>, StoreError> {
+        let e = self.sql_err("reading results");
+        let (clause, args) = sel.sql(self)?;
+        let sql = format!(
+            "SELECT {JOB_COLUMNS}, {RESULT_COLUMNS}
+             FROM results r JOIN jobs j ON j.key = r.job_key WHERE {clause} ORDER BY j.id"
+        );
+        let mut stmt = self.conn().prepare(&sql).map_err(&e)?;
+        let rows = stmt
+            .query_map(rusqlite::params_from_iter(args.iter()), |r| {
+                let id: String = r.get(0)?;
+                let canonical: String = r.get(1)?;
+                let params = JobParams::from_canonical(&canonical).map_err(|e| {
+                    rusqlite::Error::FromSqlConversionFailure(
+                        1,
+                        rusqlite::types::Type::Text,
+                        Box::new(e),
+                    )
+                })?;
+                ResultRow::from_row(id, params, r, 2)
+            })
+            .map_err(&e)?;
+        rows.collect::<Result<Vec<_>, _>>().map_err(&e)
+    }
+}
+
 /// Mean, sample standard deviation and standard error of the mean.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stats {
@@ -271,12 +300,7 @@ pub fn query(
         "SELECT {select}r.phi, r.nematic_s, r.iterations, r.cpu_seconds
          FROM results r JOIN jobs j ON j.key = r.job_key WHERE {clause} {order}"
     );
-    let path = store.path().to_string();
-    let ctx = |source| StoreError::Sqlite {
-        path: path.clone(),
-        doing: "querying results".into(),
-        source,
-    };
+    let ctx = &store.sql_err("querying results");
     let mut stmt = store.conn().prepare(&sql).map_err(ctx)?;
     let k = by.len();
     let mut rows = stmt

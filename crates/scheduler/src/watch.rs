@@ -10,7 +10,7 @@ use rusqlite::OptionalExtension;
 
 use crate::estimate::Estimator;
 use crate::job::JobParams;
-use crate::store::{now, JobStatus, ResultRow, Store, StoreError};
+use crate::store::{decode_params, now, JobStatus, ResultRow, Store, StoreError, RESULT_COLUMNS};
 
 /// One job of a study, as the database holds it now.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,23 +63,13 @@ const SUMMARY_SELECT: &str = "SELECT j.id, j.canonical, j.status, j.attempts, j.
     LEFT JOIN checkpoints c ON c.job_key = j.key
     LEFT JOIN runners rn ON rn.id = j.runner_id";
 
-fn sqlite(store: &Store, doing: &str) -> impl Fn(rusqlite::Error) -> StoreError {
-    let path = store.path().to_string();
-    let doing = doing.to_string();
-    move |source| StoreError::Sqlite {
-        path: path.clone(),
-        doing: doing.clone(),
-        source,
-    }
-}
-
 fn summaries(
     store: &Store,
     clause: &str,
     args: &[SqlValue],
     doing: &str,
 ) -> Result<Vec<(JobSummary, String)>, StoreError> {
-    let ctx = sqlite(store, doing);
+    let ctx = store.sql_err(doing);
     let t = now();
     let mut stmt = store
         .conn()
@@ -107,11 +97,7 @@ fn summaries(
     for row in rows {
         let (id, canonical, status, attempts, error, it, eta, at, phi, s, cpu, runner) =
             row.map_err(&ctx)?;
-        let params = JobParams::from_canonical(&canonical).map_err(|e| StoreError::Corrupt {
-            path: store.path().to_string(),
-            job: id.clone(),
-            what: format!("unreadable canonical parameters: {e}"),
-        })?;
+        let params = decode_params(store.path(), &id, &canonical)?;
         let status = JobStatus::parse(&status);
         out.push((
             JobSummary {
@@ -162,7 +148,7 @@ pub fn unfinished_jobs(store: &Store, study: &str) -> Result<Vec<JobSummary>, St
 /// The job with full id `id` (find it from a prefix with [`Store::find_job`]).
 pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
     let doing = format!("reading job {id}");
-    let ctx = sqlite(store, &doing);
+    let ctx = store.sql_err(&doing);
     let (summary, canonical) = summaries(store, "j.id = ?1", &[SqlValue::Text(id.into())], &doing)?
         .into_iter()
         .next()
@@ -184,32 +170,12 @@ pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
     };
     let result = store
         .conn()
-        .prepare_cached(
-            "SELECT r.phi, r.nematic_s, r.iterations, r.contraction_iterations, r.phi_contraction,
-                    r.converged, r.cpu_seconds, r.wall_seconds, r.attempts, r.fbpack_version, r.host,
-                    r.started_at, r.finished_at, r.fbpack_commit
-             FROM results r JOIN jobs j ON j.key = r.job_key WHERE j.id = ?1",
-        )
+        .prepare_cached(&format!(
+            "SELECT {RESULT_COLUMNS} FROM results r JOIN jobs j ON j.key = r.job_key WHERE j.id = ?1"
+        ))
         .map_err(&ctx)?
         .query_row([id], |r| {
-            Ok(ResultRow {
-                id: id.to_string(),
-                params: summary.params.clone(),
-                phi: r.get(0)?,
-                nematic_s: r.get(1)?,
-                iterations: r.get::<_, i64>(2)? as u64,
-                contraction_iterations: r.get::<_, i64>(3)? as u64,
-                phi_contraction: r.get(4)?,
-                converged: r.get(5)?,
-                cpu_seconds: r.get(6)?,
-                wall_seconds: r.get(7)?,
-                attempts: r.get(8)?,
-                fbpack_version: r.get(9)?,
-                host: r.get(10)?,
-                started_at: r.get(11)?,
-                finished_at: r.get(12)?,
-                fbpack_commit: r.get(13)?,
-            })
+            ResultRow::from_row(id.to_string(), summary.params.clone(), r, 0)
         })
         .optional()
         .map_err(&ctx)?;
