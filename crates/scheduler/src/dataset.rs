@@ -489,15 +489,8 @@ pub fn import(store: &mut Store, dataset: &Path) -> Result<ImportReport, ImportE
     };
     let db = store.path().to_string();
     let sql = |doing: &str| {
-        let db = db.clone();
-        let doing = doing.to_string();
-        move |source| {
-            ImportError::Store(StoreError::Sqlite {
-                path: db.clone(),
-                doing: doing.clone(),
-                source,
-            })
-        }
+        let e = store.sql_err(doing);
+        move |source| ImportError::Store(e(source))
     };
     let doing = format!("importing {}", jobs_path.display());
     let tx = rusqlite::Transaction::new_unchecked(store.conn(), TransactionBehavior::Immediate)

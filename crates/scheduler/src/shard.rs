@@ -26,7 +26,10 @@ use rusqlite::{params, OptionalExtension, Transaction, TransactionBehavior};
 use serde::{Deserialize, Serialize};
 
 use crate::job::JobSpec;
-use crate::store::{JobStatus, Store, StoreError};
+use crate::store::{
+    read_history, sqlite_error, write_checkpoint, write_history, Checkpoint, JobStatus, Store,
+    StoreError,
+};
 use crate::sweep::Study;
 
 /// The file of one submission that describes it (in its directory, beside the shards).
@@ -205,7 +208,9 @@ fn copy_progress(main: &Store, shard: &Store, jobs: &[JobSpec]) -> Result<(), Sh
         .map_err(|e| sqlite(&mp, doing, e))?;
     let mut read_cp = main
         .conn()
-        .prepare("SELECT iteration, snapshot, cpu_seconds, wall_seconds, saved_at FROM checkpoints WHERE job_key = ?1")
+        .prepare(&format!(
+            "SELECT {CHECKPOINT_COLUMNS} FROM checkpoints WHERE job_key = ?1"
+        ))
         .map_err(|e| sqlite(&mp, doing, e))?;
     for j in jobs {
         let Some((key, attempts, first)) = read_job
@@ -227,35 +232,35 @@ fn copy_progress(main: &Store, shard: &Store, jobs: &[JobSpec]) -> Result<(), Sh
         )
         .map_err(|e| sqlite(&sp, doing, e))?;
         let cp = read_cp
-            .query_row([key], |r| {
-                Ok((
-                    r.get::<_, i64>(0)?,
-                    r.get::<_, Vec<u8>>(1)?,
-                    r.get::<_, f64>(2)?,
-                    r.get::<_, f64>(3)?,
-                    r.get::<_, f64>(4)?,
-                ))
-            })
+            .query_row([key], checkpoint_row)
             .optional()
             .map_err(|e| sqlite(&mp, doing, e))?;
-        if let Some((it, snap, cpu, wall, at)) = cp {
-            tx.execute(
-                "INSERT OR REPLACE INTO checkpoints (job_key, iteration, snapshot, cpu_seconds, wall_seconds, saved_at)
-                 VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6)",
-                params![j.id, it, snap, cpu, wall, at],
-            )
-            .map_err(|e| sqlite(&sp, doing, e))?;
+        if let Some((cp, saved_at)) = cp {
+            write_checkpoint(&tx, &j.id, &cp, saved_at).map_err(|e| sqlite(&sp, doing, e))?;
         }
     }
     tx.commit().map_err(|e| sqlite(&sp, doing, e))
 }
 
+/// An SQLite error of database `path` while `doing`, as a shard error.
 fn sqlite(path: &str, doing: &str, source: rusqlite::Error) -> ShardError {
-    ShardError::Store(StoreError::Sqlite {
-        path: path.to_string(),
-        doing: doing.to_string(),
-        source,
-    })
+    ShardError::Store(sqlite_error(path, doing)(source))
+}
+
+/// The columns of `checkpoints` that [`checkpoint_row`] reads.
+const CHECKPOINT_COLUMNS: &str = "iteration, snapshot, cpu_seconds, wall_seconds, saved_at";
+
+/// A checkpoint and when it was saved, from a row of [`CHECKPOINT_COLUMNS`].
+fn checkpoint_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<(Checkpoint, f64)> {
+    Ok((
+        Checkpoint {
+            iteration: r.get::<_, i64>(0)? as u64,
+            snapshot: r.get(1)?,
+            cpu_seconds: r.get(2)?,
+            wall_seconds: r.get(3)?,
+        },
+        r.get(4)?,
+    ))
 }
 
 /// What merging one shard changed in the main database.
@@ -319,7 +324,7 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
                 Ok(ShardJob {
                     key: r.get(0)?,
                     id: r.get(1)?,
-                    status: status_of(&r.get::<_, String>(2)?),
+                    status: JobStatus::parse(&r.get::<_, String>(2)?),
                     attempts: r.get(3)?,
                     last_error: r.get(4)?,
                     first_started_at: r.get(5)?,
@@ -348,7 +353,7 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
                 what: format!("job {} is not in the main database {mp}", j.id),
             });
         };
-        let mstatus = status_of(&mstatus);
+        let mstatus = JobStatus::parse(&mstatus);
         let e = |err| sqlite(&mp, &doing, err);
         let es = |err| sqlite(&sp, &doing, err);
         match j.status {
@@ -373,30 +378,8 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
                     params![mkey, blob],
                 )
                 .map_err(e)?;
-                tx.execute("DELETE FROM histories WHERE job_key = ?1", [mkey])
-                    .map_err(e)?;
-                {
-                    let mut read = s
-                        .prepare("SELECT idx, iteration, eta_nom, eta_act FROM histories WHERE job_key = ?1 ORDER BY idx")
-                        .map_err(es)?;
-                    let mut write = tx
-                        .prepare_cached("INSERT INTO histories (job_key, idx, iteration, eta_nom, eta_act) VALUES (?1, ?2, ?3, ?4, ?5)")
-                        .map_err(e)?;
-                    let rows = read
-                        .query_map([j.key], |r| {
-                            Ok((
-                                r.get::<_, i64>(0)?,
-                                r.get::<_, i64>(1)?,
-                                r.get::<_, f64>(2)?,
-                                r.get::<_, f64>(3)?,
-                            ))
-                        })
-                        .map_err(es)?;
-                    for row in rows {
-                        let (idx, it, nom, act) = row.map_err(es)?;
-                        write.execute(params![mkey, idx, it, nom, act]).map_err(e)?;
-                    }
-                }
+                let history = read_history(s, &j.id).map_err(es)?;
+                write_history(&tx, &j.id, &history).map_err(e)?;
                 tx.execute("DELETE FROM checkpoints WHERE job_key = ?1", [mkey])
                     .map_err(e)?;
                 tx.execute(
@@ -424,11 +407,11 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
                 }
             }
             JobStatus::Pending | JobStatus::Running => {
-                let cp: Option<(i64, Vec<u8>, f64, f64, f64)> = s
+                let cp = s
                     .query_row(
-                        "SELECT iteration, snapshot, cpu_seconds, wall_seconds, saved_at FROM checkpoints WHERE job_key = ?1",
+                        &format!("SELECT {CHECKPOINT_COLUMNS} FROM checkpoints WHERE job_key = ?1"),
                         [j.key],
-                        |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?, r.get(4)?)),
+                        checkpoint_row,
                     )
                     .optional()
                     .map_err(es)?;
@@ -441,15 +424,11 @@ pub fn merge_shard(main: &mut Store, shard_path: &Path) -> Result<MergeReport, S
                     .optional()
                     .map_err(e)?;
                 match cp {
-                    Some((it, snap, cpu, wall, at))
-                        if mstatus != JobStatus::Failed && main_it.is_none_or(|m| m < it) =>
+                    Some((cp, saved_at))
+                        if mstatus != JobStatus::Failed
+                            && main_it.is_none_or(|m| m < cp.iteration as i64) =>
                     {
-                        tx.execute(
-                            "INSERT OR REPLACE INTO checkpoints (job_key, iteration, snapshot, cpu_seconds, wall_seconds, saved_at)
-                             VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-                            params![mkey, it, snap, cpu, wall, at],
-                        )
-                        .map_err(e)?;
+                        write_checkpoint(&tx, &j.id, &cp, saved_at).map_err(e)?;
                         tx.execute(
                             "UPDATE jobs SET attempts = max(attempts, ?2), first_started_at = coalesce(first_started_at, ?3) WHERE key = ?1",
                             params![mkey, j.attempts, j.first_started_at],
@@ -516,15 +495,6 @@ fn insert_result(
          VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)",
         params![main_key, r.0, r.1, r.2, r.3, r.4, r.5, r.6, r.7, r.8, r.9, r.10, r.11, r.12, r.13],
     )
-}
-
-fn status_of(s: &str) -> JobStatus {
-    match s {
-        "running" => JobStatus::Running,
-        "done" => JobStatus::Done,
-        "failed" => JobStatus::Failed,
-        _ => JobStatus::Pending,
-    }
 }
 
 /// Merges every shard of a submission directory; returns the summed report and the

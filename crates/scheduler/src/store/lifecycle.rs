@@ -37,6 +37,8 @@ impl JobStatus {
             JobStatus::Failed => "failed",
         }
     }
+
+    /// The state stored as `s` in `jobs.status` (an unknown text reads as pending).
     pub(crate) fn parse(s: &str) -> JobStatus {
         match s {
             "running" => JobStatus::Running,
@@ -167,14 +169,7 @@ impl Store {
                 "UPDATE jobs SET progress_iteration = ?3, progress_at = ?4 WHERE id = ?1 AND runner_id = ?2 AND status = 'running'",
                 params![job, runner, cp.iteration as i64, now()],
             ),
-            |tx| {
-                tx.execute(
-                    "INSERT OR REPLACE INTO checkpoints (job_key, iteration, snapshot, cpu_seconds, wall_seconds, saved_at)
-                     VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6)",
-                    params![job, cp.iteration as i64, cp.snapshot, cp.cpu_seconds, cp.wall_seconds, now()],
-                )?;
-                Ok(())
-            },
+            |tx| write_checkpoint(tx, job, cp, now()),
         )
     }
 
@@ -319,6 +314,21 @@ fn drop_checkpoint(tx: &Connection, job: &str) -> rusqlite::Result<()> {
     tx.execute(
         "DELETE FROM checkpoints WHERE job_key = (SELECT key FROM jobs WHERE id = ?1)",
         [job],
+    )?;
+    Ok(())
+}
+
+/// Writes (or replaces) the checkpoint of job `job` (by full id), saved at `saved_at`.
+pub(crate) fn write_checkpoint(
+    tx: &Connection,
+    job: &str,
+    cp: &Checkpoint,
+    saved_at: f64,
+) -> rusqlite::Result<()> {
+    tx.execute(
+        "INSERT OR REPLACE INTO checkpoints (job_key, iteration, snapshot, cpu_seconds, wall_seconds, saved_at)
+         VALUES ((SELECT key FROM jobs WHERE id = ?1), ?2, ?3, ?4, ?5, ?6)",
+        params![job, cp.iteration as i64, cp.snapshot, cp.cpu_seconds, cp.wall_seconds, saved_at],
     )?;
     Ok(())
 }

@@ -35,15 +35,17 @@ mod studies;
 #[cfg(test)]
 mod tests;
 
+pub(crate) use error::sqlite_error;
 use error::Ctx;
 pub use error::StoreError;
 pub use host::{host_name, now};
+pub(crate) use lifecycle::write_checkpoint;
 pub use lifecycle::{Checkpoint, Claim, Finished, JobStatus, FBPACK_COMMIT, MAX_ATTEMPTS};
 pub use open::{database_files, BUSY_TIMEOUT};
 pub use reports::{FailedJob, RunningJob, StudyStatus};
-pub(crate) use results::write_history;
 pub use results::ResultRow;
 pub(crate) use results::RESULT_COLUMNS;
+pub(crate) use results::{read_history, write_history};
 pub use schema::{MIGRATIONS, SCHEMA_VERSION};
 pub(crate) use studies::insert_job;
 

@@ -39,13 +39,7 @@ impl Store {
             return Ok(None);
         }
         let p = path.display().to_string();
-        let conn = Connection::open_with_flags(
-            path,
-            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
-        )
-        .ctx(&p, "opening the database")?;
-        conn.busy_timeout(BUSY_TIMEOUT)
-            .ctx(&p, "setting the busy timeout")?;
+        let conn = read_only(path, &p)?;
         let store = Store { conn, path: p };
         if store.schema_version()? != SCHEMA_VERSION {
             return Ok(None);
@@ -69,13 +63,7 @@ impl Store {
         if !path.is_file() {
             return Err(not_fbpack("it is not a file".into()));
         }
-        let conn = Connection::open_with_flags(
-            path,
-            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
-        )
-        .ctx(&p, "opening the database")?;
-        conn.busy_timeout(BUSY_TIMEOUT)
-            .ctx(&p, "setting the busy timeout")?;
+        let conn = read_only(path, &p)?;
         conn.pragma_update(None, "query_only", true)
             .ctx(&p, "making the connection read-only")?;
         let found: u32 = match conn.query_row("PRAGMA user_version", [], |r| r.get(0)) {
@@ -158,6 +146,19 @@ impl Store {
             .ctx(p, "setting pragmas")?;
         Ok(())
     }
+}
+
+/// A read-only connection to the database at `path` (shown as `p`), with the busy
+/// timeout.
+fn read_only(path: &Path, p: &str) -> Result<Connection, StoreError> {
+    let conn = Connection::open_with_flags(
+        path,
+        OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+    )
+    .ctx(p, "opening the database")?;
+    conn.busy_timeout(BUSY_TIMEOUT)
+        .ctx(p, "setting the busy timeout")?;
+    Ok(conn)
 }
 
 /// The database file and its WAL companions.

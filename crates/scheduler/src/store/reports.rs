@@ -77,18 +77,13 @@ impl Store {
             .ctx(&self.path, doing)?;
         let rows = stmt
             .query_map([], |r| {
-                Ok((
-                    r.get::<_, String>(0)?,
-                    r.get::<_, String>(1)?,
-                    r.get::<_, String>(2)?,
-                    r.get::<_, i64>(3)?,
-                    r.get::<_, f64>(4)?,
-                ))
+                Ok((r.get(0)?, r.get(1)?, r.get(2)?, r.get(3)?, r.get(4)?))
             })
             .ctx(&self.path, doing)?;
         let mut out: Vec<StudyStatus> = Vec::new();
         for row in rows {
-            let (name, description, status, count, cpu) = row.ctx(&self.path, doing)?;
+            let (name, description, status, count, cpu): (String, String, String, i64, f64) =
+                row.ctx(&self.path, doing)?;
             if out.last().is_none_or(|s| s.name != name) {
                 out.push(StudyStatus {
                     name,
@@ -136,21 +131,16 @@ impl Store {
             .ctx(&self.path, doing)?;
         let rows = stmt
             .query_map([], |r| {
-                Ok((
-                    r.get::<_, String>(0)?,
-                    r.get::<_, String>(1)?,
-                    r.get::<_, u32>(2)?,
-                    r.get::<_, Option<i64>>(3)?,
-                    r.get::<_, Option<f64>>(4)?,
-                    r.get::<_, Option<f64>>(5)?,
-                    r.get::<_, Option<String>>(6)?,
-                    r.get::<_, String>(7)?,
-                ))
+                let job: (String, String, u32) = (r.get(0)?, r.get(1)?, r.get(2)?);
+                let progress: (Option<i64>, Option<f64>, Option<f64>) =
+                    (r.get(3)?, r.get(4)?, r.get(5)?);
+                let study_and_runner: (Option<String>, String) = (r.get(6)?, r.get(7)?);
+                Ok((job, progress, study_and_runner))
             })
             .ctx(&self.path, doing)?;
         let mut out = Vec::new();
         for row in rows {
-            let (id, canonical, attempts, it, eta, at, study, runner) =
+            let ((id, canonical, attempts), (it, eta, at), (study, runner)) =
                 row.ctx(&self.path, doing)?;
             let params = decode_params(&self.path, &id, &canonical)?;
             out.push(RunningJob {

@@ -80,6 +80,22 @@ impl ResultRow {
     }
 }
 
+/// The stored convergence history of job `job` (by full id), in order.
+pub(crate) fn read_history(conn: &Connection, job: &str) -> rusqlite::Result<Vec<HistoryPoint>> {
+    let mut stmt = conn.prepare(
+        "SELECT iteration, eta_nom, eta_act FROM histories \
+         WHERE job_key = (SELECT key FROM jobs WHERE id = ?1) ORDER BY idx",
+    )?;
+    let rows = stmt.query_map([job], |r| {
+        Ok(HistoryPoint {
+            iteration: r.get::<_, i64>(0)? as u64,
+            eta_nom: r.get(1)?,
+            eta_act: r.get(2)?,
+        })
+    })?;
+    rows.collect()
+}
+
 /// Replaces the stored convergence history of job `job` (by full id).
 pub(crate) fn write_history(
     tx: &Connection,
@@ -137,16 +153,6 @@ impl Store {
     /// A finished job's convergence history.
     pub fn history(&self, job: &str) -> Result<Vec<HistoryPoint>, StoreError> {
         let doing = format!("reading the history of job {job}");
-        let mut stmt = self.conn.prepare("SELECT iteration, eta_nom, eta_act FROM histories WHERE job_key = (SELECT key FROM jobs WHERE id = ?1) ORDER BY idx").ctx(&self.path, &doing)?;
-        let rows = stmt
-            .query_map([job], |r| {
-                Ok(HistoryPoint {
-                    iteration: r.get::<_, i64>(0)? as u64,
-                    eta_nom: r.get(1)?,
-                    eta_act: r.get(2)?,
-                })
-            })
-            .ctx(&self.path, &doing)?;
-        rows.collect::<Result<_, _>>().ctx(&self.path, &doing)
+        read_history(&self.conn, job).ctx(&self.path, &doing)
     }
 }
