@@ -279,29 +279,18 @@ impl Packer {
         }
         let skin = rho
             * (self.skin_factor * self.skin.0 * self.scene.d_max + self.skin.1 * self.scene.l_max);
+        // The list is moved out while the geometry borrows the packer (no copy, no
+        // allocation), and put back.
         if half {
-            let g = crate::cells::Geometry {
-                box_len: self.scene.box_len,
-                pos: &self.pos,
-                axis: &self.axis,
-                diam: &self.diam,
-                len: &self.len,
-            };
-            self.half.build(&g, rho, skin, RODS);
+            let mut list = std::mem::take(&mut self.half);
+            list.build(&self.half_geometry(), rho, skin, RODS);
+            self.half = list;
             return;
         }
-        let g = ListGeometry {
-            box_len: self.scene.box_len,
-            pos: &self.pos,
-            axis: &self.axis,
-            diam: &self.diam,
-            len: &self.len,
-            orig: &self.orig,
-            d_max: rho * self.scene.d_max,
-            l_max: rho * self.scene.l_max,
-        };
-        let list = &mut self.list;
+        let mut list = std::mem::take(&mut self.list);
+        let g = self.geometry();
         in_pool(&mut || list.build(&g, rho, skin, RODS, parallel));
+        self.list = list;
     }
 
     fn half_geometry(&self) -> crate::cells::Geometry<'_> {

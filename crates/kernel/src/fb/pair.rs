@@ -49,18 +49,25 @@ pub(super) struct PairOut {
 }
 
 impl PairView<'_> {
+    /// The contact diameter `σ` of the pair `(a, b)` and `σ²`: the mean diameter, or the
+    /// one diameter of a monodisperse scene.
+    #[inline(always)]
+    fn sigma<const POLY: bool>(&self, a: usize, b: usize) -> (f64, f64) {
+        if POLY {
+            let s = 0.5 * (self.diam[a] + self.diam[b]);
+            (s, s * s)
+        } else {
+            (self.d_mono, self.d_mono2)
+        }
+    }
+
     /// The sphere pair `(a, b)` (canonical): push and contact scale, `None` when it does
     /// not overlap at `ρ_out`.
     #[inline(always)]
     pub fn sphere_pair<const POLY: bool>(&self, a: usize, b: usize) -> Option<PairOut> {
         let rho = self.rho;
         let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
-        let (sigma, sigma2) = if POLY {
-            let s = 0.5 * (self.diam[a] + self.diam[b]);
-            (s, s * s)
-        } else {
-            (self.d_mono, self.d_mono2)
-        };
+        let (sigma, sigma2) = self.sigma::<POLY>(a, b);
         let dist2 = r.norm_squared();
         if dist2 >= sigma2 {
             return None;
@@ -93,12 +100,7 @@ impl PairView<'_> {
     #[inline(always)]
     pub fn rod_contact<const POLY: bool>(&self, a: usize, b: usize) -> (Contact, f64, f64) {
         let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
-        let (sigma, sigma2) = if POLY {
-            let s = 0.5 * (self.diam[a] + self.diam[b]);
-            (s, s * s)
-        } else {
-            (self.d_mono, self.d_mono2)
-        };
+        let (sigma, sigma2) = self.sigma::<POLY>(a, b);
         let c = shaft_shaft(
             r,
             self.axis[a],
