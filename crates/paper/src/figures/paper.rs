@@ -127,6 +127,16 @@ fn need(rows: &[&Row], what: &str) -> Result<(), FigureError> {
     Ok(())
 }
 
+/// One curve per (ε, ε_r), labelled by both, of the points `point` makes of the rows.
+fn by_eps(rows: &[&Row], point: impl Fn(&Row) -> Option<Point>) -> Vec<Series> {
+    group(
+        rows,
+        |r| (Key(r.eps), Key(r.eps_r)),
+        |(e, er)| eps_label(e.0, er.0),
+        point,
+    )
+}
+
 /// Fig. 2: φ against γ, one curve per (ε, ε_r), from the monodisperse rows.
 pub fn fig2(rows: &[Row]) -> Result<Figure, FigureError> {
     let rows = mono(rows);
@@ -136,12 +146,7 @@ pub fn fig2(rows: &[Row]) -> Result<Figure, FigureError> {
         "aspect ratio γ",
         "packing density φ",
     );
-    fig.series = group(
-        &rows,
-        |r| (Key(r.eps), Key(r.eps_r)),
-        |(e, er)| eps_label(e.0, er.0),
-        phi_point,
-    );
+    fig.series = by_eps(&rows, phi_point);
     Ok(fig)
 }
 
@@ -158,12 +163,7 @@ pub fn fig3(rows: &[Row]) -> Result<Figure, FigureError> {
         "aspect ratio γ",
         "packing density φ",
     );
-    fig.series = group(
-        &rows,
-        |r| (Key(r.eps), Key(r.eps_r)),
-        |(e, er)| eps_label(e.0, er.0),
-        phi_point,
-    );
+    fig.series = by_eps(&rows, phi_point);
     let g_max = rows.iter().map(|r| r.gamma1).fold(0.0, f64::max);
     if g_max > 5.0 {
         fig.references.push(Reference::sample(
@@ -196,18 +196,13 @@ pub fn fig4(rows: &[Row]) -> Result<Figure, FigureError> {
         "aspect ratio γ",
         "nematic order parameter S",
     );
-    fig.series = group(
-        &rows,
-        |r| (Key(r.eps), Key(r.eps_r)),
-        |(e, er)| eps_label(e.0, er.0),
-        |r| {
-            Some(Point {
-                x: r.gamma1,
-                y: r.s_mean?,
-                y_err: r.s_stderr.unwrap_or(0.0),
-            })
-        },
-    );
+    fig.series = by_eps(&rows, |r| {
+        Some(Point {
+            x: r.gamma1,
+            y: r.s_mean?,
+            y_err: r.s_stderr.unwrap_or(0.0),
+        })
+    });
     let (g0, g1) = rows.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
         (lo.min(r.gamma1), hi.max(r.gamma1))
     });
