@@ -48,6 +48,12 @@ pub struct RunArgs {
     /// docs/PERFORMANCE.md); off by default so that CPU times stay comparable.
     #[arg(long)]
     pub tail_threads: bool,
+    /// Threads inside each job (default 1). Results are bit-identical for any number,
+    /// and a job's CPU seconds sum all its threads. Pays only for large scenes (N of
+    /// 10^5 and more; docs/PERFORMANCE.md); at the paper's sizes --jobs spreads cores
+    /// over jobs better. --jobs J with --threads-per-job T uses J*T threads.
+    #[arg(long, value_name = "T", default_value_t = 1)]
+    pub threads_per_job: usize,
     /// Check every finished packing over all N(N-1)/2 pairs as well (O(N^2): slow for
     /// large N), besides the neighbour-list check every packing gets before it is stored.
     #[arg(long)]
@@ -72,6 +78,9 @@ pub fn check_checkpoint_every(seconds: f64) -> Result<()> {
 pub fn run(a: RunArgs) -> Result<ExitCode> {
     if a.jobs == Some(0) {
         bail!("--jobs must be at least 1");
+    }
+    if a.threads_per_job == 0 {
+        bail!("--threads-per-job must be at least 1");
     }
     check_checkpoint_every(a.checkpoint_every)?;
     // everything about the file is checked before the database is touched
@@ -154,6 +163,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         workers,
         checkpoint_every: Duration::from_secs_f64(a.checkpoint_every),
         tail_threads: a.tail_threads,
+        threads_per_job: a.threads_per_job,
         all_pairs_check: a.check_all_pairs,
         ..PoolOptions::default()
     };

@@ -42,6 +42,11 @@ pub struct PoolOptions {
     /// seconds are measured on its own thread and would undercount; the speedup is
     /// 1.4–1.5× for γ = 80 on 2 threads, none for short rods (docs/PERFORMANCE.md).
     pub tail_threads: bool,
+    /// Threads inside each job (1: none; default 1). A job with more runs its iterations
+    /// on a rayon pool of its own, and its CPU seconds are the sum over that pool's
+    /// threads and the worker's, so they stay comparable with one-thread jobs. Results
+    /// are bit-identical for any number. Takes the place of `tail_threads` when above 1.
+    pub threads_per_job: usize,
     /// Also check every finished packing over all N(N−1)/2 pairs (O(N²)), besides the
     /// neighbour-list check every packing gets. Always on in debug builds.
     pub all_pairs_check: bool,
@@ -59,6 +64,7 @@ impl Default for PoolOptions {
             heartbeat_every: Duration::from_secs(2),
             stale_after: STALE_AFTER,
             tail_threads: false,
+            threads_per_job: 1,
             all_pairs_check: false,
         }
     }
@@ -185,6 +191,7 @@ pub fn run(
         workers,
         busy: &busy,
         enabled: opts.tail_threads,
+        per_job: opts.threads_per_job.max(1),
     };
     let result = std::thread::scope(|s| {
         let (job_tx, job_rx) = unbounded::<Claim>();
@@ -430,6 +437,8 @@ struct Tail<'a> {
     workers: usize,
     busy: &'a AtomicUsize,
     enabled: bool,
+    /// [`PoolOptions::threads_per_job`].
+    per_job: usize,
 }
 
 impl Tail<'_> {
@@ -516,9 +525,31 @@ fn run_job(
     // an unreadable checkpoint is dropped: the run from the seed reaches the same bits
     let (mut packer, base_cpu, base_wall) =
         resumed.unwrap_or_else(|| (Packer::new(scene, params.seed), 0.0, 0.0));
+    // threads per job: a pool of the job's own, whose threads' CPU time is counted
+    let own = (tail.per_job > 1)
+        .then(|| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(tail.per_job)
+                .thread_name(|k| format!("fbpack-job-{k}"))
+                .build()
+                .ok()
+        })
+        .flatten()
+        .map(std::sync::Arc::new);
+    let pool_cpu = || -> f64 {
+        own.as_ref().map_or(0.0, |p| {
+            p.broadcast(|_| cpu_time::ThreadTime::now().as_duration().as_secs_f64())
+                .iter()
+                .sum()
+        })
+    };
+    if let Some(p) = &own {
+        packer.set_thread_pool(p.clone());
+    }
+    let pool0 = pool_cpu();
     let cpu0 = cpu_time::ThreadTime::now();
     let wall0 = Instant::now();
-    let cpu = || base_cpu + cpu0.elapsed().as_secs_f64();
+    let cpu = || base_cpu + cpu0.elapsed().as_secs_f64() + (pool_cpu() - pool0);
     let wall = || base_wall + wall0.elapsed().as_secs_f64();
     let checkpoint = |packer: &Packer| {
         let snap = packer.snapshot();
@@ -534,7 +565,9 @@ fn run_job(
     let mut last_report = Instant::now();
     let progress = loop {
         let t = Instant::now();
-        packer.set_threads(tail.threads());
+        if own.is_none() {
+            packer.set_threads(tail.threads());
+        }
         let pr = packer.step(chunk);
         let dt = t.elapsed();
         if dt < CHUNK_TARGET / 2 {
