@@ -9,54 +9,18 @@
 //! Checks: the contact is finite and on the shafts; the distance is never above the
 //! brute-force minimum by more than rounding, nor below it by more than half a sample step
 //! (the distance is 1-Lipschitz in the parameter), with the brute force refined by
-//! golden-section search on the convex function `min_t |r + t u_j − s u_i|²`.
+//! golden-section search on the convex function `min_t |r + t u_j − s u_i|²` (the oracle
+//! of the kernel's tests, `crates/kernel/tests/oracle/mod.rs`, included by path).
 #![no_main]
 
-use fbpack_kernel::distance::shaft_shaft;
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Vector3;
 
-type V = Vector3<f64>;
+// The brute-force minimum of the kernel's tests, the same code.
+#[path = "../../crates/kernel/tests/oracle/mod.rs"]
+mod oracle;
 
-fn brute(r: V, ui: V, a: f64, uj: V, b: f64) -> f64 {
-    let g = |s: f64| -> f64 {
-        let t = uj.dot(&(ui * s - r)).clamp(-b, b);
-        (r + uj * t - ui * s).norm_squared()
-    };
-    if a == 0.0 {
-        return g(0.0).sqrt();
-    }
-    let n = 512;
-    let step = 2.0 * a / n as f64;
-    let mut best = (f64::INFINITY, 0usize);
-    for k in 0..=n {
-        let v = g((-a + step * k as f64).min(a));
-        if v < best.0 {
-            best = (v, k);
-        }
-    }
-    let mut lo = (-a + step * (best.1 as f64 - 1.0)).max(-a);
-    let mut hi = (-a + step * (best.1 as f64 + 1.0)).min(a);
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut x1, mut x2) = (hi - phi * (hi - lo), lo + phi * (hi - lo));
-    let (mut f1, mut f2) = (g(x1), g(x2));
-    for _ in 0..120 {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - phi * (hi - lo);
-            f1 = g(x1);
-        } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + phi * (hi - lo);
-            f2 = g(x2);
-        }
-    }
-    best.0.min(f1).min(f2).min(g(-a)).min(g(a)).sqrt()
-}
+type V = Vector3<f64>;
 
 /// Maps any f64 into a finite number of magnitude at most `max`.
 fn tame(x: f64, max: f64) -> f64 {
@@ -109,20 +73,9 @@ fuzz_target!(|data: &[u8]| {
         6 => b = 0.0,
         _ => {}
     }
-    let c = shaft_shaft(r, ui, a, uj, b);
-    assert!(
-        c.dist2.is_finite()
-            && c.s.is_finite()
-            && c.t.is_finite()
-            && c.delta.iter().all(|x| x.is_finite()),
-        "non-finite {c:?}"
-    );
-    assert!(
-        c.s.abs() <= a && c.t.abs() <= b,
-        "off the shafts: {c:?} a {a} b {b}"
-    );
+    let c = oracle::checked_contact(r, ui, a, uj, b);
     let d = c.dist2.sqrt();
-    let bf = brute(r, ui, a, uj, b);
+    let bf = oracle::brute_distance(r, ui, a, uj, b, 512);
     let scale = 1.0 + r.norm() + a + b;
     assert!(
         d <= bf + 1e-12 * scale,

@@ -4,8 +4,9 @@
 //! Public API only. Two references that the kernel does not share code with:
 //! - `parry3d-f64`'s segment–segment closest points (Ericson's algorithm), an established
 //!   geometry crate;
-//! - a brute-force minimum: dense sampling of `s` on shaft `i`, the exact 1-D minimum over
-//!   `t` for each `s` (a clamp), then golden-section refinement around the best sample.
+//! - a brute-force minimum (`oracle/mod.rs`, shared with `oracles_proptest.rs` and the
+//!   fuzz target): dense sampling of `s` on shaft `i`, the exact 1-D minimum over `t` for
+//!   each `s` (a clamp), then golden-section refinement around the best sample.
 //!   `g(s) = min_t |r + t u_j − s u_i|²` is convex in `s` (the partial minimum of a jointly
 //!   convex function over a convex set), so the refinement converges to the true minimum.
 //!
@@ -26,54 +27,14 @@ use fbpack_kernel::rng::PortableRng;
 use fbpack_kernel::{ConfigError, Packer, Packing, ParamError, Params, RunState, Species};
 use nalgebra::{Rotation3, Vector3};
 
+mod oracle;
+use oracle::brute_distance;
+
 type V = Vector3<f64>;
 
 // ---------------------------------------------------------------------------------------
 // References
 // ---------------------------------------------------------------------------------------
-
-/// Brute-force minimum distance (see the module doc): `samples` values of `s`, the exact
-/// best `t` for each, then 200 golden-section steps in the bracket around the best sample.
-fn brute_distance(r: V, ui: V, a: f64, uj: V, b: f64, samples: usize) -> f64 {
-    let g = |s: f64| -> f64 {
-        let t = uj.dot(&(ui * s - r)).clamp(-b, b);
-        (r + uj * t - ui * s).norm_squared()
-    };
-    if a == 0.0 {
-        return g(0.0).sqrt();
-    }
-    let step = 2.0 * a / samples as f64;
-    let mut best = (f64::INFINITY, 0usize);
-    for k in 0..=samples {
-        let s = (-a + step * k as f64).min(a);
-        let v = g(s);
-        if v < best.0 {
-            best = (v, k);
-        }
-    }
-    let mut lo = (-a + step * (best.1 as f64 - 1.0)).max(-a);
-    let mut hi = (-a + step * (best.1 as f64 + 1.0)).min(a);
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - phi * (hi - lo);
-    let mut x2 = lo + phi * (hi - lo);
-    let (mut f1, mut f2) = (g(x1), g(x2));
-    for _ in 0..200 {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - phi * (hi - lo);
-            f1 = g(x1);
-        } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + phi * (hi - lo);
-            f2 = g(x2);
-        }
-    }
-    best.0.min(f1).min(f2).min(g(-a)).min(g(a)).sqrt()
-}
 
 /// Parry's segment–segment closest points, as a distance.
 fn parry_distance(r: V, ui: V, a: f64, uj: V, b: f64) -> f64 {
@@ -100,19 +61,9 @@ fn dist(r: V, ui: V, a: f64, uj: V, b: f64) -> f64 {
     shaft_shaft(r, ui, a, uj, b).dist2.sqrt()
 }
 
+/// Asserts that the contact is finite and on the shafts.
 fn assert_contact_finite(r: V, ui: V, a: f64, uj: V, b: f64) {
-    let c = shaft_shaft(r, ui, a, uj, b);
-    assert!(
-        c.dist2.is_finite()
-            && c.s.is_finite()
-            && c.t.is_finite()
-            && c.delta.iter().all(|x| x.is_finite()),
-        "non-finite contact {c:?} for r {r:?} ui {ui:?} a {a} uj {uj:?} b {b}"
-    );
-    assert!(
-        c.s.abs() <= a && c.t.abs() <= b,
-        "contact parameters off the shafts: {c:?} (a {a}, b {b})"
-    );
+    oracle::checked_contact(r, ui, a, uj, b);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -591,60 +542,58 @@ fn all_finite_config(p: &Packer) -> bool {
 /// ε d per neighbour); two runs are bit-identical; the packing converges without overlap.
 #[test]
 fn coincident_centres_and_identical_particles_get_a_finite_deterministic_push() {
-    // spheres
-    let scene = params(
-        vec![Species {
-            count: 8,
-            gamma: 0.0,
+    /// One species of `count` particles at `eta0`, N_τ = 100.
+    fn one_species(count: usize, gamma: f64, eta0: f64) -> fbpack_kernel::Scene {
+        let species = Species {
+            count,
+            gamma,
             diameter: 1.0,
-        }],
-        0.3,
-        100.0,
-    )
-    .validate_for_configuration()
-    .unwrap();
+        };
+        params(vec![species], eta0, 100.0)
+            .validate_for_configuration()
+            .unwrap()
+    }
+    /// Runs the configuration twice: one iteration (every coordinate finite), then to
+    /// the end. Both runs must be bit-identical and converge without overlap; gives the
+    /// configuration after the first iteration.
+    fn run_twice(scene: &fbpack_kernel::Scene, c: &[[f64; 3]], ax: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        let run = || {
+            let mut p = Packer::with_configuration(scene.clone(), c, ax).unwrap();
+            p.step(1);
+            assert!(all_finite_config(&p));
+            let first = p.configuration();
+            p.run_to_end();
+            (first, p)
+        };
+        let ((first, p1), (first2, p2)) = (run(), run());
+        assert_eq!(
+            format!("{first:?}"),
+            format!("{first2:?}"),
+            "not deterministic"
+        );
+        assert!(
+            p1.snapshot().bit_identical(&p2.snapshot()),
+            "not deterministic"
+        );
+        assert_eq!(p1.progress().state, RunState::Converged);
+        assert_valid(&p1.packing().unwrap());
+        first.0
+    }
+
+    // spheres
+    let scene = one_species(8, 0.0, 0.3);
     let l = scene.box_len();
     let c = vec![[0.5 * l; 3]; 8];
     let ax = vec![[0.0, 0.0, 1.0]; 8];
-    let run = |scene: &fbpack_kernel::Scene, c: &[[f64; 3]], ax: &[[f64; 3]]| {
-        let mut p = Packer::with_configuration(scene.clone(), c, ax).unwrap();
-        p.step(1);
-        assert!(all_finite_config(&p));
-        let first = p.configuration();
-        p.run_to_end();
-        (first, p)
-    };
-    let (first, p1) = run(&scene, &c, &ax);
-    let (first2, p2) = run(&scene, &c, &ax);
-    assert_eq!(
-        format!("{first:?}"),
-        format!("{first2:?}"),
-        "not deterministic"
-    );
-    assert!(
-        p1.snapshot().bit_identical(&p2.snapshot()),
-        "not deterministic"
-    );
-    for (k, x) in first.0.iter().enumerate() {
+    let first = run_twice(&scene, &c, &ax);
+    for (k, x) in first.iter().enumerate() {
         let d = minimum_image(Vector3::from(*x) - Vector3::from(c[k]), l).norm();
         // 7 neighbours, each at most ε · d · (overlap ≤ 1) = 0.1
         assert!(d > 0.0 && d <= 7.0 * 0.1 + 1e-12, "sphere {k} moved {d}");
     }
-    assert_eq!(p1.progress().state, RunState::Converged);
-    assert_valid(&p1.packing().unwrap());
 
     // rods: 20 identical (same centre, same axis) + 20 crossing at the same centre
-    let scene = params(
-        vec![Species {
-            count: 40,
-            gamma: 1.0,
-            diameter: 1.0,
-        }],
-        0.2,
-        100.0,
-    )
-    .validate_for_configuration()
-    .unwrap();
+    let scene = one_species(40, 1.0, 0.2);
     let l = scene.box_len();
     let c = vec![[0.25 * l; 3]; 40];
     let mut rng = PortableRng::new(5);
@@ -657,25 +606,12 @@ fn coincident_centres_and_identical_particles_get_a_finite_deterministic_push() 
             }
         })
         .collect();
-    let (first, p1) = run(&scene, &c, &ax);
-    let (first2, p2) = run(&scene, &c, &ax);
-    assert_eq!(
-        format!("{first:?}"),
-        format!("{first2:?}"),
-        "not deterministic"
-    );
-    assert!(
-        p1.snapshot().bit_identical(&p2.snapshot()),
-        "not deterministic"
-    );
+    let first = run_twice(&scene, &c, &ax);
     let moved = first
-        .0
         .iter()
         .filter(|x| minimum_image(Vector3::from(**x) - Vector3::from(c[0]), l).norm() > 0.0)
         .count();
     assert_eq!(moved, 40, "every particle gets a push");
-    assert_eq!(p1.progress().state, RunState::Converged);
-    assert_valid(&p1.packing().unwrap());
 }
 
 /// Sphere–rod mixture (l = 0 for the spheres in eq. 11): with rotation on, a sphere's axis

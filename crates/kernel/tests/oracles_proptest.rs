@@ -2,13 +2,15 @@
 //! - the neighbour structure's pair set equals the all-pairs minimum-image set, for
 //!   spheres, short rods, long rods (γ up to 80 at small N) and mixtures, with polydisperse
 //!   diameters, centres outside the box and a random skin;
-//! - the shaft distance agrees with a densely sampled brute-force minimum.
+//! - the shaft distance agrees with a densely sampled brute-force minimum (`oracle/mod.rs`).
 
 use fbpack_kernel::cells::{brute_force_pairs, Geometry, PairList};
 use fbpack_kernel::distance::shaft_shaft;
 use fbpack_kernel::periodic::minimum_image;
 use nalgebra::Vector3;
 use proptest::prelude::*;
+
+mod oracle;
 
 type V = Vector3<f64>;
 
@@ -163,12 +165,7 @@ proptest! {
         prop_assert!(c.dist2.is_finite() && c.s.is_finite() && c.t.is_finite());
         prop_assert!(c.s.abs() <= a && c.t.abs() <= b);
         let n = 4000;
-        let mut best = f64::INFINITY;
-        for k in 0..=n {
-            let s = -a + 2.0 * a * k as f64 / n as f64;
-            let t = uj.dot(&(ui * s - r)).clamp(-b, b);
-            best = best.min((r + uj * t - ui * s).norm());
-        }
+        let best = oracle::sampled_distance(r, ui, a, uj, b, n);
         let d = c.dist2.sqrt();
         let round = 1e-12 * (1.0 + r.norm() + a + b);
         prop_assert!(d <= best + round, "kernel {} above the sampled minimum {}", d, best);

@@ -43,6 +43,41 @@ fn quick(n: usize, gamma: f64) -> Params {
     p
 }
 
+/// `p` with a growth phase of at most `max_iter` iterations (g0 0.01, tol 1e-3).
+fn with_growth(mut p: Params, max_iter: u64) -> Params {
+    p.growth = fbpack_kernel::Growth {
+        g0: 0.01,
+        max_iter,
+        tol: 1e-3,
+    };
+    p
+}
+
+/// Spheres of two diameters, 1 and `big`, `count` of each; N_τ = 1000.
+fn two_sizes(count: usize, big: f64) -> Params {
+    let species = |diameter| fbpack_kernel::Species {
+        count,
+        gamma: 0.0,
+        diameter,
+    };
+    let mut p = Params::with_species(vec![species(1.0), species(big)]);
+    p.n_tau = 1000.0;
+    p
+}
+
+/// Spheres and rods of aspect ratio `gamma`, equal volumes, N = `n`; N_τ = 1000.
+fn mixture(n: usize, gamma: f64) -> Params {
+    let mut p = Params::bidisperse_equal_volume(n, 0.0, gamma, 0.5);
+    p.n_tau = 1000.0;
+    p
+}
+
+/// The two runs gave the same packing, bit for bit, with the same history.
+fn assert_same(a: &Packing, b: &Packing, what: &str) {
+    assert_eq!(bits(a), bits(b), "{what}");
+    assert_eq!(a.history, b.history, "{what}");
+}
+
 #[test]
 fn final_spheres_have_no_overlap() {
     assert_valid(&pack(&quick(500, 0.0), 1));
@@ -62,8 +97,7 @@ fn final_rods_gamma_10_have_no_overlap() {
 
 #[test]
 fn final_sphere_rod_mixture_has_no_overlap() {
-    let mut p = Params::bidisperse_equal_volume(400, 0.0, 2.0, 0.5);
-    p.n_tau = 1000.0;
+    let mut p = mixture(400, 2.0);
     p.eta0 = fbpack_kernel::auto_eta0(&p.species);
     let packing = pack(&p, 4);
     assert!(packing.particles.iter().any(|q| q.length == 0.0));
@@ -73,12 +107,7 @@ fn final_sphere_rod_mixture_has_no_overlap() {
 
 #[test]
 fn growth_phase_keeps_packings_valid_and_never_lowers_density() {
-    let mut p = quick(300, 1.0);
-    p.growth = fbpack_kernel::Growth {
-        g0: 0.01,
-        max_iter: 100,
-        tol: 1e-3,
-    };
+    let p = with_growth(quick(300, 1.0), 100);
     let packing = pack(&p, 5);
     assert_valid(&packing);
     assert!(
@@ -117,12 +146,7 @@ fn same_seed_twice_is_bit_identical_and_other_seed_differs() {
 /// uninterrupted run's, bit for bit; with rotation and with the growth phase.
 #[test]
 fn resume_from_snapshot_is_bit_identical() {
-    let mut rods = quick(300, 1.0);
-    rods.growth = fbpack_kernel::Growth {
-        g0: 0.01,
-        max_iter: 50,
-        tol: 1e-3,
-    };
+    let rods = with_growth(quick(300, 1.0), 50);
     for (p, seed) in [(quick(300, 0.0), 1u64), (quick(300, 0.4), 2), (rods, 3)] {
         let full = pack(&p, seed);
         for k in [
@@ -144,8 +168,7 @@ fn resume_from_snapshot_is_bit_identical() {
             assert!(second.snapshot().bit_identical(&snap), "restore is exact");
             second.run_to_end();
             let resumed = second.packing().expect("converged");
-            assert_eq!(bits(&resumed), bits(&full), "seed {seed}, snapshot at {k}");
-            assert_eq!(resumed.history, full.history);
+            assert_same(&resumed, &full, &format!("seed {seed}, snapshot at {k}"));
         }
     }
 }
@@ -251,11 +274,14 @@ fn history_is_coarse_and_monotone_in_iteration() {
 /// the skins really differ.
 #[test]
 fn the_verlet_skin_changes_no_result() {
-    let mut mix = Params::bidisperse_equal_volume(300, 0.0, 3.0, 0.5);
-    mix.n_tau = 1000.0;
-    for (k, p) in [quick(300, 0.0), quick(300, 0.4), quick(400, 8.0), mix]
-        .into_iter()
-        .enumerate()
+    for (k, p) in [
+        quick(300, 0.0),
+        quick(300, 0.4),
+        quick(400, 8.0),
+        mixture(300, 3.0),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let one = pack(&p, 5);
         let mut builds = Vec::new();
@@ -265,12 +291,7 @@ fn the_verlet_skin_changes_no_result() {
             packer.run_to_end();
             builds.push(packer.list_builds());
             let other = packer.packing().expect("converged");
-            assert_eq!(
-                bits(&other),
-                bits(&one),
-                "case {k}, skin ({per_d}, {per_l})"
-            );
-            assert_eq!(other.history, one.history);
+            assert_same(&other, &one, &format!("case {k}, skin ({per_d}, {per_l})"));
         }
         assert!(builds[0] > builds[2], "case {k}: builds {builds:?}");
     }
@@ -284,19 +305,7 @@ fn the_verlet_skin_changes_no_result() {
 fn the_adaptive_skin_changes_no_result() {
     let mut fast = quick(400, 0.0);
     fast.eps = 0.4;
-    let mut poly = Params::with_species(vec![
-        fbpack_kernel::Species {
-            count: 200,
-            gamma: 0.0,
-            diameter: 1.0,
-        },
-        fbpack_kernel::Species {
-            count: 200,
-            gamma: 0.0,
-            diameter: 1.7,
-        },
-    ]);
-    poly.n_tau = 1000.0;
+    let mut poly = two_sizes(200, 1.7);
     poly.eps = 0.4;
     let mut short_rods = quick(400, 0.4);
     short_rods.eps = 0.4;
@@ -312,8 +321,7 @@ fn the_adaptive_skin_changes_no_result() {
         };
         let (on, builds_on) = run(true);
         let (off, builds_off) = run(false);
-        assert_eq!(bits(&on), bits(&off), "case {k}");
-        assert_eq!(on.history, off.history);
+        assert_same(&on, &off, &format!("case {k}"));
         if k < 3 {
             assert!(
                 3 * builds_on < 2 * builds_off,
@@ -337,26 +345,18 @@ fn the_adaptive_skin_changes_no_result() {
 /// spheres, polydisperse spheres, rods with and without rotation, and a mixture.
 #[test]
 fn threads_inside_an_iteration_are_bit_identical_to_one() {
-    let mut poly = Params::with_species(vec![
-        fbpack_kernel::Species {
-            count: 150,
-            gamma: 0.0,
-            diameter: 1.0,
-        },
-        fbpack_kernel::Species {
-            count: 150,
-            gamma: 0.0,
-            diameter: 1.7,
-        },
-    ]);
-    poly.n_tau = 1000.0;
+    let poly = two_sizes(150, 1.7);
     let mut norot = quick(300, 2.0);
     norot.eps_r = 0.0;
-    let mut mix = Params::bidisperse_equal_volume(300, 0.0, 1.5, 0.5);
-    mix.n_tau = 1000.0;
-    for (k, p) in [quick(300, 0.0), poly, quick(300, 0.4), norot, mix]
-        .into_iter()
-        .enumerate()
+    for (k, p) in [
+        quick(300, 0.0),
+        poly,
+        quick(300, 0.4),
+        norot,
+        mixture(300, 1.5),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let one = pack(&p, 21);
         for threads in [2, 3] {
@@ -364,8 +364,7 @@ fn threads_inside_an_iteration_are_bit_identical_to_one() {
             packer.set_threads(threads);
             packer.run_to_end();
             let many = packer.packing().expect("converged");
-            assert_eq!(bits(&many), bits(&one), "case {k}, {threads} threads");
-            assert_eq!(many.history, one.history);
+            assert_same(&many, &one, &format!("case {k}, {threads} threads"));
         }
     }
 }
@@ -377,30 +376,16 @@ fn threads_inside_an_iteration_are_bit_identical_to_one() {
 /// resumes under another period to the same packing.
 #[test]
 fn storage_order_and_sort_period_change_no_result() {
-    let mut poly = Params::with_species(vec![
-        fbpack_kernel::Species {
-            count: 200,
-            gamma: 0.0,
-            diameter: 1.0,
-        },
-        fbpack_kernel::Species {
-            count: 200,
-            gamma: 0.0,
-            diameter: 1.6,
-        },
-    ]);
-    poly.n_tau = 1000.0;
-    let mut grow = quick(400, 3.0);
-    grow.growth = fbpack_kernel::Growth {
-        g0: 0.01,
-        max_iter: 50,
-        tol: 1e-3,
-    };
-    let mut mix = Params::bidisperse_equal_volume(400, 0.0, 1.5, 0.5);
-    mix.n_tau = 1000.0;
     let mut fast = quick(1500, 0.0);
     fast.eps = 0.4;
-    let cases = [quick(1500, 0.0), poly, quick(600, 0.4), grow, mix, fast];
+    let cases = [
+        quick(1500, 0.0),
+        two_sizes(200, 1.6),
+        quick(600, 0.4),
+        with_growth(quick(400, 3.0), 50),
+        mixture(400, 1.5),
+        fast,
+    ];
     for (k, p) in cases.into_iter().enumerate() {
         let scene = p.validate().unwrap();
         // Period 0 on one thread: the half list in the original order; otherwise the
@@ -422,12 +407,11 @@ fn storage_order_and_sort_period_change_no_result() {
         let lengths: Vec<u64> = off.particles.iter().map(|q| q.length.to_bits()).collect();
         for (period, threads) in [(1, 1), (7, 1), (50, 2), (1, 2)] {
             let (on, snap_on) = run(period, threads, 40);
-            assert_eq!(
-                bits(&on),
-                bits(&off),
-                "case {k}, period {period}, {threads} threads"
+            assert_same(
+                &on,
+                &off,
+                &format!("case {k}, period {period}, {threads} threads"),
             );
-            assert_eq!(on.history, off.history, "case {k}");
             assert!(
                 snap_on.bit_identical(&snap_off),
                 "case {k}, period {period}: snapshot"

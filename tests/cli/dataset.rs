@@ -2,25 +2,9 @@
 //! queries; bad, edited and conflicting rows are refused with the row and the reason, and
 //! leave the database as it was; importing twice changes nothing.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
-use common::fbpack;
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn import(dataset: &Path, db: &Path) -> std::process::Output {
-    fbpack()
-        .args(["import"])
-        .arg(dataset)
-        .arg("--db")
-        .arg(db)
-        .output()
-        .expect("run fbpack import")
-}
+use crate::support::*;
 
 /// Every row of every table, as text: what "changes nothing" compares. `updated_at`
 /// and `analysed_at` are left out: they are the times a row was written.
@@ -57,12 +41,20 @@ fn dump(db: &Path) -> String {
     out
 }
 
-fn lines(path: &Path) -> Vec<String> {
-    std::fs::read_to_string(path)
+/// The lines of file `name` of the shipped dataset (results/).
+fn shipped(name: &str) -> Vec<String> {
+    std::fs::read_to_string(repo().join("results").join(name))
         .unwrap()
         .lines()
         .map(str::to_string)
         .collect()
+}
+
+/// A scratch folder and the path of a database in it (not made yet).
+fn scratch_db() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempdir();
+    let db = dir.path().join("r.sqlite");
+    (dir, db)
 }
 
 /// A dataset directory holding these job rows (no studies.jsonl).
@@ -73,27 +65,26 @@ fn dataset(dir: &Path, name: &str, rows: &[String]) -> PathBuf {
     d
 }
 
-fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+/// `fbpack compare --format markdown` of a database, which must succeed.
+fn compare_markdown(db: &Path) -> String {
+    stdout(
+        &["compare", "--format", "markdown", "--db", word(db)],
+        db.parent().unwrap(),
+    )
 }
 
 #[test]
 fn the_shipped_dataset_imports_once_and_answers_queries() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("r.sqlite");
+    let (dir, db) = scratch_db();
     let results = repo().join("results");
-    let rows = lines(&results.join("jobs.jsonl"));
-    let first = import(&results, &db);
-    assert!(first.status.success(), "{}", stderr(&first));
-    let said = String::from_utf8_lossy(&first.stdout).into_owned();
+    let rows = shipped("jobs.jsonl");
+    let said = import_ok(&results, &db);
     assert!(
         said.contains(&format!("{} results new", rows.len())),
         "{said}"
     );
     let before = dump(&db);
-    let again = import(&results, &db);
-    assert!(again.status.success(), "{}", stderr(&again));
-    let said = String::from_utf8_lossy(&again.stdout).into_owned();
+    let said = import_ok(&results, &db);
     assert!(
         said.contains(&format!("0 results new, {} already stored", rows.len())),
         "{said}"
@@ -101,13 +92,10 @@ fn the_shipped_dataset_imports_once_and_answers_queries() {
     assert_eq!(before, dump(&db), "a second import changed the database");
 
     // every row's φ comes back through `export`, bit for bit
-    let out = fbpack()
-        .args(["export", "--format", "json", "--db"])
-        .arg(&db)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
-    let exported: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let exported = json_of(
+        &["export", "--format", "json", "--db", word(&db)],
+        dir.path(),
+    );
     let exported = exported
         .as_array()
         .expect("export --format json is an array");
@@ -128,13 +116,7 @@ fn the_shipped_dataset_imports_once_and_answers_queries() {
         assert_eq!(phi_of[id].to_bits(), phi.to_bits(), "job {id}");
     }
     // and `compare` answers from it
-    let cmp = fbpack()
-        .args(["compare", "--format", "markdown", "--db"])
-        .arg(&db)
-        .output()
-        .unwrap();
-    assert!(cmp.status.success(), "{}", stderr(&cmp));
-    assert!(String::from_utf8_lossy(&cmp.stdout).contains("φ_max"));
+    assert!(compare_markdown(&db).contains("φ_max"));
 }
 
 fn edit(line: &str, from: &str, to: &str) -> String {
@@ -149,12 +131,10 @@ fn id_of(line: &str) -> String {
 
 #[test]
 fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("r.sqlite");
-    let rows = lines(&repo().join("results/jobs.jsonl"));
+    let (dir, db) = scratch_db();
+    let rows = shipped("jobs.jsonl");
     let good = dataset(dir.path(), "good", &rows[..3]);
-    let o = import(&good, &db);
-    assert!(o.status.success(), "{}", stderr(&o));
+    import_ok(&good, &db);
     let before = dump(&db);
 
     // (file, line of the bad row, what the message must say)
@@ -208,7 +188,7 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
         let d = dataset(dir.path(), name, &rows);
         let o = import(&d, &db);
         assert!(!o.status.success(), "{name}: imported");
-        let e = stderr(&o);
+        let e = text(&o.stderr);
         assert!(e.contains(&format!("jobs.jsonl:{line}:")), "{name}: {e}");
         assert!(e.contains(&says), "{name}: {e}");
         assert_eq!(
@@ -225,7 +205,7 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
     let d = dataset(dir.path(), "conflict", &[rows[3].clone(), other]);
     let o = import(&d, &db);
     assert!(!o.status.success(), "a conflicting result was imported");
-    let e = stderr(&o);
+    let e = text(&o.stderr);
     assert!(
         e.contains(&format!(
             "job {} already has a different result",
@@ -243,11 +223,9 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
 
 #[test]
 fn a_study_whose_sweep_does_not_give_its_jobs_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("r.sqlite");
-    let results = repo().join("results");
-    let rows = lines(&results.join("jobs.jsonl"));
-    let studies = lines(&results.join("studies.jsonl"));
+    let (dir, db) = scratch_db();
+    let rows = shipped("jobs.jsonl");
+    let studies = shipped("studies.jsonl");
     let d = dataset(dir.path(), "study", &rows);
     let mut st: serde_json::Value = studies
         .iter()
@@ -259,7 +237,7 @@ fn a_study_whose_sweep_does_not_give_its_jobs_is_refused() {
     std::fs::write(d.join("studies.jsonl"), format!("{st}\n")).unwrap();
     let o = import(&d, &db);
     assert!(!o.status.success());
-    let e = stderr(&o);
+    let e = text(&o.stderr);
     assert!(e.contains("studies.jsonl:1:"), "{e}");
     assert!(e.contains(&format!("study `{name}`")), "{e}");
     assert!(e.contains("which are not the"), "{e}");
@@ -281,17 +259,9 @@ fn doc_compare_table(doc: &str) -> &str {
 
 #[test]
 fn the_compare_table_of_the_reproduction_is_what_the_dataset_gives() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("r.sqlite");
-    let o = import(&repo().join("results"), &db);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let cmp = fbpack()
-        .args(["compare", "--format", "markdown", "--db"])
-        .arg(&db)
-        .output()
-        .unwrap();
-    assert!(cmp.status.success(), "{}", stderr(&cmp));
-    let printed = String::from_utf8(cmp.stdout).unwrap();
+    let (_dir, db) = scratch_db();
+    import_ok(&repo().join("results"), &db);
+    let printed = compare_markdown(&db);
     let doc = std::fs::read_to_string(repo().join("docs/REPRODUCTION.md")).unwrap();
     let shipped = doc_compare_table(&doc);
     if shipped != printed.trim_end() {
@@ -313,7 +283,7 @@ fn the_compare_table_of_the_reproduction_is_what_the_dataset_gives() {
 #[test]
 fn each_shipped_packing_is_its_jobs_final_packing() {
     let dir = repo().join("results/packings");
-    let rows = lines(&repo().join("results/jobs.jsonl"));
+    let rows = shipped("jobs.jsonl");
     let mut seen = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
@@ -334,13 +304,7 @@ fn each_shipped_packing_is_its_jobs_final_packing() {
         );
         let row: serde_json::Value = serde_json::from_str(row[0]).unwrap();
         // read through `fbpack analyze`, which checks every particle and gunzips
-        let out = fbpack()
-            .args(["analyze", "--format", "json"])
-            .arg(&path)
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{name}: {}", stderr(&out));
-        let a: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let a = json_of(&["analyze", "--format", "json", word(&path)], &dir);
         let n = row["params"]["n"].as_u64().unwrap();
         assert_eq!(a["particles"].as_u64(), Some(n), "{name}: particle count");
         let phi = row["result"]["phi"].as_f64().unwrap();

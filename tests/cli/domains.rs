@@ -4,20 +4,16 @@
 //! every `pack` flag's `--help` states the table's domain. docs/PARAMETERS.md prints the
 //! same table (checked here too).
 
-use std::process::Command;
+use std::path::Path;
 
 use fbpack_kernel::domain::{domain, Domain, Knob, DOMAINS};
 
-fn fbpack(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
-        .args(args)
-        .output()
-        .expect("run fbpack");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+use crate::support::*;
+
+/// `fbpack ARGS` in `dir`: its exit code (-1 for a signal) and stderr.
+fn code_and_stderr(args: &[&str], dir: &Path) -> (i32, String) {
+    let out = run(args, dir);
+    (out.status.code().unwrap_or(-1), text(&out.stderr))
 }
 
 /// The flags of `pack` and the parameter each sets.
@@ -90,7 +86,7 @@ fn refuses(msg: &str, name: &str) -> bool {
     msg.contains("is out of range") && msg.contains(name)
 }
 
-fn pack_with(flag: &str, value: &str) -> (i32, String) {
+fn pack_with(flag: &str, value: &str, dir: &Path) -> (i32, String) {
     // small and stopped after one iteration: only validation is tested
     let mut args = vec!["pack", "--n", "100", "--n-tau", "100", "--max-iter", "1"];
     let mut own = vec![flag.to_string(), value.to_string()];
@@ -105,12 +101,12 @@ fn pack_with(flag: &str, value: &str) -> (i32, String) {
     }
     let own: Vec<&str> = own.iter().map(String::as_str).collect();
     args.extend(own);
-    let (code, _, err) = fbpack(&args);
-    (code, err)
+    code_and_stderr(&args, dir)
 }
 
 #[test]
 fn every_pack_flag_is_refused_beyond_its_domain_and_not_at_its_edge() {
+    let dir = tempdir();
     for (flag, knob) in FLAGS {
         let d = domain(knob).unwrap();
         let name = if knob == Knob::Gamma1 || knob == Knob::Gamma2 {
@@ -121,14 +117,14 @@ fn every_pack_flag_is_refused_beyond_its_domain_and_not_at_its_edge() {
         for (inside, beyond) in edges(d) {
             // 5e7 particles would be allocated on a machine with the memory for them
             if !(knob == Knob::N && inside == d.hi) {
-                let (_, err) = pack_with(flag, &fmt(d, inside));
+                let (_, err) = pack_with(flag, &fmt(d, inside), dir.path());
                 assert!(
                     !refuses(&err, name) && !err.contains("panicked"),
                     "{flag} {inside} (on the edge) was refused: {err}"
                 );
             }
             if let Some(b) = beyond {
-                let (code, err) = pack_with(flag, &fmt(d, b));
+                let (code, err) = pack_with(flag, &fmt(d, b), dir.path());
                 assert_eq!(code, 1, "{flag} {b}: {err}");
                 assert!(refuses(&err, name), "{flag} {b}: {err}");
             }
@@ -138,7 +134,7 @@ fn every_pack_flag_is_refused_beyond_its_domain_and_not_at_its_edge() {
 
 #[test]
 fn every_sweep_key_is_refused_beyond_its_domain_and_not_at_its_edge() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let db = dir.path().join("db.sqlite");
     let keys: Vec<(&str, Knob)> = FLAGS
         .iter()
@@ -167,13 +163,10 @@ fn every_sweep_key_is_refused_beyond_its_domain_and_not_at_its_edge() {
                 text.push_str(&format!("{key} = {}\n", fmt(d, x)));
                 let path = dir.path().join("edge.toml");
                 std::fs::write(&path, &text).unwrap();
-                let (code, _, err) = fbpack(&[
-                    "run",
-                    path.to_str().unwrap(),
-                    "--dry-run",
-                    "--db",
-                    db.to_str().unwrap(),
-                ]);
+                let (code, err) = code_and_stderr(
+                    &["run", word(&path), "--dry-run", "--db", word(&db)],
+                    dir.path(),
+                );
                 let domain_refusal =
                     err.contains("is out of range") && err.contains(&format!("`{key}`"));
                 if should_refuse {
@@ -193,7 +186,7 @@ fn every_sweep_key_is_refused_beyond_its_domain_and_not_at_its_edge() {
 
 #[test]
 fn every_pack_flag_help_states_its_domain_and_the_docs_print_the_table() {
-    let (_, help, _) = fbpack(&["pack", "--help"]);
+    let help = stdout(&["pack", "--help"], Path::new("."));
     let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
     for (flag, knob) in FLAGS {
         let d = domain(knob).unwrap();
@@ -221,11 +214,7 @@ fn every_pack_flag_help_states_its_domain_and_the_docs_print_the_table() {
             &help[at..next]
         );
     }
-    let doc = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/PARAMETERS.md"
-    ))
-    .unwrap();
+    let doc = std::fs::read_to_string(repo().join("docs/PARAMETERS.md")).unwrap();
     for d in DOMAINS {
         let row = format!("| `{}` | {} |", d.knob.name(), d.text);
         assert!(doc.contains(&row), "docs/PARAMETERS.md lacks the row {row}");

@@ -1,73 +1,15 @@
-//! Helpers of the `fbpack serve` tests: a small study database made with `fbpack run`, a
-//! running `fbpack serve`, and a plain HTTP/1.1 client over a TCP socket (it sends the
+//! A running `fbpack serve` and a plain HTTP/1.1 client over a TCP socket (it sends the
 //! request target exactly as given, so `..` and encoded variants reach the server
 //! unchanged).
 
-#![allow(dead_code)]
-
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{SocketAddr, TcpStream};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Child, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-pub fn fbpack() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_fbpack"))
-}
-
-/// Runs fbpack, which must succeed.
-pub fn ok(args: &[&str]) -> Output {
-    let out = fbpack().args(args).output().expect("run fbpack");
-    assert!(
-        out.status.success(),
-        "fbpack {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-/// The study of the tests: spheres and short rods (gamma 0 and 0.5), N = 150, a fast
-/// schedule; `replicas` seeds each. A few tenths of a second.
-pub fn watch_sweep(replicas: u32) -> String {
-    format!(
-        "name = \"watch\"\ndescription = \"serve test study\"\nreplicas = {replicas}\n\
-         n = 150\nn_tau = 2000\neps = 0.1\neps_r = 0.02\n[grid]\ngamma1 = [0.0, 0.5]\n"
-    )
-}
-
-pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-/// A database holding study `watch` with 2 seeds per point, all done.
-pub fn study_db(dir: &Path) -> PathBuf {
-    let sweep = write(dir, "watch.toml", &watch_sweep(2));
-    let db = dir.join("fbpack.sqlite");
-    ok(&[
-        "run",
-        sweep.to_str().unwrap(),
-        "--db",
-        db.to_str().unwrap(),
-        "--jobs",
-        "2",
-        "--quiet",
-    ]);
-    db
-}
-
-/// `fbpack query --format json` (or any command printing JSON) as a value.
-pub fn json_of(args: &[&str]) -> serde_json::Value {
-    let out = ok(args);
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "fbpack {args:?} printed no JSON ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
+use super::fbpack;
 
 /// A running `fbpack serve`, killed when dropped.
 pub struct Serve {

@@ -3,30 +3,26 @@
 //! nothing, paths outside the assets, and a database held by a writer. The pages as a
 //! person sees them are checked in a real browser by `serve_browser.rs`.
 
-mod common;
-
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use common::*;
+use crate::support::*;
 
-fn start_fails(db: &std::path::Path) -> String {
-    let out = fbpack()
-        .args(["serve", "--db", db.to_str().unwrap(), "--port", "0"])
-        .output()
-        .expect("run fbpack serve");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(
-        !out.status.success(),
-        "serve started on {}: {stderr}",
-        db.display()
-    );
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    stderr
+fn start_fails(db: &Path) -> String {
+    refused(&["serve", "--db", word(db), "--port", "0"], Path::new("."))
+}
+
+/// A scratch folder with the study database of `study_db` and `fbpack serve` on it.
+fn serving() -> (tempfile::TempDir, PathBuf, Serve) {
+    let dir = tempdir();
+    let db = study_db(dir.path());
+    let s = Serve::start(&db, &[]);
+    (dir, db, s)
 }
 
 #[test]
 fn missing_foreign_and_newer_databases_are_refused_at_start() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let missing = dir.path().join("nothing-here.sqlite");
     let e = start_fails(&missing);
     assert!(
@@ -79,9 +75,7 @@ fn missing_foreign_and_newer_databases_are_refused_at_start() {
 
 #[test]
 fn it_binds_loopback_unless_told_and_then_says_so() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = study_db(dir.path());
-    let s = Serve::start(&db, &[]);
+    let (dir, db, s) = serving();
     assert!(s.addr.ip().is_loopback(), "{}", s.first_line);
     assert_eq!(s.addr.ip().to_string(), "127.0.0.1", "{}", s.first_line);
     assert!(s.first_line.contains("read-only"), "{}", s.first_line);
@@ -105,19 +99,16 @@ fn it_binds_loopback_unless_told_and_then_says_so() {
     );
     assert_eq!(s.get("/api/studies").status, 200);
 
-    let out = fbpack()
-        .args(["serve", "--db", db.to_str().unwrap(), "--bind", "localhost"])
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && e.contains("localhost"), "{e}");
+    let e = refused(
+        &["serve", "--db", word(&db), "--bind", "localhost"],
+        dir.path(),
+    );
+    assert!(e.contains("localhost"), "{e}");
 }
 
 #[test]
 fn unknown_studies_and_jobs_are_404_pages_naming_them() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = study_db(dir.path());
-    let s = Serve::start(&db, &[]);
+    let (dir, db, s) = serving();
     for (target, want) in [
         (
             "/study/no-such-study",
@@ -151,15 +142,18 @@ fn unknown_studies_and_jobs_are_404_pages_naming_them() {
     // the study that is there is found, its API table equals `fbpack query`'s
     assert_eq!(s.get("/study/watch").status, 200);
     let api = s.get("/api/study/watch").json();
-    let cli = json_of(&[
-        "query",
-        "--db",
-        db.to_str().unwrap(),
-        "--study",
-        "watch",
-        "--format",
-        "json",
-    ]);
+    let cli = json_of(
+        &[
+            "query",
+            "--db",
+            word(&db),
+            "--study",
+            "watch",
+            "--format",
+            "json",
+        ],
+        dir.path(),
+    );
     // the page shows phi and S per point; `query` also carries the stored contacts
     // (docs/ANALYSIS.md), which the page does not show yet
     let mut cli = cli;
@@ -226,10 +220,13 @@ fn hostile_targets(job: &str) -> Vec<String> {
 
 #[test]
 fn hostile_url_parameters_reach_no_sql_and_change_nothing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let db = study_db(dir.path());
-    let export = |db: &std::path::Path| {
-        json_of(&["export", "--db", db.to_str().unwrap(), "--format", "json"])
+    let export = |db: &Path| {
+        json_of(
+            &["export", "--db", word(db), "--format", "json"],
+            dir.path(),
+        )
     };
     let before_hash = file_hash(&db);
     let before = export(&db);
@@ -305,7 +302,7 @@ fn hostile_url_parameters_reach_no_sql_and_change_nothing() {
 
 #[test]
 fn no_path_outside_the_served_assets_can_be_read() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let db = study_db(dir.path());
     // files the server could be tricked into reading: the workspace's, the system's, the
     // database itself
@@ -382,9 +379,7 @@ fn no_path_outside_the_served_assets_can_be_read() {
 
 #[test]
 fn a_database_held_by_a_writer_still_serves_pages() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = study_db(dir.path());
-    let s = Serve::start(&db, &[]);
+    let (_dir, db, s) = serving();
     // a writer in the middle of a transaction, as `fbpack run` is while it stores a result
     let conn = rusqlite::Connection::open(&db).unwrap();
     conn.execute_batch(

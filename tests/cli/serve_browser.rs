@@ -11,16 +11,15 @@
 //! `FBPACK_REQUIRE_BROWSER=1` is set (as `.ci/run` does), when it fails. `FBPACK_CHROMIUM`
 //! and `FBPACK_CHROMEDRIVER` name other binaries.
 
-mod common;
-
 use std::net::{SocketAddr, TcpListener};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use base64::Engine as _;
-use common::*;
 use serde_json::{json, Value};
+
+use crate::support::*;
 
 /// The background of the 3D view (viewer.js `BACKGROUND`).
 const BACKGROUND: [u8; 3] = [0x1b, 0x20, 0x30];
@@ -271,15 +270,18 @@ fn fmt_pm(st: &Value, digits: usize) -> String {
 /// The visible grid-point table equals `fbpack query --format json` for the study: key
 /// cells as numbers, the count, φ and S as mean ± se at the shown digits.
 fn check_table(s: &Session<'_>, db: &Path, study: &str) {
-    let want = json_of(&[
-        "query",
-        "--db",
-        db.to_str().unwrap(),
-        "--study",
-        study,
-        "--format",
-        "json",
-    ]);
+    let want = json_of(
+        &[
+            "query",
+            "--db",
+            word(db),
+            "--study",
+            study,
+            "--format",
+            "json",
+        ],
+        db.parent().unwrap(),
+    );
     let want = want.as_array().unwrap();
     let got = s.js("const t = document.getElementById('table');
          return {head: [...t.tHead.rows[0].cells].map(c => c.textContent),
@@ -313,34 +315,37 @@ fn check_table(s: &Session<'_>, db: &Path, study: &str) {
 /// What `fbpack plot KIND --db DB --study STUDY --out F.svg` writes.
 fn plot_svg(dir: &Path, db: &Path, study: &str, kind: &str) -> String {
     let out = dir.join(format!("{study}-{kind}.svg"));
-    ok(&[
-        "plot",
-        kind,
-        "--db",
-        db.to_str().unwrap(),
-        "--study",
-        study,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    ok(
+        &[
+            "plot",
+            kind,
+            "--db",
+            word(db),
+            "--study",
+            study,
+            "--out",
+            word(&out),
+        ],
+        dir,
+    );
     std::fs::read_to_string(out).unwrap()
 }
 
 fn run_in_background(sweep: &Path, db: &Path) -> Child {
-    fbpack()
-        .args([
+    background(
+        &[
             "run",
-            sweep.to_str().unwrap(),
+            word(sweep),
             "--db",
-            db.to_str().unwrap(),
+            word(db),
             "--jobs",
             "1",
             "--quiet",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
+        ],
+        db.parent().unwrap(),
+    )
+    .spawn()
+    .unwrap()
 }
 
 fn finish(mut c: Child, what: &str) {
@@ -374,7 +379,7 @@ fn each_view_shows_what_the_cli_says_and_stays_live_in_chromium() {
             let _ = std::fs::remove_file(f.path());
         }
     }
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let db = study_db(dir.path());
     let dbs = db.to_str().unwrap();
     let server = Serve::start(&db, &[]);
@@ -383,9 +388,12 @@ fn each_view_shows_what_the_cli_says_and_stays_live_in_chromium() {
     let s = Session::new(&driver, &chromium, &profile, shots.clone());
 
     // --- the studies ---------------------------------------------------------------
-    let export = json_of(&[
-        "export", "--db", dbs, "--study", "watch", "--format", "json",
-    ]);
+    let export = json_of(
+        &[
+            "export", "--db", dbs, "--study", "watch", "--format", "json",
+        ],
+        dir.path(),
+    );
     let jobs = export.as_array().unwrap();
     assert_eq!(jobs.len(), 4);
     let cpu: f64 = jobs

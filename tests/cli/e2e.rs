@@ -2,48 +2,17 @@
 //! Each test names what it guards. The studies are tiny (N ≈ 64–200).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use fbpack_scheduler::query::Selection;
 use fbpack_scheduler::store::ResultRow;
 use fbpack_scheduler::Store;
 
-fn fbpack() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_fbpack"))
-}
-
-fn run(args: &[&str], dir: &Path) -> Output {
-    fbpack()
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("fbpack runs")
-}
-
-fn ok(args: &[&str], dir: &Path) -> Output {
-    let out = run(args, dir);
-    assert!(
-        out.status.success(),
-        "fbpack {args:?} failed ({:?}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use crate::support::*;
 
 fn fixtures(kind: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/fixtures/sweeps")
-        .join(kind);
+    let dir = repo().join("tests/fixtures/sweeps").join(kind);
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -105,21 +74,9 @@ const SMALL: &str =
 /// exactly as it was (and creates none where there was none).
 #[test]
 fn bad_sweep_files_are_refused_and_the_database_is_unchanged() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = sweep_dir("small.toml", SMALL);
     let dir = tmp.path();
-    write(dir, "small.toml", SMALL);
-    ok(
-        &[
-            "run",
-            "small.toml",
-            "--db",
-            "db.sqlite",
-            "--quiet",
-            "--jobs",
-            "2",
-        ],
-        dir,
-    );
+    run_sweep(dir, "small.toml", "db.sqlite", &["--jobs", "2"]);
     let before = db_bytes(&dir.join("db.sqlite"));
     let bad = fixtures("bad");
     assert!(bad.len() >= 10);
@@ -131,11 +88,9 @@ fn bad_sweep_files_are_refused_and_the_database_is_unchanged() {
             .unwrap()
             .strip_prefix("# error: ")
             .expect("first line `# error: ...`");
-        let p = path.to_str().unwrap();
+        let p = word(&path);
         for db in ["db.sqlite", "none.sqlite"] {
-            let out = run(&["run", p, "--db", db], dir);
-            let err = String::from_utf8_lossy(&out.stderr);
-            assert!(!out.status.success(), "{p} was accepted");
+            let err = refused(&["run", p, "--db", db], dir);
             assert!(err.contains(want), "{p}: stderr lacks `{want}`:\n{err}");
             assert!(
                 err.contains(path.file_name().unwrap().to_str().unwrap()),
@@ -156,24 +111,13 @@ fn bad_sweep_files_are_refused_and_the_database_is_unchanged() {
 /// uninterrupted run's bit for bit (whatever the number of workers).
 #[test]
 fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    let sweep =
-        "name = \"kill\"\nn = 200\nn_tau = 30000\nreplicas = 3\n[grid]\ngamma1 = [0.0, 1.0]\n";
-    write(dir, "kill.toml", sweep);
-    let t0 = Instant::now();
-    ok(
-        &[
-            "run",
-            "kill.toml",
-            "--db",
-            "ref.sqlite",
-            "--quiet",
-            "--jobs",
-            "1",
-        ],
-        dir,
+    let tmp = sweep_dir(
+        "kill.toml",
+        "name = \"kill\"\nn = 200\nn_tau = 30000\nreplicas = 3\n[grid]\ngamma1 = [0.0, 1.0]\n",
     );
+    let dir = tmp.path();
+    let t0 = Instant::now();
+    run_sweep(dir, "kill.toml", "ref.sqlite", &["--jobs", "1"]);
     let reference = fingerprint(&dir.join("ref.sqlite"), "kill");
     let full = t0.elapsed();
     assert_eq!(reference.len(), 6);
@@ -181,8 +125,8 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
     // kill at fractions of the uninterrupted time, so kills land mid-job
     let mut kills = 0;
     for k in 0..6 {
-        let mut child = fbpack()
-            .args([
+        let mut child = background(
+            &[
                 "run",
                 "kill.toml",
                 "--db",
@@ -192,13 +136,12 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
                 "2",
                 "--checkpoint-every",
                 "0.05",
-            ])
-            .current_dir(dir)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
+            ],
+            dir,
+        )
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
         std::thread::sleep(
             full.mul_f64(0.12 + 0.03 * k as f64)
                 .max(Duration::from_millis(150)),
@@ -210,18 +153,7 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
         child.wait().unwrap();
     }
     assert!(kills >= 3, "only {kills} runs were still going when killed");
-    ok(
-        &[
-            "run",
-            "kill.toml",
-            "--db",
-            "killed.sqlite",
-            "--quiet",
-            "--jobs",
-            "2",
-        ],
-        dir,
-    );
+    run_sweep(dir, "kill.toml", "killed.sqlite", &["--jobs", "2"]);
 
     let db = dir.join("killed.sqlite");
     let store = Store::open_existing(&db).unwrap();
@@ -241,28 +173,21 @@ fn kill_9_and_resume_gives_the_uninterrupted_results_bit_for_bit() {
 /// checkpointed and requeued (none is left "running"), and a new run completes them.
 #[test]
 fn sigterm_checkpoints_and_requeues_running_jobs() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    write(
-        dir,
+    let tmp = sweep_dir(
         "term.toml",
         "name = \"term\"\nn = 200\nn_tau = 200000\nreplicas = 2\ngamma1 = 1.0\n",
     );
-    let child = fbpack()
-        .args([
-            "run",
-            "term.toml",
-            "--db",
-            "t.sqlite",
-            "--quiet",
-            "--jobs",
-            "2",
-        ])
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let dir = tmp.path();
+    let run_args = [
+        "run",
+        "term.toml",
+        "--db",
+        "t.sqlite",
+        "--quiet",
+        "--jobs",
+        "2",
+    ];
+    let child = background(&run_args, dir).spawn().unwrap();
     std::thread::sleep(Duration::from_millis(700));
     let killed = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
@@ -270,7 +195,7 @@ fn sigterm_checkpoints_and_requeues_running_jobs() {
         .unwrap();
     assert!(killed.success());
     let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{err}");
     assert!(err.contains("stopped"), "{err}");
     let store = Store::open_existing(&dir.join("t.sqlite")).unwrap();
@@ -278,61 +203,34 @@ fn sigterm_checkpoints_and_requeues_running_jobs() {
     assert_eq!(st.running, 0, "{st:?}");
     assert!(store.running_jobs().unwrap().is_empty());
     drop(store);
-    let status = ok(&["status", "--db", "t.sqlite"], dir);
-    assert!(String::from_utf8_lossy(&status.stdout).contains("term"));
-    ok(
-        &[
-            "run",
-            "term.toml",
-            "--db",
-            "t.sqlite",
-            "--quiet",
-            "--jobs",
-            "2",
-        ],
-        dir,
-    );
+    assert!(stdout(&["status", "--db", "t.sqlite"], dir).contains("term"));
+    ok(&run_args, dir);
     assert_eq!(results(&dir.join("t.sqlite"), "term").len(), 2);
 }
 
 /// Issue 3: two `fbpack run` processes on one database never run the same job twice.
 #[test]
 fn two_runners_on_one_database_share_the_jobs() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    write(
-        dir,
+    let tmp = sweep_dir(
         "two.toml",
         "name = \"two\"\nn = 64\nn_tau = 2000\nreplicas = 8\n[grid]\ngamma1 = [0.0, 0.4]\n",
     );
+    let dir = tmp.path();
     // create the database first so both start on an existing file
     ok(&["run", "two.toml", "--db", "two.sqlite", "--dry-run"], dir);
-    let spawn = || {
-        fbpack()
-            .args([
-                "run",
-                "two.toml",
-                "--db",
-                "two.sqlite",
-                "--quiet",
-                "--jobs",
-                "1",
-            ])
-            .current_dir(dir)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
-    };
+    let run_args = [
+        "run",
+        "two.toml",
+        "--db",
+        "two.sqlite",
+        "--quiet",
+        "--jobs",
+        "1",
+    ];
+    let spawn = || background(&run_args, dir).spawn().unwrap();
     let (a, b) = (spawn(), spawn());
     for c in [a, b] {
-        let out = c.wait_with_output().unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(&run_args, c.wait_with_output().unwrap());
     }
     let rows = results(&dir.join("two.sqlite"), "two");
     assert_eq!(rows.len(), 16);
@@ -342,20 +240,24 @@ fn two_runners_on_one_database_share_the_jobs() {
     );
 }
 
+/// `fbpack ARGS` in `dir`, which must fail with exit code 1; its stderr.
+fn fails_with_1(args: &[&str], dir: &Path) -> String {
+    let out = run(args, dir);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    err
+}
+
 /// Issue 3: a job that reaches its iteration limit is recorded as failed with its
 /// message, the rest of the study goes on, and `fbpack retry` requeues it.
 #[test]
 fn failures_are_recorded_and_retry_requeues_them() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    write(
-        dir,
+    let tmp = sweep_dir(
         "f.toml",
         "name = \"f\"\nn = 64\nn_tau = 200\n[grid]\nmax_iter = [3, 100000]\n",
     );
-    let out = run(&["run", "f.toml", "--db", "f.sqlite", "--jobs", "2"], dir);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let dir = tmp.path();
+    let err = fails_with_1(&["run", "f.toml", "--db", "f.sqlite", "--jobs", "2"], dir);
     assert!(
         err.contains("reached the iteration limit (max_iter = 3)"),
         "{err}"
@@ -366,15 +268,12 @@ fn failures_are_recorded_and_retry_requeues_them() {
     let failed = store.failed_jobs(Some("f")).unwrap();
     assert!(failed[0].error.contains("iteration limit"), "{failed:?}");
     drop(store);
-    let status =
-        String::from_utf8_lossy(&ok(&["status", "--db", "f.sqlite"], dir).stdout).to_string();
+    let status = stdout(&["status", "--db", "f.sqlite"], dir);
     assert!(
         status.contains("failed jobs") && status.contains("iteration limit"),
         "{status}"
     );
-    let retry =
-        String::from_utf8_lossy(&ok(&["retry", "--db", "f.sqlite", "--study", "f"], dir).stdout)
-            .to_string();
+    let retry = stdout(&["retry", "--db", "f.sqlite", "--study", "f"], dir);
     assert!(retry.contains("requeued 1 failed jobs"), "{retry}");
     let st = &Store::open_existing(&dir.join("f.sqlite"))
         .unwrap()
@@ -388,16 +287,12 @@ fn failures_are_recorded_and_retry_requeues_them() {
 /// `failed` with the reason, `status` shows it, and nothing is stored as its result.
 #[test]
 fn a_run_that_packed_nothing_is_failed_never_done() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    write(
-        dir,
+    let tmp = sweep_dir(
         "s.toml",
         "name = \"s\"\nn = 300\nn_tau = 10000\neta0 = 0.63\nseeds = [1, 2]\n",
     );
-    let out = run(&["run", "s.toml", "--db", "s.sqlite", "--jobs", "2"], dir);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let dir = tmp.path();
+    let err = fails_with_1(&["run", "s.toml", "--db", "s.sqlite", "--jobs", "2"], dir);
     let store = Store::open_existing(&dir.join("s.sqlite")).unwrap();
     let st = &store.status().unwrap()[0];
     assert_eq!((st.done, st.failed), (0, 2), "{err}");
@@ -409,46 +304,26 @@ fn a_run_that_packed_nothing_is_failed_never_done() {
     }
     assert!(results(&dir.join("s.sqlite"), "s").is_empty());
     drop(store);
-    let status =
-        String::from_utf8_lossy(&ok(&["status", "--db", "s.sqlite"], dir).stdout).to_string();
+    let status = stdout(&["status", "--db", "s.sqlite"], dir);
     assert!(status.contains("not a packing"), "{status}");
-}
-
-fn mean_std_sem(x: &[f64]) -> (f64, f64, f64) {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    let s = (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    (m, s, s / n.sqrt())
 }
 
 /// Issue 3: query output agrees with means computed here from the exported rows;
 /// --where filters, --by groups, and a widened grid reuses every finished job.
 #[test]
 fn query_matches_independent_means_and_widening_reuses_jobs() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = sweep_dir("q.toml", "name = \"q\"\nn = 64\nn_tau = 300\nreplicas = 4\n[grid]\ngamma1 = [0.0, 0.4]\neps_r = [0.0, 0.02]\n");
     let dir = tmp.path();
-    write(dir, "q.toml", "name = \"q\"\nn = 64\nn_tau = 300\nreplicas = 4\n[grid]\ngamma1 = [0.0, 0.4]\neps_r = [0.0, 0.02]\n");
-    ok(&["run", "q.toml", "--db", "q.sqlite", "--quiet"], dir);
-    let csv = String::from_utf8(
-        ok(
-            &[
-                "export", "--db", "q.sqlite", "--study", "q", "--format", "csv",
-            ],
-            dir,
-        )
-        .stdout,
-    )
-    .unwrap();
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
-    let (cg, ce, cp, cs) = (col("gamma1"), col("eps_r"), col("phi"), col("nematic_s"));
-    let rows: Vec<Vec<String>> = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
+    run_sweep(dir, "q.toml", "q.sqlite", &[]);
+    let rows = csv_records(&stdout(
+        &[
+            "export", "--db", "q.sqlite", "--study", "q", "--format", "csv",
+        ],
+        dir,
+    ));
     assert_eq!(rows.len(), 16);
 
-    let json = ok(
+    let got = json_of(
         &[
             "query",
             "--db",
@@ -463,19 +338,17 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
             "json",
         ],
         dir,
-    )
-    .stdout;
-    let got: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    );
     let got = got.as_array().unwrap();
     assert_eq!(got.len(), 2);
     for g in got {
         let gamma: f64 = g["gamma1"].as_f64().unwrap();
-        let sel: Vec<&Vec<String>> = rows
+        let sel: Vec<_> = rows
             .iter()
-            .filter(|r| r[cg].parse::<f64>().unwrap() == gamma && r[ce] == "0.02")
+            .filter(|r| r["gamma1"].parse::<f64>().unwrap() == gamma && r["eps_r"] == "0.02")
             .collect();
         assert_eq!(g["count"].as_u64().unwrap() as usize, sel.len());
-        let phi: Vec<f64> = sel.iter().map(|r| r[cp].parse().unwrap()).collect();
+        let phi: Vec<f64> = sel.iter().map(|r| r["phi"].parse().unwrap()).collect();
         let (m, s, e) = mean_std_sem(&phi);
         for (key, want) in [("mean", m), ("std", s), ("sem", e)] {
             let v = g["phi"][key].as_f64().unwrap();
@@ -487,15 +360,17 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
         if gamma == 0.0 {
             assert!(g["s"].is_null(), "spheres have no S");
         } else {
-            let sv: Vec<f64> = sel.iter().map(|r| r[cs].parse().unwrap()).collect();
+            let sv: Vec<f64> = sel
+                .iter()
+                .map(|r| r["nematic_s"].parse().unwrap())
+                .collect();
             let (m, _, e) = mean_std_sem(&sv);
             assert!((g["s"]["mean"].as_f64().unwrap() - m).abs() <= 1e-12);
             assert!((g["s"]["sem"].as_f64().unwrap() - e).abs() <= 1e-12);
         }
     }
     // the table format names the grid columns
-    let table =
-        String::from_utf8(ok(&["query", "--db", "q.sqlite", "--study", "q"], dir).stdout).unwrap();
+    let table = stdout(&["query", "--db", "q.sqlite", "--study", "q"], dir);
     assert!(
         table.lines().next().unwrap().contains("gamma1")
             && table.lines().next().unwrap().contains("eps_r"),
@@ -506,14 +381,12 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
     // widen the grid: the 16 finished jobs are reused, only 8 new ones run
     let before = results(&dir.join("q.sqlite"), "q");
     write(dir, "q.toml", "name = \"q\"\nn = 64\nn_tau = 300\nreplicas = 4\n[grid]\ngamma1 = [0.0, 0.4, 1.0]\neps_r = [0.0, 0.02]\n");
-    let dry =
-        String::from_utf8(ok(&["run", "q.toml", "--db", "q.sqlite", "--dry-run"], dir).stdout)
-            .unwrap();
+    let dry = stdout(&["run", "q.toml", "--db", "q.sqlite", "--dry-run"], dir);
     assert!(
         dry.contains("24 jobs (8 new, 0 pending, 0 running, 16 done, 0 failed)"),
         "{dry}"
     );
-    ok(&["run", "q.toml", "--db", "q.sqlite", "--quiet"], dir);
+    run_sweep(dir, "q.toml", "q.sqlite", &[]);
     let after = results(&dir.join("q.sqlite"), "q");
     assert_eq!(after.len(), 24);
     for r in &before {
@@ -526,19 +399,17 @@ fn query_matches_independent_means_and_widening_reuses_jobs() {
 /// --dry-run writes nothing.
 #[test]
 fn export_writes_a_packing_in_the_pack_format() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path();
-    write(
-        dir,
+    let tmp = sweep_dir(
         "e.toml",
         "name = \"e\"\nn = 64\nn_tau = 200\ngamma1 = 0.4\n",
     );
+    let dir = tmp.path();
     ok(&["run", "e.toml", "--db", "e.sqlite", "--dry-run"], dir);
     assert!(
         !dir.join("e.sqlite").exists(),
         "--dry-run created the database"
     );
-    ok(&["run", "e.toml", "--db", "e.sqlite", "--quiet"], dir);
+    run_sweep(dir, "e.toml", "e.sqlite", &[]);
     let row = &results(&dir.join("e.sqlite"), "e")[0];
     ok(
         &[
@@ -562,7 +433,5 @@ fn export_writes_a_packing_in_the_pack_format() {
     }
     assert!(doc["box"].as_f64().unwrap() > 0.0);
     let bad = run(&["export", "--db", "e.sqlite", "--job", "zz"], dir);
-    assert!(
-        !bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("no job id `zz`")
-    );
+    assert!(!bad.status.success() && text(&bad.stderr).contains("no job id `zz`"));
 }

@@ -2,17 +2,7 @@
 //! that names the value, and a non-zero exit code (issue 5: "refused by validation with a
 //! message, in the kernel API and in the CLI").
 
-use std::process::Command;
-
-fn pack(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
-        .arg("pack")
-        .args(args)
-        .output()
-        .expect("run fbpack");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    (out.status.code().unwrap_or(-1), stderr)
-}
+use crate::support::*;
 
 #[test]
 fn cli_refuses_non_finite_and_absurd_parameters_with_a_message() {
@@ -37,14 +27,13 @@ fn cli_refuses_non_finite_and_absurd_parameters_with_a_message() {
         ),
         (&["--growth-g0", "nan"], "growth_g0 = NaN"),
     ];
+    let dir = tempdir();
     for (args, want) in cases {
-        let (code, stderr) = pack(args);
-        assert_ne!(code, 0, "{args:?} was accepted");
+        let stderr = refused(&[&["pack"], *args].concat(), dir.path());
         assert!(
             stderr.contains(want),
             "{args:?}: stderr {stderr:?} lacks {want:?}"
         );
-        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
     }
 }
 
@@ -52,17 +41,17 @@ fn cli_refuses_non_finite_and_absurd_parameters_with_a_message() {
 /// status of a tool killed by SIGPIPE, instead of a panic message.
 #[test]
 fn a_closed_output_pipe_ends_quietly_with_141() {
-    let dir = tempfile::tempdir().unwrap();
-    let sweep = concat!(env!("CARGO_MANIFEST_DIR"), "/../../sweeps/quick.toml");
+    let dir = tempdir();
+    let sweep = repo().join("sweeps/quick.toml");
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader); // every write to the pipe now fails with EPIPE
-    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
-        .args(["run", sweep, "--dry-run", "--db"])
+    let out = fbpack()
+        .args(["run", word(&sweep), "--dry-run", "--db"])
         .arg(dir.path().join("x.sqlite"))
         .stdout(writer)
         .output()
         .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(141), "stderr: {err}");
     assert!(!err.contains("panicked"), "stderr: {err}");
 }

@@ -2,34 +2,7 @@
 //! lists its matches), the stored analyses in `query` and `export` (checked against each
 //! other), the fill, `plot contacts`, and bad input refused with a message.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn fbpack(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fbpack"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run fbpack")
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = fbpack(args, dir);
-    assert!(
-        out.status.success(),
-        "fbpack {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn err(args: &[&str], dir: &Path) -> String {
-    let out = fbpack(args, dir);
-    assert!(!out.status.success(), "fbpack {args:?} was accepted");
-    let e = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(!e.contains("panicked"), "{args:?} panicked: {e}");
-    e
-}
+use crate::support::*;
 
 const SWEEP: &str = r#"
 name = "tiny"
@@ -43,74 +16,45 @@ eps_r = 0.02
 gamma1 = [0.0, 0.5, 1.0]
 "#;
 
-/// Column `name` of a CSV text, per data line.
-fn column(csv: &str, name: &str) -> Vec<String> {
-    let mut lines = csv.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let k = head
-        .iter()
-        .position(|h| *h == name)
-        .unwrap_or_else(|| panic!("no column {name} in {head:?}"));
-    lines
-        .map(|l| l.split(',').nth(k).unwrap().to_string())
-        .collect()
-}
-
 #[test]
 fn analyze_query_export_and_fill_agree() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let d = dir.path();
-    std::fs::write(d.join("tiny.toml"), SWEEP).unwrap();
-    ok(&["run", "tiny.toml", "--db", "t.sqlite", "--jobs", "2"], d);
+    study(d, SWEEP, "t.sqlite");
 
     // export carries each job's stored <z>; query folds it per gamma
-    let export = ok(&["export", "--db", "t.sqlite", "--study", "tiny"], d);
+    let export = stdout(&["export", "--db", "t.sqlite", "--study", "tiny"], d);
     let ids = column(&export, "job");
-    let gammas: Vec<f64> = column(&export, "gamma1")
-        .iter()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let z: Vec<f64> = column(&export, "z_1e-2")
-        .iter()
-        .map(|x| x.parse().unwrap())
-        .collect();
+    let gammas = numbers(&export, "gamma1");
+    let z = numbers(&export, "z_1e-2");
     assert_eq!(ids.len(), 18);
-    let q = ok(
+    let q = stdout(
         &[
             "query", "--db", "t.sqlite", "--study", "tiny", "--by", "gamma1", "--format", "csv",
         ],
         d,
     );
-    let qg: Vec<f64> = column(&q, "gamma1")
-        .iter()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let qz: Vec<f64> = column(&q, "z_1e-2_mean")
-        .iter()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let qse: Vec<f64> = column(&q, "z_1e-2_sem")
-        .iter()
-        .map(|x| x.parse().unwrap())
-        .collect();
+    let qg = numbers(&q, "gamma1");
+    let qz = numbers(&q, "z_1e-2_mean");
+    let qse = numbers(&q, "z_1e-2_sem");
     assert_eq!(qg, vec![0.0, 0.5, 1.0]);
     for k in 0..3 {
         let mine: Vec<f64> = (0..18)
             .filter(|&i| gammas[i] == qg[k])
             .map(|i| z[i])
             .collect();
-        let m = mine.iter().sum::<f64>() / 6.0;
-        let var = mine.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / 5.0;
+        let (m, _, sem) = mean_std_sem(&mine);
+        assert_eq!(mine.len(), 6);
         assert!(
             (qz[k] - m).abs() < 1e-9,
             "gamma {}: {} vs {m}",
             qg[k],
             qz[k]
         );
-        assert!((qse[k] - (var / 6.0).sqrt()).abs() < 1e-9);
+        assert!((qse[k] - sem).abs() < 1e-9);
     }
     // the table shows the column, JSON nests it
-    let table = ok(
+    let table = stdout(
         &[
             "query", "--db", "t.sqlite", "--study", "tiny", "--by", "gamma1",
         ],
@@ -120,23 +64,21 @@ fn analyze_query_export_and_fill_agree() {
         table.lines().next().unwrap().contains("<z> d=1e-2"),
         "{table}"
     );
-    let json: serde_json::Value = serde_json::from_str(&ok(
+    let json = json_of(
         &[
             "query", "--db", "t.sqlite", "--study", "tiny", "--by", "gamma1", "--format", "json",
         ],
         d,
-    ))
-    .unwrap();
+    );
     assert_eq!(json[0]["contacts"]["analysed"], 6);
 
     // a job by its full id: the same <z> as stored
-    let rep: serde_json::Value = serde_json::from_str(&ok(
+    let rep = json_of(
         &[
             "analyze", &ids[0], "--db", "t.sqlite", "--format", "json", "--gap", "0.01",
         ],
         d,
-    ))
-    .unwrap();
+    );
     assert_eq!(rep["contacts"][0]["z_mean"].as_f64().unwrap(), z[0]);
     assert_eq!(rep["particles"], 120);
 
@@ -146,23 +88,23 @@ fn analyze_query_export_and_fill_agree() {
         .map(|i| &i[..1])
         .find(|p| ids.iter().filter(|i| i.starts_with(*p)).count() >= 2)
         .unwrap();
-    let e = err(&["analyze", first, "--db", "t.sqlite"], d);
+    let e = refused(&["analyze", first, "--db", "t.sqlite"], d);
     assert!(e.contains("matches several jobs"), "{e}");
     for id in ids.iter().filter(|i| i.starts_with(first)).take(10) {
         assert!(e.contains(id.as_str()), "{e} lacks {id}");
     }
-    let e = err(&["analyze", "abcdef0123456789", "--db", "t.sqlite"], d);
+    let e = refused(&["analyze", "abcdef0123456789", "--db", "t.sqlite"], d);
     assert!(e.contains("no job id starts with"), "{e}");
 
     // every job already has its analysis; --all recomputes them to the same values
-    assert!(ok(&["analyze", "--db", "t.sqlite"], d).contains("analysed 0 finished jobs"));
-    let again = ok(&["analyze", "--fill", "--all", "--db", "t.sqlite"], d);
+    assert!(stdout(&["analyze", "--db", "t.sqlite"], d).contains("analysed 0 finished jobs"));
+    let again = stdout(&["analyze", "--fill", "--all", "--db", "t.sqlite"], d);
     assert!(again.contains("analysed 18 finished jobs"), "{again}");
-    let export2 = ok(&["export", "--db", "t.sqlite", "--study", "tiny"], d);
+    let export2 = stdout(&["export", "--db", "t.sqlite", "--study", "tiny"], d);
     assert_eq!(column(&export2, "z_1e-3"), column(&export, "z_1e-3"));
 
     // plot contacts: spheres and short rods only, so one figure
-    let out = ok(
+    let out = stdout(
         &[
             "plot", "contacts", "--db", "t.sqlite", "--study", "tiny", "--out", "c.svg",
         ],
@@ -174,7 +116,7 @@ fn analyze_query_export_and_fill_agree() {
         svg.contains("δ = 1e-2") && svg.contains("isostatic"),
         "svg lacks labels"
     );
-    let e = err(
+    let e = refused(
         &[
             "plot", "contacts", "--db", "t.sqlite", "--out", "c.svg", "--gap", "0.5",
         ],
@@ -185,15 +127,15 @@ fn analyze_query_export_and_fill_agree() {
 
 #[test]
 fn analyze_reads_a_packing_file_and_refuses_bad_input() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let d = dir.path();
-    ok(
+    stdout(
         &[
             "pack", "--n", "300", "--gamma", "1", "--n-tau", "300", "--out", "p.json",
         ],
         d,
     );
-    let text = ok(&["analyze", "p.json"], d);
+    let text = stdout(&["analyze", "p.json"], d);
     for want in [
         "contacts",
         "P(z)",
@@ -204,8 +146,7 @@ fn analyze_reads_a_packing_file_and_refuses_bad_input() {
     ] {
         assert!(text.contains(want), "report lacks {want}:\n{text}");
     }
-    let rep: serde_json::Value =
-        serde_json::from_str(&ok(&["analyze", "p.json", "--format", "json"], d)).unwrap();
+    let rep = json_of(&["analyze", "p.json", "--format", "json"], d);
     for c in rep["contacts"].as_array().unwrap() {
         let hist: u64 = c["z_hist"]
             .as_array()
@@ -227,7 +168,7 @@ fn analyze_reads_a_packing_file_and_refuses_bad_input() {
         ("inf", "not a finite number"),
         ("2", "above 1"),
     ] {
-        let e = err(&["analyze", "p.json", "--gap", gap], d);
+        let e = refused(&["analyze", "p.json", "--gap", gap], d);
         assert!(e.contains("--gap") && e.contains(want), "{gap}: {e}");
     }
     // a broken packing file names the particle and the field
@@ -235,7 +176,7 @@ fn analyze_reads_a_packing_file_and_refuses_bad_input() {
         serde_json::from_str(&std::fs::read_to_string(d.join("p.json")).unwrap()).unwrap();
     doc["particles"][7]["diameter"] = serde_json::json!(-1.0);
     std::fs::write(d.join("bad.json"), doc.to_string()).unwrap();
-    let e = err(&["analyze", "bad.json"], d);
+    let e = refused(&["analyze", "bad.json"], d);
     assert!(
         e.contains("bad.json") && e.contains("particle 7: field `diameter` = -1"),
         "{e}"
@@ -244,11 +185,11 @@ fn analyze_reads_a_packing_file_and_refuses_bad_input() {
     doc["particles"][0]["length"] = serde_json::json!("__NAN__");
     let nan = doc.to_string().replace("\"__NAN__\"", "NaN");
     std::fs::write(d.join("nan.json"), nan).unwrap();
-    let e = err(&["analyze", "nan.json"], d);
+    let e = refused(&["analyze", "nan.json"], d);
     assert!(e.contains("particle 0: field `length` = NaN"), "{e}");
-    let e = err(&["analyze", "no-such-file.json"], d);
+    let e = refused(&["analyze", "no-such-file.json"], d);
     assert!(e.contains("no such file"), "{e}");
-    let e = err(&["analyze", "abc123", "--db", "none.sqlite"], d);
+    let e = refused(&["analyze", "abc123", "--db", "none.sqlite"], d);
     assert!(
         e.contains("none.sqlite") && e.contains("does not exist"),
         "{e}"

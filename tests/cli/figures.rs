@@ -3,36 +3,9 @@
 //! rendered by povray where it is installed).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn fbpack(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fbpack"))
-        .args(args)
-        .output()
-        .expect("fbpack runs")
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "fbpack failed: {}\nstdout: {}\nstderr: {}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-/// A fresh scratch folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fbpack-figures-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use crate::support::*;
 
 /// Rows for Figs. 2/4 in the shape the scheduler's aggregation gives: three (ε, ε_r), a
 /// few γ, spheres without S.
@@ -73,18 +46,15 @@ fn filled_circles(svg: &str) -> usize {
 
 #[test]
 fn plot_fig2_writes_an_svg_with_every_series_label() {
-    let dir = scratch("fig2-svg");
+    let tmp = tempdir();
+    let dir = tmp.path();
     let rows = dir.join("rows.json");
     std::fs::write(&rows, ROWS_FIG2).unwrap();
     let out = dir.join("fig2.svg");
-    ok(&fbpack(&[
-        "plot",
-        "fig2",
-        "--rows",
-        s(&rows),
-        "--out",
-        s(&out),
-    ]));
+    ok(
+        &["plot", "fig2", "--rows", word(&rows), "--out", word(&out)],
+        dir,
+    );
     let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
     for label in [
         "ε = 0.1, ε_r = 0",
@@ -106,7 +76,8 @@ fn plot_fig2_writes_an_svg_with_every_series_label() {
 
 #[test]
 fn plot_fig4_from_csv_leaves_out_spheres_and_draws_the_random_baseline() {
-    let dir = scratch("fig4-csv");
+    let tmp = tempdir();
+    let dir = tmp.path();
     let rows = dir.join("rows.csv");
     std::fs::write(
         &rows,
@@ -117,14 +88,10 @@ fn plot_fig4_from_csv_leaves_out_spheres_and_draws_the_random_baseline() {
     )
     .unwrap();
     let out = dir.join("fig4.svg");
-    ok(&fbpack(&[
-        "plot",
-        "fig4",
-        "--rows",
-        s(&rows),
-        "--out",
-        s(&out),
-    ]));
+    ok(
+        &["plot", "fig4", "--rows", word(&rows), "--out", word(&out)],
+        dir,
+    );
     let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
     assert!(
         texts.iter().any(|t| t == "ε = 0.1, ε_r = 0.02"),
@@ -148,7 +115,8 @@ fn plot_fig4_from_csv_leaves_out_spheres_and_draws_the_random_baseline() {
 
 #[test]
 fn plot_fig3_and_fig5_write_pngs_of_the_requested_size() {
-    let dir = scratch("png");
+    let tmp = tempdir();
+    let dir = tmp.path();
     let rows = dir.join("rows.json");
     let mut json = Vec::new();
     for (g, n, phi) in [
@@ -173,16 +141,19 @@ fn plot_fig3_and_fig5_write_pngs_of_the_requested_size() {
         ("fig5", "640x480", (640, 480)),
     ] {
         let out = dir.join(format!("{fig}.png"));
-        ok(&fbpack(&[
-            "plot",
-            fig,
-            "--rows",
-            s(&rows),
-            "--out",
-            s(&out),
-            "--size",
-            size,
-        ]));
+        ok(
+            &[
+                "plot",
+                fig,
+                "--rows",
+                word(&rows),
+                "--out",
+                word(&out),
+                "--size",
+                size,
+            ],
+            dir,
+        );
         let bytes = std::fs::read(&out).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{fig}: PNG signature");
         let decoder = png::Decoder::new(std::io::Cursor::new(&bytes));
@@ -211,48 +182,26 @@ fn plot_fig3_and_fig5_write_pngs_of_the_requested_size() {
 
 #[test]
 fn plot_refuses_missing_rows_bad_extensions_and_empty_selections() {
-    let dir = scratch("bad");
-    let rows = dir.join("rows.json");
-    std::fs::write(&rows, ROWS_FIG2).unwrap();
-    let out = fbpack(&["plot", "fig2", "--out", s(&dir.join("x.svg"))]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--rows"));
-    let out = fbpack(&[
-        "plot",
-        "fig2",
-        "--rows",
-        s(&rows),
-        "--out",
-        s(&dir.join("x.pdf")),
-    ]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains(".svg or .png"));
+    let tmp = tempdir();
+    let dir = tmp.path();
+    write(dir, "rows.json", ROWS_FIG2);
+    let plot = |fig: &str, rows: bool, out: &str| {
+        let mut args = vec!["plot", fig, "--out", out];
+        if rows {
+            args.extend(["--rows", "rows.json"]);
+        }
+        refused(&args, dir)
+    };
+    let err = plot("fig2", false, "x.svg");
+    assert!(err.contains("--rows"), "{err}");
+    let err = plot("fig2", true, "x.pdf");
+    assert!(err.contains(".svg or .png"), "{err}");
     // Fig. 5 needs bidisperse rows; these are all monodisperse
-    let out = fbpack(&[
-        "plot",
-        "fig5",
-        "--rows",
-        s(&rows),
-        "--out",
-        s(&dir.join("x.svg")),
-    ]);
-    assert!(!out.status.success());
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("bidisperse"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let err = plot("fig5", true, "x.svg");
+    assert!(err.contains("bidisperse"), "{err}");
     assert!(!dir.join("x.svg").exists());
-    std::fs::write(&rows, "[{\"gamma1\": 1}]").unwrap();
-    let out = fbpack(&[
-        "plot",
-        "fig2",
-        "--rows",
-        s(&rows),
-        "--out",
-        s(&dir.join("x.svg")),
-    ]);
-    assert!(!out.status.success());
+    write(dir, "rows.json", "[{\"gamma1\": 1}]");
+    plot("fig2", true, "x.svg");
 }
 
 fn povray() -> Option<PathBuf> {
@@ -264,42 +213,46 @@ fn povray() -> Option<PathBuf> {
 
 #[test]
 fn render_writes_a_scene_that_povray_parses_and_renders() {
-    let dir = scratch("render");
+    let tmp = tempdir();
+    let dir = tmp.path();
     let packing = dir.join("p.json");
     // a real packing: small rods and spheres mixture, so both shapes and the periodic
     // images of particles that cross a face appear
-    ok(&fbpack(&[
-        "pack",
-        "--n",
-        "120",
-        "--gamma",
-        "1.0",
-        "--gamma2",
-        "0",
-        "--n-tau",
-        "300",
-        "--out",
-        s(&packing),
-    ]));
+    ok(
+        &[
+            "pack",
+            "--n",
+            "120",
+            "--gamma",
+            "1.0",
+            "--gamma2",
+            "0",
+            "--n-tau",
+            "300",
+            "--out",
+            word(&packing),
+        ],
+        dir,
+    );
     let scene = dir.join("p.pov");
     let png = dir.join("p.png");
     let have_povray = povray().is_some();
     let mut args = vec![
         "render",
-        s(&packing),
+        word(&packing),
         "--out",
-        s(&scene),
+        word(&scene),
         "--width",
         "160",
         "--height",
         "120",
     ];
     if have_povray {
-        args.extend(["--png", s(&png)]);
+        args.extend(["--png", word(&png)]);
     } else {
         args.push("--no-png");
     }
-    ok(&fbpack(&args));
+    ok(&args, dir);
     let pov = std::fs::read_to_string(&scene).unwrap();
     assert!(pov.contains("camera {") && pov.contains("light_source {"));
     assert!(
@@ -344,21 +297,22 @@ fn render_writes_a_scene_that_povray_parses_and_renders() {
 
 #[test]
 fn render_fails_when_povray_fails() {
-    let dir = scratch("render-fail");
+    let tmp = tempdir();
+    let dir = tmp.path();
     let packing = dir.join("p.json");
     std::fs::write(&packing, r#"{"box": 5.0, "phi": 0.1, "particles": [{"center": [1, 1, 1], "axis": [0, 0, 1], "diameter": 1, "length": 1, "species": 0}]}"#).unwrap();
     let falsy = ["/bin/false", "/usr/bin/false"]
         .into_iter()
         .find(|p| Path::new(p).is_file())
         .expect("a `false` program");
-    let out = Command::new(env!("CARGO_BIN_EXE_fbpack"))
+    let out = fbpack()
         .args([
             "render",
-            s(&packing),
+            word(&packing),
             "--out",
-            s(&dir.join("p.pov")),
+            word(&dir.join("p.pov")),
             "--png",
-            s(&dir.join("p.png")),
+            word(&dir.join("p.png")),
         ])
         .env("POVRAY", falsy)
         .output()
@@ -368,9 +322,9 @@ fn render_fails_when_povray_fails() {
         "a failing povray must fail the command"
     );
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("povray failed"),
+        text(&out.stderr).contains("povray failed"),
         "{}",
-        String::from_utf8_lossy(&out.stderr)
+        text(&out.stderr)
     );
     assert!(
         dir.join("p.pov").is_file(),
@@ -378,121 +332,95 @@ fn render_fails_when_povray_fails() {
     );
 }
 
-/// Runs a small study (sweep text `toml`) into `dir/db.sqlite` and returns the database.
-fn run_study(dir: &Path, toml: &str) -> PathBuf {
-    let sweep = dir.join("sweep.toml");
-    std::fs::write(&sweep, toml).unwrap();
-    let db = dir.join("db.sqlite");
-    ok(&fbpack(&[
-        "run",
-        s(&sweep),
-        "--db",
-        s(&db),
-        "--jobs",
-        "2",
-        "-q",
-    ]));
-    db
-}
-
 /// The per-job rows of `fbpack export --format csv`, as (column name → cell) maps.
 fn export_rows(db: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let out = fbpack(&["export", "--db", s(db), "--format", "csv"]);
-    ok(&out);
-    let text = String::from_utf8(out.stdout).unwrap();
-    let mut lines = text.lines();
-    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-    lines
-        .map(|l| {
-            head.iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
-        })
-        .collect()
+    csv_records(&stdout(
+        &["export", "--db", word(db), "--format", "csv"],
+        db.parent().unwrap(),
+    ))
 }
 
 /// Guards `plot --db`, which once answered "not connected yet", and `render JOB`.
 #[test]
 fn plot_and_render_read_a_study_from_the_database() {
-    let dir = scratch("from-db");
-    let db = run_study(
-        &dir,
+    let tmp = tempdir();
+    let dir = tmp.path();
+    let db = study(
+        dir,
         "name = \"tiny\"\nreplicas = 2\nn = 200\nn_tau = 300\neps = 0.1\neps_r = 0.02\n\n[grid]\ngamma1 = [0.0, 0.4]\n",
+        "db.sqlite",
     );
     // no study `fig3` in the database: its only study is used, and said so
-    let svg = dir.join("fig3.svg");
-    let out = fbpack(&["plot", "fig3", "--db", s(&db), "--out", s(&svg)]);
-    ok(&out);
-    assert!(String::from_utf8_lossy(&out.stderr).contains("`tiny`"));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("(1 series, 2 points)"));
-    let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap());
+    let out = ok(
+        &["plot", "fig3", "--db", "db.sqlite", "--out", "fig3.svg"],
+        dir,
+    );
+    assert!(text(&out.stderr).contains("`tiny`"));
+    assert!(text(&out.stdout).contains("(1 series, 2 points)"));
+    let svg = std::fs::read_to_string(dir.join("fig3.svg")).unwrap();
+    let texts = svg_texts(&svg);
     assert!(
         texts.iter().any(|t| t == "ε = 0.1, ε_r = 0.02"),
         "{texts:?}"
     );
     assert!(texts.iter().any(|t| t.contains("N = 200")), "{texts:?}");
-    let markers = filled_circles(&std::fs::read_to_string(&svg).unwrap());
+    let markers = filled_circles(&svg);
     assert!(markers >= 2, "{markers} point markers");
     // a study that is not there: refused, naming the ones that are
-    let out = fbpack(&[
-        "plot",
-        "fig3",
-        "--db",
-        s(&db),
-        "--study",
-        "nope",
-        "--out",
-        s(&svg),
-    ]);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = refused(
+        &[
+            "plot",
+            "fig3",
+            "--db",
+            "db.sqlite",
+            "--study",
+            "nope",
+            "--out",
+            "fig3.svg",
+        ],
+        dir,
+    );
     assert!(err.contains("nope") && err.contains("tiny"), "{err}");
 
     // render a job's stored packing by a prefix of its id
     let rows = export_rows(&db);
     assert_eq!(rows.len(), 4);
     let id = &rows[0]["job"];
-    let pov = dir.join("job.pov");
-    let out = fbpack(&[
-        "render",
-        &id[..10],
-        "--db",
-        s(&db),
-        "--out",
-        s(&pov),
-        "--no-png",
-    ]);
-    ok(&out);
+    let render = |what: &str, out: &str| {
+        let mut args = vec!["render", what, "--out", out, "--no-png"];
+        if what != "job.json" {
+            args.extend(["--db", "db.sqlite"]);
+        }
+        run(&args, dir)
+    };
+    let out = succeeded(&["render", &id[..10]], render(&id[..10], "job.pov"));
     assert!(
-        String::from_utf8_lossy(&out.stdout).contains("(200 particles)"),
+        text(&out.stdout).contains("(200 particles)"),
         "{}",
-        String::from_utf8_lossy(&out.stdout)
+        text(&out.stdout)
     );
-    let scene = std::fs::read_to_string(&pov).unwrap();
+    let scene = std::fs::read_to_string(dir.join("job.pov")).unwrap();
     // the same packing through `export --job` and the file path gives the same scene
-    let json = dir.join("job.json");
-    ok(&fbpack(&[
-        "export",
-        "--db",
-        s(&db),
-        "--job",
-        id,
-        "--out",
-        s(&json),
-    ]));
-    let pov2 = dir.join("file.pov");
-    ok(&fbpack(&[
-        "render",
-        s(&json),
-        "--out",
-        s(&pov2),
-        "--no-png",
-    ]));
-    assert_eq!(scene, std::fs::read_to_string(&pov2).unwrap());
+    ok(
+        &[
+            "export",
+            "--db",
+            "db.sqlite",
+            "--job",
+            id,
+            "--out",
+            "job.json",
+        ],
+        dir,
+    );
+    succeeded(&["render", "job.json"], render("job.json", "file.pov"));
+    assert_eq!(
+        scene,
+        std::fs::read_to_string(dir.join("file.pov")).unwrap()
+    );
     // neither a file nor a job
     for bad in ["no-such-file.json", "ffffffffffff"] {
-        let out = fbpack(&["render", bad, "--db", s(&db), "--out", s(&pov), "--no-png"]);
+        let out = render(bad, "job.pov");
         assert!(!out.status.success(), "{bad} was accepted");
     }
 }
@@ -500,23 +428,29 @@ fn plot_and_render_read_a_study_from_the_database() {
 /// `fbpack cost` against the same numbers recomputed here from the per-job export.
 #[test]
 fn cost_prints_bias_and_the_cheapest_setting_and_plot_cost_draws_them() {
-    let dir = scratch("cost");
-    let db = run_study(
-        &dir,
+    let tmp = tempdir();
+    let dir = tmp.path();
+    let db = study(
+        dir,
         "name = \"acc\"\nreplicas = 3\neps = 0.1\neps_r = 0.02\ngamma1 = 0.0\n\n[grid]\nn = [200, 400]\nn_tau = [100, 1000]\n",
+        "db.sqlite",
     );
-    let out = fbpack(&[
-        "cost",
-        "--db",
-        s(&db),
-        "--target-se",
-        "0.002",
-        "--target-bias",
-        "1",
-    ]);
-    ok(&out);
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("reference N = 400, n_tau = 1000"), "{text}");
+    let printed = stdout(
+        &[
+            "cost",
+            "--db",
+            "db.sqlite",
+            "--target-se",
+            "0.002",
+            "--target-bias",
+            "1",
+        ],
+        dir,
+    );
+    assert!(
+        printed.contains("reference N = 400, n_tau = 1000"),
+        "{printed}"
+    );
     // per setting: mean phi, sd, mean CPU from the jobs
     let rows = export_rows(&db);
     assert_eq!(rows.len(), 12);
@@ -526,15 +460,13 @@ fn cost_prints_bias_and_the_cheapest_setting_and_plot_cost_draws_them() {
             .filter(|r| r["n"] == n && r["n_tau"] == tau)
             .map(|r| r["phi"].parse().unwrap())
             .collect();
-        let cpu: f64 = rows
+        let cpu: Vec<f64> = rows
             .iter()
             .filter(|r| r["n"] == n && r["n_tau"] == tau)
-            .map(|r| r["cpu_seconds"].parse::<f64>().unwrap())
-            .sum::<f64>()
-            / 3.0;
-        let m = phis.iter().sum::<f64>() / 3.0;
-        let sd = (phis.iter().map(|p| (p - m) * (p - m)).sum::<f64>() / 2.0).sqrt();
-        (m, sd, cpu)
+            .map(|r| r["cpu_seconds"].parse().unwrap())
+            .collect();
+        let (m, sd, _) = mean_std_sem(&phis);
+        (m, sd, mean_std_sem(&cpu).0)
     };
     let (ref_mean, _, _) = setting("400", "1000");
     let mut best: Option<(f64, &str, &str, u64)> = None;
@@ -545,13 +477,13 @@ fn cost_prints_bias_and_the_cheapest_setting_and_plot_cost_draws_them() {
         ("400", "1000"),
     ] {
         let (m, sd, cpu) = setting(n, tau);
-        let line = text
+        let line = printed
             .lines()
             .find(|l| {
                 let w: Vec<&str> = l.split_whitespace().collect();
                 w.len() > 2 && w[0] == n && w[1] == tau
             })
-            .unwrap_or_else(|| panic!("no line for N {n}, n_tau {tau}:\n{text}"));
+            .unwrap_or_else(|| panic!("no line for N {n}, n_tau {tau}:\n{printed}"));
         if (n, tau) != ("400", "1000") {
             let bias = format!("{:+.5}", m - ref_mean);
             assert!(line.contains(&bias), "bias {bias} not in {line:?}");
@@ -566,15 +498,21 @@ fn cost_prints_bias_and_the_cheapest_setting_and_plot_cost_draws_them() {
     }
     let (total, n, tau, r) = best.unwrap();
     let want = format!("N = {n}, n_tau = {tau}, {r} replicas, {total:.1} CPU s");
-    assert!(text.contains(&want), "want {want:?} in\n{text}");
+    assert!(printed.contains(&want), "want {want:?} in\n{printed}");
 
     let svg = dir.join("cost.svg");
-    ok(&fbpack(&["plot", "cost", "--db", s(&db), "--out", s(&svg)]));
+    ok(
+        &["plot", "cost", "--db", word(&db), "--out", word(&svg)],
+        dir,
+    );
     let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap());
     for label in ["N = 200", "N = 400", "CPU seconds per packing"] {
         assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
     }
     // plot cost needs the database
-    let out = fbpack(&["plot", "cost", "--rows", s(&svg), "--out", s(&svg)]);
+    let out = run(
+        &["plot", "cost", "--rows", word(&svg), "--out", word(&svg)],
+        dir,
+    );
     assert!(!out.status.success());
 }

@@ -2,29 +2,7 @@
 //! n_tau = 300, 2 seeds), compared with the paper; claims without data say so; a missing,
 //! empty or result-less database is refused with a message naming the file.
 
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn fbpack(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fbpack"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("fbpack runs")
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = fbpack(args, dir);
-    assert!(
-        out.status.success(),
-        "fbpack {args:?} failed ({:?}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("utf-8")
-}
+use crate::support::*;
 
 /// Figs. 2/4 in miniature: the three (eps, eps_r) curves at three gammas.
 const FIG2: &str = r#"
@@ -64,15 +42,15 @@ fn rows_of(md: &str, k: u8) -> Vec<&str> {
 
 #[test]
 fn compare_names_every_claim_and_says_no_data_where_it_has_none() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = tempdir();
     let dir = tmp.path();
-    std::fs::write(dir.join("fig2.toml"), FIG2).unwrap();
-    std::fs::write(dir.join("fig5.toml"), FIG5).unwrap();
-    ok(&["run", "fig2.toml", "--db", "c.sqlite", "--quiet"], dir);
+    write(dir, "fig2.toml", FIG2);
+    write(dir, "fig5.toml", FIG5);
+    run_sweep(dir, "fig2.toml", "c.sqlite", &[]);
 
     // only fig2: claims 1, 2, 5 read it in place of fig3; the long rods (fig3 only) and
     // the mixtures (fig5) fall back to all jobs, which hold none of them
-    let md = ok(
+    let md = stdout(
         &["compare", "--db", "c.sqlite", "--format", "markdown"],
         dir,
     );
@@ -151,12 +129,12 @@ fn compare_names_every_claim_and_says_no_data_where_it_has_none() {
     assert!(md.contains("without error bars"), "{md}");
 
     // with fig5 the mixtures have data: one row per gamma2
-    ok(&["run", "fig5.toml", "--db", "c.sqlite", "--quiet"], dir);
-    let table = ok(&["compare", "--db", "c.sqlite"], dir);
+    run_sweep(dir, "fig5.toml", "c.sqlite", &[]);
+    let table = stdout(&["compare", "--db", "c.sqlite"], dir);
     let head: Vec<&str> = table.lines().next().unwrap().split_whitespace().collect();
     assert_eq!(head[..3], ["#", "claim", "paper"], "{table}");
     assert!(table.contains("\n(1) The paper gives"), "{table}");
-    let md = ok(
+    let md = stdout(
         &["compare", "--db", "c.sqlite", "--format", "markdown"],
         dir,
     );
@@ -179,7 +157,7 @@ fn compare_names_every_claim_and_says_no_data_where_it_has_none() {
 
 #[test]
 fn compare_refuses_a_missing_empty_or_unfilled_database_naming_it() {
-    let tmp = tempfile::tempdir().unwrap();
+    let tmp = tempdir();
     let dir = tmp.path();
     std::fs::write(dir.join("empty.sqlite"), b"").unwrap();
     // an fbpack database with its schema but no finished job
@@ -189,8 +167,8 @@ fn compare_refuses_a_missing_empty_or_unfilled_database_naming_it() {
         ("empty.sqlite", "not an fbpack database"),
         ("fresh.sqlite", "no finished jobs"),
     ] {
-        let out = fbpack(&["compare", "--db", file], dir);
-        let stderr = String::from_utf8_lossy(&out.stderr);
+        let out = run(&["compare", "--db", file], dir);
+        let stderr = text(&out.stderr);
         assert_ne!(out.status.code(), Some(0), "{file} accepted");
         assert!(
             stderr.contains(file) && stderr.contains(why),
@@ -207,8 +185,8 @@ fn compare_refuses_a_missing_empty_or_unfilled_database_naming_it() {
 
 #[test]
 fn compare_help_lists_every_claim_of_the_paper_file_and_an_unknown_paper_is_refused() {
-    let tmp = tempfile::tempdir().unwrap();
-    let help = ok(&["compare", "--help"], tmp.path());
+    let tmp = tempdir();
+    let help = stdout(&["compare", "--help"], tmp.path());
     let paper = fbpack_paper::paper("bargiel2008").unwrap();
     assert_eq!(paper.claims.len(), 10);
     for c in &paper.claims {
@@ -221,8 +199,6 @@ fn compare_help_lists_every_claim_of_the_paper_file_and_an_unknown_paper_is_refu
         help.contains("from study fig5 (eps=0.1, eps_r=0.02, gamma2!=null)"),
         "{help}"
     );
-    let out = fbpack(&["compare", "--paper", "nope"], tmp.path());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
+    let err = refused(&["compare", "--paper", "nope"], tmp.path());
     assert!(err.contains("nope") && err.contains("bargiel2008"), "{err}");
 }

@@ -1,0 +1,16 @@
+//! The tests of the built `fbpack` binary, one test binary (`cargo test -p fbpack-cli
+//! --test cli`) with a module per part of the command line and one shared `support`
+//! module: running the binary, scratch folders, sweeps, importing, `fbpack serve` over
+//! HTTP. Fixtures live in `tests/fixtures/`.
+
+mod support;
+
+mod analyze;
+mod bad_input;
+mod compare;
+mod dataset;
+mod domains;
+mod e2e;
+mod figures;
+mod serve;
+mod serve_browser;
