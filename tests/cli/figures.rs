@@ -343,13 +343,10 @@ fn export_rows(db: &Path) -> Vec<std::collections::HashMap<String, String>> {
 /// Guards `plot --db`, which once answered "not connected yet", and `render JOB`.
 #[test]
 fn plot_and_render_read_a_study_from_the_database() {
-    let tmp = tempdir();
-    let dir = tmp.path();
-    let db = study(
-        dir,
+    let (tmp, db) = study_dir(
         "name = \"tiny\"\nreplicas = 2\nn = 200\nn_tau = 300\neps = 0.1\neps_r = 0.02\n\n[grid]\ngamma1 = [0.0, 0.4]\n",
-        "db.sqlite",
     );
+    let dir = tmp.path();
     // no study `fig3` in the database: its only study is used, and said so
     let out = ok(
         &["plot", "fig3", "--db", "db.sqlite", "--out", "fig3.svg"],
@@ -428,13 +425,10 @@ fn plot_and_render_read_a_study_from_the_database() {
 /// `fbpack cost` against the same numbers recomputed here from the per-job export.
 #[test]
 fn cost_prints_bias_and_the_cheapest_setting_and_plot_cost_draws_them() {
-    let tmp = tempdir();
-    let dir = tmp.path();
-    let db = study(
-        dir,
+    let (tmp, db) = study_dir(
         "name = \"acc\"\nreplicas = 3\neps = 0.1\neps_r = 0.02\ngamma1 = 0.0\n\n[grid]\nn = [200, 400]\nn_tau = [100, 1000]\n",
-        "db.sqlite",
     );
+    let dir = tmp.path();
     let printed = stdout(
         &[
             "cost",

@@ -128,6 +128,14 @@ pub fn study(dir: &Path, text: &str, db: &str) -> PathBuf {
     dir.join(db)
 }
 
+/// A fresh scratch folder with the sweep `text` run into its `db.sqlite` (see `study`):
+/// the folder and the database.
+pub fn study_dir(text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempdir();
+    let db = study(dir.path(), text, "db.sqlite");
+    (dir, db)
+}
+
 /// The study of the serve tests: spheres and short rods (gamma 0 and 0.5), N = 150, a
 /// fast schedule; `replicas` seeds each. A few tenths of a second.
 pub fn watch_sweep(replicas: u32) -> String {
