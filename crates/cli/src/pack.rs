@@ -115,6 +115,9 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     fbpack_kernel::domain::check_seed(a.seed).context("invalid parameters")?;
     let scene = p.validate().context("invalid parameters")?;
     fbpack_scheduler::memory::check_machine(&scene)?;
+    if let Some(w) = fbpack_kernel::domain::eps_warning(p.eps) {
+        eprintln!("warning: {w}");
+    }
     let start = cpu_time::ProcessTime::now();
     let wall = std::time::Instant::now();
     let mut packer = Packer::new(scene, a.seed);

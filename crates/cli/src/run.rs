@@ -88,6 +88,23 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let jobs = study.expand()?;
     // every job must fit this machine before anything is stored
     fbpack_scheduler::memory::check_jobs(&jobs).with_context(|| a.sweep.display().to_string())?;
+    let fast: Vec<&JobSpec> = jobs
+        .iter()
+        .filter(|j| j.params.eps > fbpack_kernel::domain::EPS_STEADY_MAX)
+        .collect();
+    if let Some(w) = fast
+        .iter()
+        .map(|j| j.params.eps)
+        .reduce(f64::max)
+        .and_then(fbpack_kernel::domain::eps_warning)
+    {
+        eprintln!(
+            "warning: {}: {} of {} jobs: {w}",
+            a.sweep.display(),
+            fast.len(),
+            jobs.len()
+        );
+    }
     let workers = a.jobs.unwrap_or_else(pool::default_workers);
     if a.dry_run {
         return dry_run(&a, &study, &jobs, workers);

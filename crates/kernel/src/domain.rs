@@ -140,6 +140,24 @@ pub struct Domain {
     pub why: &'static str,
 }
 
+/// Above this ε the pushes move particles by a large part of a diameter in one iteration:
+/// neighbour lists last one iteration whatever their skin, and the packings lose density
+/// (docs/PERFORMANCE.md, "ε near 0.5"). Allowed up to 0.5, with [`eps_warning`].
+pub const EPS_STEADY_MAX: f64 = 0.4;
+
+/// The warning a run with translation factor `eps` gets, if any (above
+/// [`EPS_STEADY_MAX`]): what it costs, as measured.
+pub fn eps_warning(eps: f64) -> Option<String> {
+    (eps > EPS_STEADY_MAX).then(|| {
+        format!(
+            "eps = {eps} is above {EPS_STEADY_MAX}: the moves outrun any neighbour-list skin, \
+             so the list is rebuilt nearly every iteration (spheres, N 2000: eps 0.5 costs \
+             15x eps 0.1 per particle-iteration) and the packing comes out looser (phi 0.614 \
+             against 0.633 at eps 0.3); eps 0.3 is the fast setting (docs/PERFORMANCE.md)"
+        )
+    })
+}
+
 /// Most particles a scene may hold (indices are stored as `u32`; the memory a scene
 /// needs is checked against the machine separately, see [`memory_bytes`]).
 pub const MAX_PARTICLES: usize = 50_000_000;
@@ -578,6 +596,17 @@ pub fn bytes_per_particle(gamma_max: f64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn eps_above_the_steady_range_is_warned_and_names_its_value() {
+        for eps in [0.01, 0.1, 0.3, EPS_STEADY_MAX] {
+            assert_eq!(eps_warning(eps), None, "eps = {eps}");
+        }
+        for eps in [0.41, 0.5] {
+            let w = eps_warning(eps).expect("a warning");
+            assert!(w.starts_with(&format!("eps = {eps} is above 0.4")), "{w}");
+        }
+    }
 
     fn sp(count: usize, gamma: f64, diameter: f64) -> Species {
         Species {
