@@ -56,6 +56,14 @@ pub enum StoreError {
         /// The names there are.
         known: String,
     },
+    /// No study was named, and the database has no default study to fall back on.
+    #[error("{path} {why}")]
+    WhichStudy {
+        /// The database.
+        path: String,
+        /// Why none can be chosen, with the studies there are.
+        why: String,
+    },
     /// No job, or more than one, matches an id prefix.
     #[error("{path}: {what} job id `{prefix}`")]
     JobId {

@@ -102,6 +102,37 @@ impl Store {
         }
     }
 
+    /// The study a command reads: `asked` if given (it must exist), else `default` if the
+    /// database has it, else the database's only study (the second value is then true,
+    /// for the caller to say so); otherwise [`StoreError::WhichStudy`] listing the
+    /// studies there are.
+    pub fn choose_study(
+        &self,
+        asked: Option<&str>,
+        default: &str,
+    ) -> Result<(String, bool), StoreError> {
+        if let Some(name) = asked {
+            self.study_id(name)?;
+            return Ok((name.to_string(), false));
+        }
+        let names = self.study_names()?;
+        if names.iter().any(|n| n == default) {
+            return Ok((default.to_string(), false));
+        }
+        let why = match names.as_slice() {
+            [only] => return Ok((only.clone(), true)),
+            [] => "holds no study yet (fbpack run SWEEP.toml)".to_string(),
+            _ => format!(
+                "has no study `{default}`; pick one with --study: {}",
+                names.join(", ")
+            ),
+        };
+        Err(StoreError::WhichStudy {
+            path: self.path.clone(),
+            why,
+        })
+    }
+
     /// The names of all studies.
     pub fn study_names(&self) -> Result<Vec<String>, StoreError> {
         let mut stmt = self
