@@ -287,6 +287,21 @@ impl App {
         .map_err(|e| Fail::Internal(format!("a request's task failed: {e}")))?
     }
 
+    /// The job a URL names by an id prefix, with its detail, once the query parameters
+    /// are checked against `allowed`.
+    fn job(
+        &self,
+        store: &Store,
+        q: Option<&str>,
+        allowed: &[&str],
+        prefix: &str,
+    ) -> Result<(String, watch::JobDetail), Fail> {
+        self.params(q, allowed)?;
+        let id = store.find_job(prefix)?;
+        let detail = watch::job_detail(store, &id)?;
+        Ok((id, detail))
+    }
+
     /// The CPU-time estimate, recalibrated when a job has finished since the last one.
     fn estimate(&self, store: &Store, statuses: &[StudyStatus]) -> Result<Arc<Estimate>, Fail> {
         let done: u64 = statuses.iter().map(|s| s.done).sum();
@@ -518,9 +533,7 @@ async fn job_page(
 ) -> Response {
     let res = app
         .with_store(move |app, store| {
-            app.params(q.as_deref(), &[])?;
-            let id = store.find_job(&prefix)?;
-            let detail = watch::job_detail(store, &id)?;
+            let (id, detail) = app.job(store, q.as_deref(), &[], &prefix)?;
             Ok((id, detail.studies))
         })
         .await;
@@ -785,9 +798,7 @@ async fn api_job(
 ) -> Response {
     let res = app
         .with_store(move |app, store| {
-            app.params(q.as_deref(), &[])?;
-            let id = store.find_job(&prefix)?;
-            let d = watch::job_detail(store, &id)?;
+            let (_, d) = app.job(store, q.as_deref(), &[], &prefix)?;
             let result = d.result.as_ref().map(fbpack_scheduler::json::result);
             let mut v = job_json(&d.summary);
             v["canonical"] = json!(d.canonical);
@@ -806,9 +817,7 @@ async fn api_packing(
 ) -> Response {
     let res = app
         .with_store(move |app, store| {
-            app.params(q.as_deref(), &[])?;
-            let id = store.find_job(&prefix)?;
-            let d = watch::job_detail(store, &id)?;
+            let (id, d) = app.job(store, q.as_deref(), &[], &prefix)?;
             if d.summary.status != JobStatus::Done {
                 return Err(Fail::NotFound(format!(
                     "job {id} has no packing yet (it is {})",
