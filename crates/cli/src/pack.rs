@@ -73,7 +73,8 @@ pub struct PackArgs {
     /// Write the final packing as extended XYZ (opens in OVITO).
     #[arg(long)]
     pub xyz: Option<PathBuf>,
-    /// Check the final packing for overlaps over all N(N-1)/2 pairs (slow for large N).
+    /// Check the final packing for overlaps over all N(N-1)/2 pairs as well (slow for
+    /// large N; every packing is checked through a fresh neighbour list anyway).
     #[arg(long)]
     pub check: bool,
     /// Threads inside each iteration, an integer >= 1. The packing is bit-identical for
@@ -172,6 +173,15 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         Some(s) => println!("nematic_s   {s:.6}"),
         None => println!("nematic_s   -"),
     }
+    // every packing is checked through a fresh neighbour list (O(N)), as every study job
+    // is; --check adds the O(N²) check over all pairs
+    if !fbpack_kernel::check::all_finite(&packing) {
+        anyhow::bail!("the final packing holds a non-finite number");
+    }
+    if let Some(o) = fbpack_kernel::check::find_overlap(&packing, 1e-9) {
+        anyhow::bail!("overlap check failed: {o}");
+    }
+    println!("check       no overlaps (neighbour list)");
     if a.check {
         if let Some(o) = fbpack_kernel::check::find_overlap_brute_force(&packing, 1e-9) {
             anyhow::bail!("overlap check failed: {o}");
