@@ -176,6 +176,20 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
             2,
             "EOF".to_string(),
         ),
+        // a history whose iterations go back (equal ones are allowed: a run that ends on
+        // a multiple of the stride keeps that point and its final one)
+        (
+            "history-back",
+            vec![{
+                let mut v: serde_json::Value = serde_json::from_str(&rows[8]).unwrap();
+                let h = v["history"].as_array_mut().unwrap();
+                assert!(h.len() >= 2, "a shipped row with a history");
+                h.reverse();
+                v.to_string()
+            }],
+            1,
+            "history[1]: iterations go back".to_string(),
+        ),
         // the same job twice
         (
             "twice",

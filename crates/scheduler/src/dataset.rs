@@ -324,8 +324,10 @@ fn check_row(row: JobRow, line: usize, path: &Path) -> Result<Checked, ImportErr
             if !(nom.is_finite() && act.is_finite()) {
                 return Err(format!("history[{k}] is not finite"));
             }
-            if last.is_some_and(|l| it <= l) {
-                return Err(format!("history[{k}]: iterations do not increase"));
+            // a run that ends on a multiple of the stride keeps that point and its final
+            // one at the same iteration: equal iterations are allowed, fewer are not
+            if last.is_some_and(|l| it < l) {
+                return Err(format!("history[{k}]: iterations go back"));
             }
             last = Some(it);
         }
