@@ -173,19 +173,18 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         Some(s) => println!("nematic_s   {s:.6}"),
         None => println!("nematic_s   -"),
     }
-    // every packing is checked through a fresh neighbour list (O(N)), as every study job
-    // is; --check adds the O(N²) check over all pairs
-    if !fbpack_kernel::check::all_finite(&packing) {
-        anyhow::bail!("the final packing holds a non-finite number");
-    }
-    if let Some(o) = fbpack_kernel::check::find_overlap(&packing, 1e-9) {
-        anyhow::bail!("overlap check failed: {o}");
+    // every packing passes the guard of study jobs: a fresh neighbour list (O(N)), and
+    // with --check all N(N-1)/2 pairs as well
+    use fbpack_kernel::check::{verify, Unsound};
+    match verify(&packing, a.check) {
+        Ok(()) => {}
+        Err(Unsound::NonFinite) => anyhow::bail!("{}", Unsound::NonFinite),
+        Err(Unsound::Overlap(o) | Unsound::OverlapAllPairs(o)) => {
+            anyhow::bail!("overlap check failed: {o}")
+        }
     }
     println!("check       no overlaps (neighbour list)");
     if a.check {
-        if let Some(o) = fbpack_kernel::check::find_overlap_brute_force(&packing, 1e-9) {
-            anyhow::bail!("overlap check failed: {o}");
-        }
         println!("check       no overlaps (all pairs)");
     }
     if let Some(path) = &a.out {

@@ -91,6 +91,47 @@ pub fn find_overlap(p: &Packing, rel_tol: f64) -> Option<Overlap> {
         .find_map(|&(i, j)| pair_overlap(p, i as usize, j as usize, rel_tol))
 }
 
+/// Why a finished packing is not sound.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Unsound {
+    /// A number in it is not finite.
+    NonFinite,
+    /// A pair of a fresh neighbour list overlaps ([`find_overlap`]).
+    Overlap(Overlap),
+    /// A pair overlaps in the check over all pairs ([`find_overlap_brute_force`]).
+    OverlapAllPairs(Overlap),
+}
+
+impl std::fmt::Display for Unsound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Unsound::NonFinite => f.write_str("the final packing holds a non-finite number"),
+            Unsound::Overlap(o) => write!(f, "the final packing has an overlap: {o}"),
+            Unsound::OverlapAllPairs(o) => {
+                write!(f, "the final packing has an overlap (all-pairs check): {o}")
+            }
+        }
+    }
+}
+
+/// The guard every finished packing passes before it counts (a study job's, `fbpack
+/// pack`'s): all numbers finite, then no overlap (relative tolerance 10⁻⁹) among the pairs
+/// of a fresh neighbour list, then, with `all_pairs`, none over all `N(N−1)/2` pairs.
+pub fn verify(p: &Packing, all_pairs: bool) -> Result<(), Unsound> {
+    if !all_finite(p) {
+        return Err(Unsound::NonFinite);
+    }
+    if let Some(o) = find_overlap(p, 1e-9) {
+        return Err(Unsound::Overlap(o));
+    }
+    if all_pairs {
+        if let Some(o) = find_overlap_brute_force(p, 1e-9) {
+            return Err(Unsound::OverlapAllPairs(o));
+        }
+    }
+    Ok(())
+}
+
 /// Whether every number in the packing is finite.
 pub fn all_finite(p: &Packing) -> bool {
     p.phi.is_finite()

@@ -623,18 +623,8 @@ fn run_job(
         Some(Err(why)) => return fail(why.to_string()),
         Some(Ok(p)) => p,
     };
-    if !fbpack_kernel::check::all_finite(&packing) {
-        return fail("the final packing holds a non-finite number".into());
-    }
-    if let Some(o) = fbpack_kernel::check::find_overlap(&packing, 1e-9) {
-        return fail(format!("the final packing has an overlap: {o}"));
-    }
-    if all_pairs {
-        if let Some(o) = fbpack_kernel::check::find_overlap_brute_force(&packing, 1e-9) {
-            return fail(format!(
-                "the final packing has an overlap (all-pairs check): {o}"
-            ));
-        }
+    if let Err(why) = fbpack_kernel::check::verify(&packing, all_pairs) {
+        return fail(why.to_string());
     }
     // the job's CPU seconds end here; the analysis (docs/ANALYSIS.md: a few per cent of
     // the packing's time) is timed on its own
