@@ -149,6 +149,13 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         Some(Err(why)) => (packer.packing(), Some(why)),
     };
     let converged = progress.state == RunState::Converged && not_packed.is_none();
+    // what the packer held, per particle (-v); then free it before the check and the
+    // output, so that their buffers do not add to its peak
+    let n = p.n().max(1) as f64;
+    for (part, bytes) in packer.heap_bytes() {
+        tracing::info!(part, bytes_per_particle = format!("{:.1}", bytes as f64 / n), "heap");
+    }
+    drop(packer);
     println!("n           {}", p.n());
     println!("eta0        {}", p.eta0);
     println!("converged   {converged}");

@@ -1,5 +1,7 @@
 //! Time per particle-iteration and neighbour-list builds of one packing:
-//! `cargo run --release -p fbpack-kernel --example profile -- GAMMA N N_TAU [EPS_R [EPS]]`.
+//! `cargo run --release -p fbpack-kernel --example profile -- GAMMA N N_TAU [EPS_R [EPS]]`,
+//! one line per `STEP` iterations (environment, default 200), with the list entries per
+//! particle (each pair counted twice) and the packer's heap bytes per particle.
 use fbpack_kernel::{Packer, Params};
 fn main() {
     let a: Vec<f64> = std::env::args()
@@ -19,20 +21,23 @@ fn main() {
     p.max_iter = fbpack_kernel::scene::default_max_iter(n_tau);
     println!("gamma {gamma} n {n} eta0 {:.4}", p.eta0);
     let mut packer = Packer::new(p.validate().unwrap(), 1);
+    let step: u64 = std::env::var("STEP").map_or(200, |s| s.parse().unwrap());
     let t0 = std::time::Instant::now();
     loop {
         let t = std::time::Instant::now();
         let b0 = packer.list_builds();
         let i0 = packer.progress().iteration;
-        let pr = packer.step(200);
+        let pr = packer.step(step);
         let di = (pr.iteration - i0).max(1);
         println!(
-            "it {:>7} eta_nom {:.4} eta_act {:.4} {:>8.3} us/particle-iter builds {}",
+            "it {:>7} eta_nom {:.4} eta_act {:.4} {:>8.3} us/particle-iter builds {} entries {:.1} heap B/p {:.0}",
             pr.iteration,
             pr.eta_nom,
             pr.eta_act,
             t.elapsed().as_secs_f64() * 1e6 / (di as f64 * n as f64),
-            packer.list_builds() - b0
+            packer.list_builds() - b0,
+            packer.list_entries_per_particle(),
+            packer.heap_bytes().iter().map(|x| x.1).sum::<usize>() as f64 / n as f64
         );
         if pr.state.is_finished() {
             break;

@@ -155,6 +155,18 @@ impl PairList {
         }
     }
 
+    /// Heap bytes held by the list's buffers (their capacities): the pairs with their
+    /// transposed index, and the reference positions and axes.
+    pub fn heap_bytes(&self) -> (usize, usize) {
+        fn b<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        (
+            b(&self.pairs) + b(&self.first_start) + b(&self.second_start) + b(&self.second),
+            b(&self.ref_pos) + b(&self.ref_axis),
+        )
+    }
+
     /// Prepares [`PairList::first_range`] and [`PairList::as_second`] for `n` particles.
     pub fn ensure_transpose(&mut self, n: usize) {
         if self.transposed_at == self.builds && self.first_start.len() == n + 1 {

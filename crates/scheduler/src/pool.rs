@@ -141,6 +141,8 @@ enum Msg {
     Checkpoint {
         id: String,
         cp: Checkpoint,
+        /// Seconds the worker spent taking and encoding the snapshot.
+        encode_seconds: f64,
     },
     Finished {
         id: String,
@@ -163,6 +165,10 @@ struct Running {
     claim: Claim,
     iteration: u64,
     eta_act: f64,
+    /// Checkpoints saved in this run of the job, and their wall seconds (the worker's
+    /// snapshot and encoding, and the store's write), logged when it finishes.
+    checkpoints: u32,
+    checkpoint_seconds: f64,
 }
 
 /// Runs the pending jobs of a study until none is left, or until `stop` is set (then
@@ -289,6 +295,8 @@ impl Coordinator<'_, '_> {
                                 claim: claim.clone(),
                                 iteration,
                                 eta_act: 0.0,
+                                checkpoints: 0,
+                                checkpoint_seconds: 0.0,
                             },
                         );
                         job_tx.send(claim).expect("workers outlive the coordinator");
@@ -346,15 +354,25 @@ impl Coordinator<'_, '_> {
                 }
                 Ok(false)
             }
-            Msg::Checkpoint { id, cp } => {
+            Msg::Checkpoint {
+                id,
+                cp,
+                encode_seconds,
+            } => {
+                let t = Instant::now();
+                self.store.save_checkpoint(&id, self.runner, &cp)?;
+                let write_seconds = t.elapsed().as_secs_f64();
                 if let Some(r) = self.running.get_mut(&id) {
                     r.iteration = cp.iteration;
+                    r.checkpoints += 1;
+                    r.checkpoint_seconds += encode_seconds + write_seconds;
                 }
-                self.store.save_checkpoint(&id, self.runner, &cp)?;
                 tracing::debug!(
                     job = &id[..12],
                     iteration = cp.iteration,
                     bytes = cp.snapshot.len(),
+                    encode_seconds,
+                    write_seconds,
                     "checkpoint saved"
                 );
                 Ok(false)
@@ -382,6 +400,8 @@ impl Coordinator<'_, '_> {
                         iterations = packing.iterations,
                         cpu_seconds = cpu,
                         wall_seconds = wall,
+                        checkpoints = r.checkpoints,
+                        checkpoint_seconds = r.checkpoint_seconds,
                         "job finished"
                     );
                     if let Some(a) = &analysis {
@@ -591,9 +611,12 @@ fn run_job(
             };
         }
         if last_cp.elapsed() >= every {
+            let t = Instant::now();
+            let cp = checkpoint(&packer);
             let _ = msgs.send(Msg::Checkpoint {
                 id: id.clone(),
-                cp: checkpoint(&packer),
+                cp,
+                encode_seconds: t.elapsed().as_secs_f64(),
             });
             last_cp = Instant::now();
         }

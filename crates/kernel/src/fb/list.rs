@@ -16,7 +16,6 @@
 
 use nalgebra::Vector3;
 
-use super::root::Candidate;
 use crate::cells::Sampling;
 use crate::distance::shaft_shaft;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
@@ -43,8 +42,6 @@ pub(super) struct Chunk {
     cand: Vec<u64>,
     /// Build scratch: cells to visit.
     cells: Vec<u32>,
-    /// Iteration scratch: the chunk's overlapping rod pairs for the ρ_in search.
-    pub cands: Vec<Candidate>,
     /// Iteration result: the smallest contact scale found (spheres) and whether any
     /// pair overlaps.
     pub rho_min: f64,
@@ -89,6 +86,30 @@ impl NeighbourList {
             ref_scale: f64::NEG_INFINITY,
             ..Default::default()
         }
+    }
+
+    /// Heap bytes held by the list's buffers, by part (their capacities: each buffer's
+    /// high-water mark, since none shrinks): entries and offsets, reference positions
+    /// and axes, the cell index, the build's candidate scratch.
+    pub fn heap_bytes(&self) -> [(&'static str, usize); 4] {
+        let chunks = |f: fn(&Chunk) -> usize| self.chunks.iter().map(f).sum::<usize>();
+        [
+            (
+                "list entries",
+                chunks(|c| bytes(&c.offs) + bytes(&c.nbr) + bytes(&c.lower)),
+            ),
+            ("list reference", bytes(&self.ref_pos) + bytes(&self.ref_axis)),
+            (
+                "cell index",
+                bytes(&self.cell_start)
+                    + bytes(&self.cell_fill)
+                    + bytes(&self.items)
+                    + bytes(&self.sample_cell)
+                    + bytes(&self.sample_start)
+                    + chunks(|c| bytes(&c.cells)),
+            ),
+            ("list build scratch", chunks(|c| bytes(&c.cand))),
+        ]
     }
 
     /// Number of builds so far.
@@ -255,6 +276,9 @@ impl NeighbourList {
             ch.offs.clear();
             ch.nbr.clear();
             ch.lower.clear();
+            let len = ch.end - ch.begin;
+            ch.offs.reserve_exact(len + 1);
+            ch.lower.reserve_exact(len);
             ch.offs.push(0);
             for s in ch.begin..ch.end {
                 ch.cand.clear();
@@ -314,6 +338,13 @@ impl NeighbourList {
                 }
                 ch.offs.push(ch.nbr.len() as u32);
             }
+            // Growth by doubling leaves up to twice the entries' room, and the first
+            // builds (the start's deep overlaps) are the largest: keep an eighth spare.
+            // A per-chunk reallocation when the list has shrunk; never per iteration.
+            let keep = ch.nbr.len() + ch.nbr.len() / 8;
+            if ch.nbr.capacity() > keep + keep / 4 {
+                ch.nbr.shrink_to(keep);
+            }
         };
         if parallel {
             self.chunks.par_iter_mut().for_each(fill);
@@ -321,4 +352,9 @@ impl NeighbourList {
             self.chunks.iter_mut().for_each(fill);
         }
     }
+}
+
+/// Heap bytes of a vector's buffer (its capacity).
+pub(super) fn bytes<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
 }

@@ -394,15 +394,6 @@ impl Packer {
             rho_min = rho_min.min(ch.rho_min);
             any |= ch.any;
         }
-        if RODS {
-            let mut cands = std::mem::take(&mut self.cands);
-            cands.clear();
-            for ch in self.list.chunks.iter() {
-                cands.extend_from_slice(&ch.cands);
-            }
-            rho_min = view.rho_in_of(&mut cands, rho_min);
-            self.cands = cands;
-        }
         self.finish_iteration::<ROT>(rho_min, any, accept_at, parallel)
     }
 

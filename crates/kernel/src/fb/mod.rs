@@ -480,6 +480,34 @@ impl Packer {
         self.half_max_n = n;
     }
 
+    /// Heap bytes the packer holds, by part (a diagnostic: each buffer's capacity, its
+    /// high-water mark; transient buffers of a re-sort or a list build are not counted).
+    pub fn heap_bytes(&self) -> Vec<(&'static str, usize)> {
+        use list::bytes;
+        let (half_pairs, half_ref) = self.half.heap_bytes();
+        let mut v = vec![
+            (
+                "state (centres, axes, species, original index)",
+                bytes(&self.pos) + bytes(&self.axis) + bytes(&self.species) + bytes(&self.orig),
+            ),
+            (
+                "sizes (reference and current d, l, d/l)",
+                bytes(&self.d_ref)
+                    + bytes(&self.l_ref)
+                    + bytes(&self.d_over_l)
+                    + bytes(&self.diam)
+                    + bytes(&self.len),
+            ),
+            ("moves (pushes, turns)", bytes(&self.dr) + bytes(&self.du)),
+            ("history", bytes(&self.history)),
+            ("half list pairs", half_pairs),
+            ("half list reference", half_ref),
+            ("rod-pair scratch (half list)", bytes(&self.cands)),
+        ];
+        v.extend(self.list.heap_bytes());
+        v
+    }
+
     /// Neighbour-list entries per particle (a diagnostic; each pair counts twice).
     pub fn list_entries_per_particle(&self) -> f64 {
         let e = self.list.entries().max(2 * self.half.pairs.len());

@@ -38,7 +38,8 @@ impl std::fmt::Debug for ThreadPool {
 }
 
 /// Fills `dr` (and `du` when `ROT`) with every particle's summed push (and axis change)
-/// and each chunk's `rho_min`, `any` and (rods) `cands`. `parallel`: on the current
+/// and each chunk's `rho_min` (rods: the chunk's `ρ_in`, see [`rod_chunk`]) and `any`.
+/// `parallel`: on the current
 /// rayon pool. `chunk` is the list's chunk length (`dr`, `du` are cut the same way).
 pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
     v: &PairView,
@@ -157,9 +158,18 @@ fn rod_batches<const POLY: bool, const ROT: bool, T: Copy + Default>(
     any
 }
 
+thread_local! {
+    /// The overlapping rod pairs of the chunk being reduced on this thread: scratch of
+    /// the ρ_in search, so that memory holds one chunk's pairs per thread, not every
+    /// overlapping pair of the packing.
+    static ROD_PAIRS: std::cell::RefCell<Vec<Candidate>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Rods: the chunk's entries through [`rod_batches`], each particle's contributions
 /// added in entry order (so its sum has the order of [`sphere_chunk`]). Overlapping
-/// pairs go to the ρ_in search once, from their first particle.
+/// pairs go to the ρ_in search once, from their first particle, and the chunk's
+/// `rho_min` is the smallest contact scale among them ([`PairView::rho_in_of`], `v.rho`
+/// if none): the minimum over the chunks is the minimum over all pairs, in any order.
 #[inline(always)]
 fn rod_chunk<const POLY: bool, const ROT: bool>(
     v: &PairView,
@@ -167,7 +177,18 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
     dr: &mut [Vector3<f64>],
     du: &mut [Vector3<f64>],
 ) {
-    ch.cands.clear();
+    ROD_PAIRS.with_borrow_mut(|cands| rod_chunk_into::<POLY, ROT>(v, ch, dr, du, cands));
+}
+
+#[inline(always)]
+fn rod_chunk_into<const POLY: bool, const ROT: bool>(
+    v: &PairView,
+    ch: &mut Chunk,
+    dr: &mut [Vector3<f64>],
+    du: &mut [Vector3<f64>],
+    cands: &mut Vec<Candidate>,
+) {
+    cands.clear();
     for d in dr.iter_mut() {
         *d = Vector3::zeros();
     }
@@ -177,7 +198,7 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
         }
     }
     let begin = ch.begin;
-    let (offs, lower, nbr, cands) = (&ch.offs, &ch.lower, &ch.nbr, &mut ch.cands);
+    let (offs, lower, nbr) = (&ch.offs, &ch.lower, &ch.nbr);
     let entries = (0..ch.end - ch.begin).flat_map(|k| {
         let (from, to) = (offs[k] as usize, offs[k + 1] as usize);
         let mid = from + lower[k] as usize;
@@ -207,7 +228,7 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
             }
         }
     });
-    ch.rho_min = v.rho;
+    ch.rho_min = v.rho_in_of(cands, v.rho);
     ch.any = any;
 }
 
