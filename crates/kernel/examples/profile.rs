@@ -2,6 +2,8 @@
 //! `cargo run --release -p fbpack-kernel --example profile -- GAMMA N N_TAU [EPS_R [EPS]]`,
 //! one line per `STEP` iterations (environment, default 200), with the list entries per
 //! particle (each pair counted twice) and the packer's heap bytes per particle.
+//! `HALF_MAX` (environment) sets the largest N that keeps the half list on one thread
+//! (0: always the sorted storage and the full list); `THREADS` the threads (default 1).
 use fbpack_kernel::{Packer, Params};
 fn main() {
     let a: Vec<f64> = std::env::args()
@@ -21,6 +23,12 @@ fn main() {
     p.max_iter = fbpack_kernel::scene::default_max_iter(n_tau);
     println!("gamma {gamma} n {n} eta0 {:.4}", p.eta0);
     let mut packer = Packer::new(p.validate().unwrap(), 1);
+    if let Ok(h) = std::env::var("HALF_MAX") {
+        packer.set_half_list_limit(h.parse().unwrap());
+    }
+    if let Ok(t) = std::env::var("THREADS") {
+        packer.set_threads(t.parse().unwrap());
+    }
     let step: u64 = std::env::var("STEP").map_or(200, |s| s.parse().unwrap());
     let t0 = std::time::Instant::now();
     loop {
