@@ -153,7 +153,11 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     // output, so that their buffers do not add to its peak
     let n = p.n().max(1) as f64;
     for (part, bytes) in packer.heap_bytes() {
-        tracing::info!(part, bytes_per_particle = format!("{:.1}", bytes as f64 / n), "heap");
+        tracing::info!(
+            part,
+            bytes_per_particle = format!("{:.1}", bytes as f64 / n),
+            "heap"
+        );
     }
     drop(packer);
     println!("n           {}", p.n());

@@ -98,7 +98,10 @@ impl NeighbourList {
                 "list entries",
                 chunks(|c| bytes(&c.offs) + bytes(&c.nbr) + bytes(&c.lower)),
             ),
-            ("list reference", bytes(&self.ref_pos) + bytes(&self.ref_axis)),
+            (
+                "list reference",
+                bytes(&self.ref_pos) + bytes(&self.ref_axis),
+            ),
             (
                 "cell index",
                 bytes(&self.cell_start)
