@@ -158,12 +158,12 @@ impl PairList {
     /// Heap bytes held by the list's buffers (their capacities): the pairs with their
     /// transposed index, and the reference positions and axes.
     pub fn heap_bytes(&self) -> (usize, usize) {
-        fn b<T>(v: &Vec<T>) -> usize {
-            v.capacity() * std::mem::size_of::<T>()
-        }
         (
-            b(&self.pairs) + b(&self.first_start) + b(&self.second_start) + b(&self.second),
-            b(&self.ref_pos) + b(&self.ref_axis),
+            vec_bytes(&self.pairs)
+                + vec_bytes(&self.first_start)
+                + vec_bytes(&self.second_start)
+                + vec_bytes(&self.second),
+            vec_bytes(&self.ref_pos) + vec_bytes(&self.ref_axis),
         )
     }
 
@@ -434,4 +434,9 @@ pub fn brute_force_pairs(g: &Geometry, skin: f64) -> Vec<(u32, u32)> {
         }
     }
     out
+}
+
+/// Heap bytes of a vector's buffer (its capacity), for the packer's memory accounting.
+pub(crate) fn vec_bytes<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
 }

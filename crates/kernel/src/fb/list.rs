@@ -16,7 +16,7 @@
 
 use nalgebra::Vector3;
 
-use crate::cells::Sampling;
+use crate::cells::{vec_bytes as bytes, Sampling};
 use crate::distance::shaft_shaft;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 
@@ -355,9 +355,4 @@ impl NeighbourList {
             self.chunks.iter_mut().for_each(fill);
         }
     }
-}
-
-/// Heap bytes of a vector's buffer (its capacity).
-pub(super) fn bytes<T>(v: &Vec<T>) -> usize {
-    v.capacity() * std::mem::size_of::<T>()
 }

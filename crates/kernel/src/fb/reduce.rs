@@ -39,8 +39,8 @@ impl std::fmt::Debug for ThreadPool {
 
 /// Fills `dr` (and `du` when `ROT`) with every particle's summed push (and axis change)
 /// and each chunk's `rho_min` (rods: the chunk's `ρ_in`, see [`rod_chunk`]) and `any`.
-/// `parallel`: on the current
-/// rayon pool. `chunk` is the list's chunk length (`dr`, `du` are cut the same way).
+/// `parallel`: on the current rayon pool. `chunk` is the list's chunk length (`dr`, `du`
+/// are cut the same way).
 pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
     v: &PairView,
     chunks: &mut [Chunk],
@@ -52,7 +52,7 @@ pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
     use rayon::prelude::*;
     let work = |ch: &mut Chunk, dr: &mut [Vector3<f64>], du: &mut [Vector3<f64>]| {
         if RODS {
-            rod_chunk::<POLY, ROT>(v, ch, dr, du);
+            ROD_PAIRS.with_borrow_mut(|cands| rod_chunk::<POLY, ROT>(v, ch, dr, du, cands));
         } else {
             sphere_chunk::<POLY>(v, ch, dr);
         }
@@ -167,21 +167,12 @@ thread_local! {
 
 /// Rods: the chunk's entries through [`rod_batches`], each particle's contributions
 /// added in entry order (so its sum has the order of [`sphere_chunk`]). Overlapping
-/// pairs go to the ρ_in search once, from their first particle, and the chunk's
+/// pairs go to the ρ_in search once, from their first particle, into `cands` (this
+/// thread's [`ROD_PAIRS`]), and the chunk's
 /// `rho_min` is the smallest contact scale among them ([`PairView::rho_in_of`], `v.rho`
 /// if none): the minimum over the chunks is the minimum over all pairs, in any order.
 #[inline(always)]
 fn rod_chunk<const POLY: bool, const ROT: bool>(
-    v: &PairView,
-    ch: &mut Chunk,
-    dr: &mut [Vector3<f64>],
-    du: &mut [Vector3<f64>],
-) {
-    ROD_PAIRS.with_borrow_mut(|cands| rod_chunk_into::<POLY, ROT>(v, ch, dr, du, cands));
-}
-
-#[inline(always)]
-fn rod_chunk_into<const POLY: bool, const ROT: bool>(
     v: &PairView,
     ch: &mut Chunk,
     dr: &mut [Vector3<f64>],
