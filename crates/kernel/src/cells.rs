@@ -18,6 +18,7 @@
 use nalgebra::Vector3;
 
 use crate::distance::shaft_shaft;
+use crate::memory::vec_bytes;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 
 /// How shafts are sampled for a cell list, and the grid of cells that finds every pair
@@ -436,7 +437,3 @@ pub fn brute_force_pairs(g: &Geometry, skin: f64) -> Vec<(u32, u32)> {
     out
 }
 
-/// Heap bytes of a vector's buffer (its capacity), for the packer's memory accounting.
-pub(crate) fn vec_bytes<T>(v: &Vec<T>) -> usize {
-    v.capacity() * std::mem::size_of::<T>()
-}

@@ -5,7 +5,8 @@
 //! docs/ALGORITHM.md (in the repository).
 //!
 //! **Architecture invariant:** the kernel never does I/O and never fails inside its
-//! loops. Parameters are validated up front ([`Params::validate`]); the packer is then a
+//! loops. Parameters are described once ([`param`]) and validated up front
+//! ([`Params::validate`]); the packer is then a
 //! state machine that the caller steps ([`Packer::step`]), snapshots
 //! ([`Packer::snapshot`]) and resumes ([`Packer::from_snapshot`]).
 //!
@@ -26,21 +27,24 @@
 
 pub mod cells;
 pub mod check;
+pub mod contraction;
 pub mod distance;
-pub mod domain;
 pub mod fb;
+pub mod memory;
 pub mod order;
+pub mod param;
 pub mod periodic;
 pub mod rng;
 pub mod scene;
 pub mod snapshot;
+pub mod species;
 
-pub use domain::{Knob, NotPacked};
+pub use contraction::NotPacked;
 pub use fb::{
     ConfigError, HistoryPoint, LoopKind, Packer, Packing, Particle, Progress, RunState,
     SnapshotError,
 };
-pub use scene::{
-    auto_eta0, max_eta0, min_n_eq17, Growth, ParamError, Params, Scene, Settings, Species,
-};
+pub use param::{Param, ParamError, Resolved, Settings, Value};
+pub use scene::{auto_eta0, max_eta0, min_n_eq17, Growth, Params, Scene};
+pub use species::Species;
 pub use snapshot::{Phase, Snapshot};

@@ -5,35 +5,12 @@
 //! (nominal) scale `ρ_out = 1`, and the box edge follows from the nominal density `eta0`
 //! (eq. 15): `L³ = Σ v_i / η0`.
 
-use std::f64::consts::PI;
-
-use thiserror::Error;
-
-pub use crate::domain::MAX_PARTICLES;
-use crate::domain::{check, Knob};
-
-/// One species of a mixture.
-#[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Species {
-    /// Number of particles of this species (at least 1).
-    pub count: usize,
-    /// Aspect ratio `γ = l / d` (0 for spheres).
-    pub gamma: f64,
-    /// Reference diameter at the nominal scale `ρ_out = 1`.
-    pub diameter: f64,
-}
-
-impl Species {
-    /// Volume of one particle at the reference scale (eq. 14): `π d³/6 · (1 + 1.5 γ)`.
-    pub fn volume(&self) -> f64 {
-        PI * self.diameter.powi(3) / 6.0 * (1.0 + 1.5 * self.gamma)
-    }
-    /// Full length `d (1 + γ)` of one particle at the reference scale.
-    pub fn extent(&self) -> f64 {
-        self.diameter * (1.0 + self.gamma)
-    }
-}
+use crate::contraction::{min_eta0, start_overlaps};
+use crate::param::error::{check, ParamError};
+use crate::param::table::{Param, Resolved, DEFAULT_ETA0};
+pub use crate::param::table::MAX_PARTICLES;
+use crate::species::equal_volume_species;
+pub use crate::species::Species;
 
 /// The growth phase run after the contraction has converged (spherocylinders only; see
 /// docs/ALGORITHM.md, "Growth phase"): try `ρ_out = ρ_in (1 + g)`, eliminate overlaps for at most
@@ -62,12 +39,15 @@ impl Growth {
 impl Default for Growth {
     fn default() -> Self {
         Growth {
-            g0: defaults::GROWTH_G0,
-            max_iter: defaults::GROWTH_ITER,
-            tol: defaults::GROWTH_TOL,
+            g0: default_of(Param::GrowthG0),
+            max_iter: default_of(Param::GrowthIter) as u64,
+            tol: default_of(Param::GrowthTol),
         }
     }
 }
+
+/// Largest reference diameter a species may have.
+const MAX_DIAMETER: f64 = 1e6;
 
 /// Everything that defines one packing, before validation.
 #[derive(Clone, Debug, PartialEq)]
@@ -95,107 +75,10 @@ pub struct Params {
     pub x1: Option<f64>,
 }
 
-/// Default nominal density `η_0` where eq. (17) allows it.
-pub const DEFAULT_ETA0: f64 = 0.8;
-
-/// The defaults of every parameter, defined once: [`Params::with_species`], the sweep
-/// files' absent keys (scheduler `grid.rs`) and `fbpack pack`'s flags all take them from
-/// here.
-pub mod defaults {
-    /// Translation factor ε.
-    pub const EPS: f64 = 0.1;
-    /// Rotation factor ε_r.
-    pub const EPS_R: f64 = 0.02;
-    /// Contraction parameter N_τ.
-    pub const N_TAU: f64 = 1e4;
-    /// Nominal initial density η_0 (where eq. 17 allows it).
-    pub const ETA0: f64 = super::DEFAULT_ETA0;
-    /// Number fraction of species 1 in a mixture.
-    pub const X1: f64 = 0.5;
-    /// Growth phase: first factor (0: off).
-    pub const GROWTH_G0: f64 = 0.0;
-    /// Growth phase: iterations per attempt.
-    pub const GROWTH_ITER: u64 = 200;
-    /// Growth phase: stop below this factor.
-    pub const GROWTH_TOL: f64 = 1e-4;
-    /// A history point every this many iterations.
-    pub const HISTORY_STRIDE: u64 = 50;
-}
-
-/// A packing's parameters as flat numbers, the way `fbpack pack` flags, sweep files and
-/// stored jobs give them; [`Settings::params`] is the one place that turns them into
-/// [`Params`]. `eta0` and `max_iter` of `None` take the scene's defaults ([`auto_eta0`],
-/// [`default_max_iter`]); the rest default to [`defaults`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    /// Number of particles.
-    pub n: usize,
-    /// Aspect ratio of species 1.
-    pub gamma1: f64,
-    /// Aspect ratio of species 2 (`None`: one species).
-    pub gamma2: Option<f64>,
-    /// Number fraction of species 1 (with `gamma2`).
-    pub x1: f64,
-    /// Translation factor ε.
-    pub eps: f64,
-    /// Rotation factor ε_r.
-    pub eps_r: f64,
-    /// Contraction parameter N_τ.
-    pub n_tau: f64,
-    /// Nominal initial density (`None`: [`auto_eta0`]).
-    pub eta0: Option<f64>,
-    /// Iteration limit (`None`: [`default_max_iter`]).
-    pub max_iter: Option<u64>,
-    /// Growth phase.
-    pub growth: Growth,
-    /// A history point every this many iterations.
-    pub history_stride: u64,
-}
-
-impl Settings {
-    /// `n` particles of aspect ratio `gamma1`, everything else at its default.
-    pub fn new(n: usize, gamma1: f64) -> Settings {
-        Settings {
-            n,
-            gamma1,
-            gamma2: None,
-            x1: defaults::X1,
-            eps: defaults::EPS,
-            eps_r: defaults::EPS_R,
-            n_tau: defaults::N_TAU,
-            eta0: None,
-            max_iter: None,
-            growth: Growth::default(),
-            history_stride: defaults::HISTORY_STRIDE,
-        }
-    }
-
-    /// The species: one, or the equal-volume mixture of `gamma1` and `gamma2`.
-    pub fn species(&self) -> Vec<Species> {
-        self.particles().species
-    }
-
-    fn particles(&self) -> Params {
-        match self.gamma2 {
-            Some(g2) => Params::bidisperse_equal_volume(self.n, self.gamma1, g2, self.x1),
-            None => Params::monodisperse(self.n, self.gamma1),
-        }
-    }
-
-    /// The kernel parameters (not yet validated: [`Params::validate`] does that).
-    pub fn params(&self) -> Params {
-        let mut p = self.particles();
-        p.eps = self.eps;
-        p.eps_r = self.eps_r;
-        p.n_tau = self.n_tau;
-        p.growth = self.growth.clone();
-        p.eta0 = self.eta0.unwrap_or_else(|| auto_eta0(&p.species));
-        p.max_iter = self
-            .max_iter
-            .unwrap_or_else(|| default_max_iter(self.n_tau));
-        p.history_stride = self.history_stride;
-        p
-    }
+/// The table's default of a parameter with a numeric default.
+fn default_of(p: Param) -> f64 {
+    p.default_number()
+        .expect("the parameter has a numeric default in the table")
 }
 
 impl Params {
@@ -204,13 +87,13 @@ impl Params {
     pub fn with_species(species: Vec<Species>) -> Params {
         Params {
             species,
-            eta0: defaults::ETA0,
-            eps: defaults::EPS,
-            eps_r: defaults::EPS_R,
-            n_tau: defaults::N_TAU,
+            eta0: DEFAULT_ETA0,
+            eps: default_of(Param::Eps),
+            eps_r: default_of(Param::EpsR),
+            n_tau: default_of(Param::NTau),
             max_iter: 0,
             growth: Growth::default(),
-            history_stride: defaults::HISTORY_STRIDE,
+            history_stride: default_of(Param::HistoryStride) as u64,
             x1: None,
         }
         .with_default_max_iter()
@@ -223,6 +106,30 @@ impl Params {
             gamma,
             diameter: 1.0,
         }])
+    }
+
+    /// The parameters of a resolved parameter set: its species (one, or the equal-volume
+    /// mixture of `gamma1` and `gamma2` with a number fraction `x1` of species 1), and
+    /// every scalar.
+    pub fn from_resolved(r: &Resolved) -> Params {
+        let mut p = match r.gamma2 {
+            Some(g2) => {
+                Params::bidisperse_equal_volume(r.n as usize, r.gamma1, g2, r.x1.unwrap_or(0.5))
+            }
+            None => Params::monodisperse(r.n as usize, r.gamma1),
+        };
+        p.eps = r.eps;
+        p.eps_r = r.eps_r;
+        p.n_tau = r.n_tau;
+        p.eta0 = r.eta0;
+        p.max_iter = r.max_iter;
+        p.growth = Growth {
+            g0: r.growth_g0,
+            max_iter: r.growth_iter,
+            tol: r.growth_tol,
+        };
+        p.history_stride = r.history_stride;
+        p
     }
 
     /// A bidisperse mixture of `n` particles with equal particle volumes: a number
@@ -252,7 +159,7 @@ impl Params {
         self.species.iter().map(|s| s.count).sum()
     }
 
-    /// Checks every parameter against its domain ([`crate::domain::DOMAINS`]), then the
+    /// Checks every parameter against its domain (the table of `crate::param`), then the
     /// rules that tie them together (eq. 17, an overlapped start), and returns the
     /// validated scene.
     pub fn validate(&self) -> Result<Scene, ParamError> {
@@ -271,17 +178,17 @@ impl Params {
         if self.species.is_empty() {
             return Err(ParamError::NoSpecies);
         }
-        check(Knob::Eps, None, self.eps)?;
-        check(Knob::EpsR, None, self.eps_r)?;
-        check(Knob::NTau, None, self.n_tau)?;
-        check(Knob::Eta0, None, self.eta0)?;
-        check(Knob::MaxIter, None, self.max_iter as f64)?;
-        check(Knob::HistoryStride, None, self.history_stride as f64)?;
-        check(Knob::GrowthG0, None, self.growth.g0)?;
-        check(Knob::GrowthTol, None, self.growth.tol)?;
-        check(Knob::GrowthIter, None, self.growth.max_iter as f64)?;
+        check(Param::Eps, None, self.eps)?;
+        check(Param::EpsR, None, self.eps_r)?;
+        check(Param::NTau, None, self.n_tau)?;
+        check(Param::Eta0, None, self.eta0)?;
+        check(Param::MaxIter, None, self.max_iter as f64)?;
+        check(Param::HistoryStride, None, self.history_stride as f64)?;
+        check(Param::GrowthG0, None, self.growth.g0)?;
+        check(Param::GrowthTol, None, self.growth.tol)?;
+        check(Param::GrowthIter, None, self.growth.max_iter as f64)?;
         if let Some(x1) = self.x1 {
-            check(Knob::X1, None, x1)?;
+            check(Param::X1, None, x1)?;
             if x1 > 0.0 && x1 < 1.0 && self.species.len() < 2 {
                 let n = self.n();
                 let n1 = (x1 * n as f64).round() as usize;
@@ -294,20 +201,27 @@ impl Params {
             }
         }
         for (k, s) in self.species.iter().enumerate() {
-            let gamma = if k == 1 { Knob::Gamma2 } else { Knob::Gamma1 };
+            let gamma = if k == 1 { Param::Gamma2 } else { Param::Gamma1 };
             check(gamma, Some(k), s.gamma)?;
-            check(Knob::Diameter, Some(k), s.diameter)?;
-            if s.count == 0 {
-                return Err(ParamError::OutOfRange {
-                    param: Knob::Count,
+            if !(s.diameter.is_finite() && s.diameter > 0.0 && s.diameter <= MAX_DIAMETER) {
+                return Err(ParamError::Species {
                     species: Some(k),
+                    field: "diameter",
+                    value: s.diameter,
+                    expected: "in (0, 1e6]",
+                });
+            }
+            if s.count == 0 {
+                return Err(ParamError::Species {
+                    species: Some(k),
+                    field: "count",
                     value: 0.0,
                     expected: ">= 1",
                 });
             }
         }
         let n = self.n();
-        check(Knob::N, None, n as f64)?;
+        check(Param::N, None, n as f64)?;
         let volume: f64 = self
             .species
             .iter()
@@ -315,9 +229,9 @@ impl Params {
             .sum();
         if !volume.is_finite() {
             let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
-            return Err(ParamError::OutOfRange {
-                param: Knob::Diameter,
+            return Err(ParamError::Species {
                 species: None,
+                field: "diameter",
                 value: d_max,
                 expected: "small enough that the particles' total volume is a finite number",
             });
@@ -335,9 +249,9 @@ impl Params {
                 min_n,
             });
         }
-        let need = crate::domain::min_eta0(&self.species);
+        let need = min_eta0(&self.species);
         if random_start && self.eta0 < need {
-            let overlaps = crate::domain::start_overlaps(&self.species, self.eta0);
+            let overlaps = start_overlaps(&self.species, self.eta0);
             let (gamma, min_n) = min_n_eq17(&self.species, need / 0.95);
             return Err(ParamError::StartTooDilute {
                 n,
@@ -382,28 +296,6 @@ pub fn default_max_iter(n_tau: f64) -> u64 {
     }
 }
 
-/// The species of a bidisperse equal-volume mixture (see [`Params::bidisperse_equal_volume`]).
-pub fn equal_volume_species(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Vec<Species> {
-    let n1 = ((x1 * n as f64).round().max(0.0) as usize).min(n);
-    let d2 = ((1.0 + 1.5 * gamma1) / (1.0 + 1.5 * gamma2)).cbrt();
-    let mut out = Vec::new();
-    if n1 > 0 {
-        out.push(Species {
-            count: n1,
-            gamma: gamma1,
-            diameter: 1.0,
-        });
-    }
-    if n - n1 > 0 {
-        out.push(Species {
-            count: n - n1,
-            gamma: gamma2,
-            diameter: d2,
-        });
-    }
-    out
-}
-
 /// The smallest `N` that eq. (17) allows for these species (their number fractions kept)
 /// at nominal density `eta0`, and the aspect ratio of the longest species. For one species
 /// this is the first integer above `48 (γ+1)³ η0 / (π (1.5γ + 1))`.
@@ -443,134 +335,6 @@ pub fn max_eta0(species: &[Species]) -> f64 {
     let volume: f64 = species.iter().map(|s| s.count as f64 * s.volume()).sum();
     let longest = species.iter().map(Species::extent).fold(0.0, f64::max);
     volume / (8.0 * longest.powi(3))
-}
-
-/// Why a parameter set is refused.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum ParamError {
-    /// The scene has no species at all.
-    #[error("the scene has no particles: give at least one species")]
-    NoSpecies,
-    /// A parameter is NaN or infinite.
-    #[error("{} = {value:?} is not a finite number", named(*param, *species))]
-    NonFinite {
-        /// The parameter.
-        param: Knob,
-        /// The species a per-species value belongs to.
-        species: Option<usize>,
-        /// Its value.
-        value: f64,
-    },
-    /// A parameter lies outside its domain.
-    #[error("{} = {value:?} is out of range: it must be {expected}", named(*param, *species))]
-    OutOfRange {
-        /// The parameter.
-        param: Knob,
-        /// The species a per-species value belongs to.
-        species: Option<usize>,
-        /// Its value.
-        value: f64,
-        /// The valid range, in words.
-        expected: &'static str,
-    },
-    /// A mixture whose number fraction leaves a species without particles.
-    #[error(
-        "x1 = {x1:?} at n = {n} gives species {empty} no particle (round(x1 * n) = {n1}): \
-         use x1 = 0 or 1 for one species, or a larger n"
-    )]
-    EmptySpecies {
-        /// The number fraction of species 1.
-        x1: f64,
-        /// The number of particles.
-        n: usize,
-        /// `round(x1 n)`.
-        n1: usize,
-        /// The species left empty (1 or 2).
-        empty: usize,
-    },
-    /// The random start would hardly overlap: the contraction would pack nothing.
-    #[error(
-        "eta0 = {eta0} is too dilute for n = {n}, gamma = {gamma}: a random packing of this \
-         scene reaches at least phi = {eta0_needed:.5} (the random contact equation), and \
-         the contraction only lowers the density from eta0, so the start ({overlaps:.3} \
-         expected overlapping neighbours per particle) would be reported as the packing; {}",
-        if *eta0_allowed > *eta0_needed {
-            format!("give eta0 >= {eta0_needed:.5}")
-        } else {
-            format!(
-                "eq. (17) allows eta0 only up to {eta0_allowed:.5} at n = {n}: the smallest n \
-                 at which the automatic eta0 reaches {eta0_needed:.5} is {min_n}"
-            )
-        }
-    )]
-    StartTooDilute {
-        /// The number of particles.
-        n: usize,
-        /// Aspect ratio of the longest species.
-        gamma: f64,
-        /// The nominal density asked for.
-        eta0: f64,
-        /// Expected overlapping neighbours per particle at the start.
-        overlaps: f64,
-        /// The smallest eta0 allowed ([`crate::domain::min_eta0`]).
-        eta0_needed: f64,
-        /// The largest eta0 eq. (17) allows at this n.
-        eta0_allowed: f64,
-        /// The smallest n at which the automatic eta0 (95 % of eq. 17's bound) reaches
-        /// `eta0_needed`.
-        min_n: usize,
-    },
-    /// Eq. (17): the longest particle must be shorter than half the box.
-    #[error(
-        "n = {n} breaks eq. (17) for gamma = {gamma} at eta0 = {eta0}: the longest particle \
-         ({longest:.4}) must be shorter than half the box (L/2 = {half:.4}); the smallest valid n \
-         is {min_n} (or lower eta0)",
-        half = box_len / 2.0
-    )]
-    BoxTooSmall {
-        /// The number of particles asked for.
-        n: usize,
-        /// Aspect ratio of the longest species.
-        gamma: f64,
-        /// The nominal density.
-        eta0: f64,
-        /// Length `d (1 + γ)` of the longest particle.
-        longest: f64,
-        /// The box edge these parameters give.
-        box_len: f64,
-        /// The smallest `n` eq. (17) allows.
-        min_n: usize,
-    },
-}
-
-fn named(param: Knob, species: Option<usize>) -> String {
-    match (param, species) {
-        (Knob::Gamma1 | Knob::Gamma2 | Knob::Diameter | Knob::Count, Some(k)) => {
-            format!(
-                "species[{k}].{}",
-                if param == Knob::Diameter {
-                    "diameter"
-                } else if param == Knob::Count {
-                    "count"
-                } else {
-                    "gamma"
-                }
-            )
-        }
-        _ => param.name().to_string(),
-    }
-}
-
-impl ParamError {
-    /// The parameter the refusal is about.
-    pub fn param(&self) -> Knob {
-        match self {
-            ParamError::NoSpecies | ParamError::BoxTooSmall { .. } => Knob::N,
-            ParamError::NonFinite { param, .. } | ParamError::OutOfRange { param, .. } => *param,
-            ParamError::EmptySpecies { .. } => Knob::X1,
-            ParamError::StartTooDilute { .. } => Knob::Eta0,
-        }
-    }
 }
 
 /// A validated scene: parameters plus what follows from them.
@@ -620,6 +384,8 @@ impl Scene {
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::PI;
+
     use super::*;
 
     #[test]
@@ -678,7 +444,7 @@ mod tests {
                 Box::new(|p| p.species[0].diameter = -1.0),
                 "species[0].diameter = -1",
             ),
-            (Box::new(|p| p.species[0].count = 0), "species[0].count"),
+            (Box::new(|p| p.species[0].count = 0), "species[0].count = 0"),
             (Box::new(|p| p.species[0].count = 1), "n = 1"),
             (Box::new(|p| p.n_tau = 0.5), "n_tau = 0.5"),
         ];
@@ -688,15 +454,5 @@ mod tests {
             let e = p.validate().unwrap_err().to_string();
             assert!(e.contains(want), "{e} lacks {want}");
         }
-    }
-
-    #[test]
-    fn equal_volume_mixture() {
-        let s = equal_volume_species(100, 0.4, 2.0, 0.3);
-        assert_eq!(s.len(), 2);
-        assert_eq!(s[0].count + s[1].count, 100);
-        assert_eq!(s[0].count, 30);
-        assert!((s[0].volume() - s[1].volume()).abs() < 1e-12);
-        assert_eq!(equal_volume_species(10, 0.4, 2.0, 1.0).len(), 1);
     }
 }

@@ -6,13 +6,13 @@
 //! the test fails when the kernel's check (`Packer::packed`) or the predictive refusal
 //! (`Params::validate`) is taken out.
 
-use fbpack_kernel::domain::{domain, Knob};
+use fbpack_kernel::param::Param;
 use fbpack_kernel::{Packer, Params};
 use proptest::prelude::*;
 
 /// A value of a parameter: mostly inside, often at or just beyond an edge of its domain.
-fn around(knob: Knob, lo_cap: f64, hi_cap: f64) -> impl Strategy<Value = f64> {
-    let d = domain(knob).unwrap();
+fn around(knob: Param, lo_cap: f64, hi_cap: f64) -> impl Strategy<Value = f64> {
+    let d = knob.spec();
     let (lo, hi) = (d.lo.max(lo_cap), d.hi.min(hi_cap));
     let step = if d.integer {
         1.0
@@ -65,20 +65,20 @@ fn near_the_rule() -> impl Strategy<Value = Case> {
 fn general() -> impl Strategy<Value = Case> {
     (
         prop_oneof![1 => Just(1usize), 1 => Just(2usize), 30 => 60usize..400],
-        prop_oneof![20 => 0.0f64..3.0, 1 => around(Knob::Gamma1, -1.0, 1e9)],
+        prop_oneof![20 => 0.0f64..3.0, 1 => around(Param::Gamma1, -1.0, 1e9)],
         proptest::option::weighted(
             0.3,
             (
-                prop_oneof![10 => 0.0f64..2.0, 1 => around(Knob::Gamma2, -1.0, 1e9)],
-                prop_oneof![10 => 0.0f64..=1.0, 1 => around(Knob::X1, -1.0, 2.0), 1 => Just(0.001)],
+                prop_oneof![10 => 0.0f64..2.0, 1 => around(Param::Gamma2, -1.0, 1e9)],
+                prop_oneof![10 => 0.0f64..=1.0, 1 => around(Param::X1, -1.0, 2.0), 1 => Just(0.001)],
             ),
         ),
-        around(Knob::Eps, 0.0, 1.0),
-        around(Knob::EpsR, 0.0, 1.0),
+        around(Param::Eps, 0.0, 1.0),
+        around(Param::EpsR, 0.0, 1.0),
         // slow contractions cost too much for a property test: stay below 3000
-        around(Knob::NTau, 0.0, 3000.0).prop_map(|x| if x > 1e6 { x } else { x.min(1500.0) }),
-        prop_oneof![5 => 0.45f64..=1.0, 5 => 0.6f64..0.75, 1 => around(Knob::Eta0, 0.0, 2.0)],
-        prop_oneof![10 => Just(0.0), 1 => around(Knob::GrowthG0, -1.0, 2.0)],
+        around(Param::NTau, 0.0, 3000.0).prop_map(|x| if x > 1e6 { x } else { x.min(1500.0) }),
+        prop_oneof![5 => 0.45f64..=1.0, 5 => 0.6f64..0.75, 1 => around(Param::Eta0, 0.0, 2.0)],
+        prop_oneof![10 => Just(0.0), 1 => around(Param::GrowthG0, -1.0, 2.0)],
     )
         .prop_map(
             |(n, gamma1, mixture, eps, eps_r, n_tau, eta0, growth_g0)| Case {

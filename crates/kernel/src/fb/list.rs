@@ -16,7 +16,8 @@
 
 use nalgebra::Vector3;
 
-use crate::cells::{vec_bytes as bytes, Sampling};
+use crate::cells::Sampling;
+use crate::memory::vec_bytes as bytes;
 use crate::distance::shaft_shaft;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 

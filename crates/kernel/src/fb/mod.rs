@@ -483,7 +483,7 @@ impl Packer {
     /// Heap bytes the packer holds, by part (a diagnostic: each buffer's capacity, its
     /// high-water mark; transient buffers of a re-sort or a list build are not counted).
     pub fn heap_bytes(&self) -> Vec<(&'static str, usize)> {
-        use crate::cells::vec_bytes as bytes;
+        use crate::memory::vec_bytes as bytes;
         let (half_pairs, half_ref) = self.half.heap_bytes();
         let mut v = vec![
             (

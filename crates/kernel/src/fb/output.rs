@@ -4,6 +4,7 @@
 use nalgebra::Vector3;
 
 use super::{Packer, Packing, Particle, SnapshotError};
+use crate::contraction::{check_contracted, NotPacked};
 use crate::order::nematic_order;
 use crate::periodic::wrap_vec;
 use crate::scene::Scene;
@@ -11,12 +12,14 @@ use crate::snapshot::{Phase, Snapshot, SNAPSHOT_VERSION};
 
 impl Packer {
     /// The finished packing if the run has packed by the contraction rule
-    /// ([`crate::domain::check_contracted`]): `None` while running or after the iteration
+    /// ([`crate::contraction::check_contracted`]): `None` while running or after the iteration
     /// limit, `Some(Err)` when the run converged without packing anything. What `fbpack
     /// pack` and study jobs report.
-    pub fn packed(&self) -> Option<Result<Packing, crate::NotPacked>> {
+    pub fn packed(&self) -> Option<Result<Packing, NotPacked>> {
         let packing = self.packing()?;
-        Some(crate::domain::check_packing(&packing, self.scene.params.eta0).map(|()| packing))
+        let eta0 = self.scene.params.eta0;
+        let rule = check_contracted(eta0, packing.phi_contraction, packing.contraction_iterations);
+        Some(rule.map(|()| packing))
     }
 
     /// The finished packing (`None` until the packer has converged), whether or not it

@@ -1,0 +1,21 @@
+//! The parameter model: one description of every parameter ([`table`]: name, flag,
+//! domain, default, help, typed field), the values a user gives ([`settings::Settings`])
+//! and their one resolution into numbers ([`settings::Settings::resolve`] →
+//! [`table::Resolved`]), the refusals ([`error`]), and, behind the `clap` feature, the
+//! `fbpack pack` flags made from the table ([`flags`]).
+
+mod define;
+pub mod error;
+#[cfg(feature = "clap")]
+pub mod flags;
+pub mod settings;
+pub mod table;
+pub mod value;
+
+pub use error::{check, check_seed, eps_warning, ParamError, EPS_STEADY_MAX};
+pub use settings::Settings;
+pub use table::{Param, Resolved, AUTO_N_MIN, DEFAULT_ETA0, MAX_PARTICLES, SPECS};
+pub use value::{Spec, Value};
+
+#[cfg(test)]
+mod tests;

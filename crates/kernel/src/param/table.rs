@@ -1,0 +1,321 @@
+//! The one description of every parameter of a packing: its name (sweep key, database
+//! and export column), its `fbpack pack` flag, its domain, its default, its `--help`, and
+//! its typed field in [`Resolved`]. A new parameter is one row here (plus its use in the
+//! kernel: `Params` in `scene.rs` and the code that reads it).
+//!
+//! The rows are in canonical order: the order of a job's canonical JSON (its id), of the
+//! database's and the export's columns. The seed comes last.
+
+use super::define::parameters;
+use super::value::{Default, FromValue, Spec, ToValue, Value};
+
+/// Most particles a scene may hold (indices are stored as `u32`; the memory a scene
+/// needs is checked against the machine separately, see `crate::memory`).
+pub const MAX_PARTICLES: usize = 50_000_000;
+
+/// Default nominal density `η_0` where eq. (17) allows it.
+pub const DEFAULT_ETA0: f64 = 0.8;
+
+/// The smallest N that `n = "auto"` gives.
+pub const AUTO_N_MIN: u64 = 2000;
+
+parameters! {
+    /// Number of particles `N`.
+    N n: u64 [] Spec {
+        name: "n",
+        flag: Some("n"),
+        integer: true,
+        default: Default::Auto("max(2000, the smallest n eq. (17) allows)"),
+        lo: 2.0,
+        lo_open: false,
+        hi: MAX_PARTICLES as f64,
+        hi_open: false,
+        text: "an integer in [2, 50000000]",
+        why: "a packing needs two particles; indices are 32-bit, and the memory a packing \
+              needs is checked against the machine's",
+        help: "Number of particles N: an integer in [2, 50000000], and within this \
+               machine's memory (refused before any work otherwise). Eq. (17) sets a \
+               minimum that grows with gamma; \"auto\" is the larger of 2000 and it.",
+    },
+    /// Aspect ratio `γ = l/d` of species 1.
+    Gamma1 gamma1: f64 [] Spec {
+        name: "gamma1",
+        flag: Some("gamma"),
+        integer: false,
+        default: Default::Is(Value::Float(0.0)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 100.0,
+        hi_open: false,
+        text: "in [0, 100]",
+        why: "0 is a sphere; the paper's longest rods are gamma = 80, and eq. (17) puts \
+              longer ones beyond millions of particles",
+        help: "Aspect ratio gamma = l/d of species 1, in [0, 100] (0 = spheres).",
+    },
+    /// Aspect ratio of species 2 (equal particle volume); `None`: one species.
+    Gamma2 gamma2: Option<f64> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "gamma2",
+        flag: Some("gamma2"),
+        integer: false,
+        default: Default::Absent("one species"),
+        lo: 0.0,
+        lo_open: false,
+        hi: 100.0,
+        hi_open: false,
+        text: "in [0, 100]",
+        why: "as gamma1",
+        help: "Aspect ratio of species 2, in [0, 100] (makes a bidisperse mixture with \
+               equal particle volumes).",
+    },
+    /// Number fraction of species 1 in a mixture; `None`: one species.
+    X1 x1: Option<f64> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "x1",
+        flag: Some("x1"),
+        integer: false,
+        default: Default::Is(Value::Float(0.5)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 1.0,
+        hi_open: false,
+        text: "in [0, 1] (0: species 2 only, 1: species 1 only)",
+        why: "a number fraction; strictly between 0 and 1 both species must hold a \
+              particle after rounding x1 * n",
+        help: "Number fraction of species 1 in a mixture (only with gamma2), in [0, 1] (0: \
+               species 2 only, 1: species 1 only); strictly between, round(x1 * n) must \
+               leave both species a particle.",
+    },
+    /// Translation factor `ε`.
+    Eps eps: f64 [] Spec {
+        name: "eps",
+        flag: Some("eps"),
+        integer: false,
+        default: Default::Is(Value::Float(0.1)),
+        lo: 0.0,
+        lo_open: true,
+        hi: 0.5,
+        hi_open: false,
+        text: "in (0, 0.5]",
+        why: "0 moves nothing; above 0.5 the pushes overshoot and the packings fall apart \
+              (N 1000 spheres, n_tau 1e4: phi 0.642 at eps 0.4, 0.625 at 0.5, 0.577 at 0.6, \
+              0.442 at 0.8, at 20-50 times the cost)",
+        help: "Translation factor epsilon (eq. 1), in (0, 0.5]: above 0.5 the pushes \
+               overshoot and the packings fall apart.",
+    },
+    /// Rotation factor `ε_r`.
+    EpsR eps_r: f64 [] Spec {
+        name: "eps_r",
+        flag: Some("eps-r"),
+        integer: false,
+        default: Default::Is(Value::Float(0.02)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 1.0,
+        hi_open: false,
+        text: "in [0, 1] (0: no rotation)",
+        why: "as eps, for the turns of rods",
+        help: "Rotation factor epsilon_r (eq. 11), in [0, 1] (0: no rotation).",
+    },
+    /// Contraction parameter `N_τ`.
+    NTau n_tau: f64 [] Spec {
+        name: "n_tau",
+        flag: Some("n-tau"),
+        integer: false,
+        default: Default::Is(Value::Float(1e4)),
+        lo: 100.0,
+        lo_open: false,
+        hi: 1e9,
+        hi_open: false,
+        text: "in [100, 1e9]",
+        why: "the first contraction step is 1/(2 n_tau): below 100 the first steps jump past \
+              any jammed state and the run ends in a few iterations with a shrunk random \
+              start (N 1000 spheres: phi 0.0125 at n_tau 1 in 2 iterations, 0.17 at 10, \
+              0.31 at 30); 1e9 is beyond any run's iteration budget",
+        help: "Contraction parameter N_tau, in [100, 1e9]: the first step is 1/(2 N_tau); \
+               larger is slower and denser.",
+    },
+    /// Nominal initial density `η_0`.
+    Eta0 eta0: f64 [] Spec {
+        name: "eta0",
+        flag: Some("eta0"),
+        integer: false,
+        default: Default::Auto("0.8, or 95 % of eq. (17)'s bound where that is lower"),
+        lo: 0.0,
+        lo_open: true,
+        hi: 1.0,
+        hi_open: false,
+        text: "in (0, 1], dense enough that the start overlaps (see docs/PARAMETERS.md)",
+        why: "a nominal density; the contraction rule needs an overlapped start",
+        help: "Nominal (initial) density eta_0, in (0, 1], dense enough that the start \
+               overlaps (see docs/PARAMETERS.md): at least the density a random packing of \
+               the scene reaches (0.625 for spheres). Default 0.8, or lower where eq. (17) \
+               needs it. A run whose contraction ends above 0.92 eta_0 has packed nothing \
+               and exits with code 2.",
+    },
+    /// Iteration limit.
+    MaxIter max_iter: u64 [] Spec {
+        name: "max_iter",
+        flag: Some("max-iter"),
+        integer: true,
+        default: Default::Auto("64 n_tau + 10000"),
+        lo: 1.0,
+        lo_open: false,
+        hi: 1e15,
+        hi_open: false,
+        text: "an integer in [1, 1e15] (default 64 n_tau + 10000)",
+        why: "a run needs one iteration; the default for the largest n_tau is below 1e15",
+        help: "Iteration limit, an integer in [1, 1e15] (default 64 n_tau + 10000); a run \
+               that reaches it has not converged.",
+    },
+    /// Growth phase: first growth factor `g_0` (0: off).
+    GrowthG0 growth_g0: f64 [] Spec {
+        name: "growth_g0",
+        flag: Some("growth-g0"),
+        integer: false,
+        default: Default::Is(Value::Float(0.0)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 1.0,
+        hi_open: false,
+        text: "in [0, 1] (0: no growth phase)",
+        why: "a relative growth of the particles; more than doubling them overlaps \
+              everything",
+        help: "Growth phase for rods: first growth factor g_0, in [0, 1] (0: no growth \
+               phase).",
+    },
+    /// Growth phase: iterations per attempt `K`.
+    GrowthIter growth_iter: u64 [] Spec {
+        name: "growth_iter",
+        flag: Some("growth-iter"),
+        integer: true,
+        default: Default::Is(Value::Int(200)),
+        lo: 1.0,
+        lo_open: false,
+        hi: 1e6,
+        hi_open: false,
+        text: "an integer in [1, 1000000]",
+        why: "one growth attempt needs an iteration; an attempt longer than 1e6 \
+              iterations is a second contraction",
+        help: "Growth phase: iterations allowed to one growth attempt, an integer in [1, \
+               1000000].",
+    },
+    /// Growth phase: stop below this factor.
+    GrowthTol growth_tol: f64 [] Spec {
+        name: "growth_tol",
+        flag: Some("growth-tol"),
+        integer: false,
+        default: Default::Is(Value::Float(1e-4)),
+        lo: 0.0,
+        lo_open: true,
+        hi: 1.0,
+        hi_open: false,
+        text: "in (0, 1]",
+        why: "the growth factor halves until below it: 0 would never stop",
+        help: "Growth phase: stop when the growth factor falls below this, in (0, 1].",
+    },
+    /// A history point `(iteration, η_nom, η_act)` every this many iterations (fixed by
+    /// the caller, not a flag or a sweep key).
+    HistoryStride history_stride: u64 [] Spec {
+        name: "history_stride",
+        flag: None,
+        integer: true,
+        default: Default::Is(Value::Int(50)),
+        lo: 1.0,
+        lo_open: false,
+        hi: 1e15,
+        hi_open: false,
+        text: "an integer >= 1",
+        why: "a history point every so many iterations",
+        help: "A history point every this many iterations, an integer >= 1.",
+    },
+    /// Seed of the initial configuration.
+    Seed seed: u64 [] Spec {
+        name: "seed",
+        flag: Some("seed"),
+        integer: true,
+        default: Default::Is(Value::Int(1)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 9_223_372_036_854_775_807.0,
+        hi_open: false,
+        text: "an integer in [0, 9223372036854775807]",
+        why: "sweep files hold 64-bit signed integers, so a seed of `pack` can always be \
+              given in a sweep file",
+        help: "Seed of the initial configuration, an integer in [0, 9223372036854775807] \
+               (same seed, same packing, bit for bit).",
+    },
+}
+
+const fn count_settable() -> usize {
+    let mut i = 0;
+    let mut k = 0;
+    while i < SPECS.len() {
+        if SPECS[i].flag.is_some() {
+            k += 1;
+        }
+        i += 1;
+    }
+    k
+}
+
+const fn settable() -> [Param; count_settable()] {
+    let mut out = [Param::N; count_settable()];
+    let mut i = 0;
+    let mut k = 0;
+    while i < SPECS.len() {
+        if SPECS[i].flag.is_some() {
+            out[k] = Param::ALL[i];
+            k += 1;
+        }
+        i += 1;
+    }
+    out
+}
+
+impl Param {
+    /// The parameters a user sets (`pack` flags, sweep keys, database and export
+    /// columns), in canonical order: every one with a flag.
+    pub const SETTABLE: [Param; count_settable()] = settable();
+
+    /// The parameter's row of [`SPECS`].
+    pub fn spec(self) -> &'static Spec {
+        &SPECS[self as usize]
+    }
+
+    /// The parameter's name in sweep files, the database and error messages.
+    pub fn name(self) -> &'static str {
+        self.spec().name
+    }
+
+    /// The settable parameter of a name (`"gamma1"`, `"n_tau"`, ...).
+    pub fn from_name(name: &str) -> Option<Param> {
+        Param::SETTABLE.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Whether the parameter takes only integers.
+    pub fn is_integer(self) -> bool {
+        self.spec().integer
+    }
+
+    /// Whether a sweep may leave the value to the kernel with `"auto"`.
+    pub fn takes_auto(self) -> bool {
+        self.spec().takes_auto()
+    }
+
+    /// The default as a number (`None` for "auto" and absent defaults).
+    pub fn default_number(self) -> Option<f64> {
+        match self.spec().default {
+            Default::Is(v) => v.number(),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Param {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
