@@ -1,10 +1,10 @@
-//! Fuzz target: the sweep-file parser (`fbpack_scheduler::sweep::Study::parse`) and grid
+//! Fuzz target: the sweep-file parser (`fbpack_scheduler::study::sweep::Study::parse`) and grid
 //! expansion. Any text must give a study or an error with a message naming the file,
 //! never a panic; a study that parses expands (when small) to jobs whose kernel
 //! parameters validate and are finite, or to an error.
 #![no_main]
 
-use fbpack_scheduler::sweep::Study;
+use fbpack_scheduler::study::sweep::Study;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

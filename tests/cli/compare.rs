@@ -161,7 +161,7 @@ fn compare_refuses_a_missing_empty_or_unfilled_database_naming_it() {
     let dir = tmp.path();
     std::fs::write(dir.join("empty.sqlite"), b"").unwrap();
     // an fbpack database with its schema but no finished job
-    fbpack_scheduler::Store::open(&dir.join("fresh.sqlite")).unwrap();
+    fbpack_scheduler::storage::store::Store::open(&dir.join("fresh.sqlite")).unwrap();
     for (file, why) in [
         ("missing.sqlite", "no such database"),
         ("empty.sqlite", "not an fbpack database"),

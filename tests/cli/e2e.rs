@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use fbpack_scheduler::query::Selection;
-use fbpack_scheduler::store::ResultRow;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::storage::store::ResultRow;
+use fbpack_scheduler::storage::store::Store;
 
 use crate::support::*;
 
@@ -24,7 +24,7 @@ fn fixtures(kind: &str) -> Vec<PathBuf> {
 
 /// The bytes of a database and its WAL companions (absent ones as None).
 fn db_bytes(db: &Path) -> Vec<Option<Vec<u8>>> {
-    fbpack_scheduler::store::database_files(db)
+    fbpack_scheduler::storage::store::database_files(db)
         .iter()
         .map(|p| std::fs::read(p).ok())
         .collect()

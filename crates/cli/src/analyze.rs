@@ -11,8 +11,8 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use fbpack_analysis::{Options, Report};
 use fbpack_kernel::{Packing, Particle};
-use fbpack_scheduler::query::Selection;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::storage::store::Store;
 use serde_json::Value;
 
 /// Output format of `fbpack analyze`.
@@ -188,7 +188,7 @@ fn fill(a: &AnalyzeArgs) -> Result<ExitCode> {
     let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
     for (k, id) in ids.iter().enumerate() {
         let packing = store.packing(id)?;
-        let stored = fbpack_scheduler::analysis::analyse(&packing);
+        let stored = fbpack_scheduler::storage::analyses::analyse(&packing);
         store.put_analysis(id, &stored)?;
         analysis_cpu += stored.cpu_seconds;
         packing_cpu += job_cpu.get(id).copied().unwrap_or(0.0);

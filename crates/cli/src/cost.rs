@@ -2,7 +2,7 @@
 //! and the other physics parameters), φ ± standard error, the bias against the family's
 //! reference setting, the error of one packing, CPU seconds per packing and whether the
 //! setting is on the front; with targets, the cheapest (N, N_τ, replicas) that meets
-//! them. The definitions live in `fbpack_scheduler::cost`.
+//! them. The definitions live in `fbpack_scheduler::stats::accuracy`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -10,9 +10,10 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbpack_scheduler::cost::{self, CostReport, Family, Targets};
-use fbpack_scheduler::query::query;
-use fbpack_scheduler::{Param, Store};
+use fbpack_scheduler::stats::accuracy::{self, CostReport, Family, Targets};
+use fbpack_scheduler::stats::query::query;
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::sweep::Param;
 
 use crate::study::resolve_study;
 use crate::table::Columns;
@@ -57,7 +58,7 @@ pub struct CostArgs {
 pub fn report(store: &Store, study: &str, conditions: &[String]) -> Result<CostReport> {
     let sel = crate::query::selection(&Some(study.to_string()), conditions)?;
     let table = query(store, &sel, Some(&BY))?;
-    cost::assess(&table).with_context(|| format!("costing study `{study}`"))
+    accuracy::assess(&table).with_context(|| format!("costing study `{study}`"))
 }
 
 /// Runs `fbpack cost`.
@@ -149,7 +150,7 @@ pub fn render(rep: &CostReport, targets: Option<Targets>) -> String {
         }
         s.push_str(&t.right_aligned());
         if let Some(t) = targets {
-            match cost::recommend(f, t) {
+            match accuracy::recommend(f, t) {
                 Some(r) => {
                     let per = f.settings[r.setting].cpu_seconds;
                     let _ = writeln!(

@@ -7,8 +7,8 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbpack_scheduler::store::ResultRow;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::storage::store::ResultRow;
+use fbpack_scheduler::storage::store::Store;
 
 use crate::pack::{packing_json, write_atomic};
 use crate::query::Format;
@@ -62,7 +62,10 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         }
         Format::Json => {
             let with = |r: &ResultRow| {
-                crate::contacts::export_json(fbpack_scheduler::json::result(r), an.get(&r.id))
+                crate::contacts::export_json(
+                    fbpack_scheduler::stats::json::result(r),
+                    an.get(&r.id),
+                )
             };
             let mut v = serde_json::to_vec_pretty(&rows.iter().map(with).collect::<Vec<_>>())?;
             v.push(b'\n');

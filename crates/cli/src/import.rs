@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Args;
-use fbpack_scheduler::dataset;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::storage::dataset;
+use fbpack_scheduler::storage::store::Store;
 
 /// Flags of `fbpack import`.
 #[derive(Args, Debug)]

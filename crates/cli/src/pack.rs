@@ -115,7 +115,7 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     let p = params(&a);
     fbpack_kernel::domain::check_seed(a.seed).context("invalid parameters")?;
     let scene = p.validate().context("invalid parameters")?;
-    fbpack_scheduler::memory::check_machine(&scene)?;
+    fbpack_scheduler::exec::memory::check_machine(&scene)?;
     if let Some(w) = fbpack_kernel::domain::eps_warning(p.eps) {
         eprintln!("warning: {w}");
     }

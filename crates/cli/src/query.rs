@@ -5,9 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use fbpack_scheduler::analysis::ContactGroup;
-use fbpack_scheduler::query::{self, Filter, QueryTable, Selection, Stats};
-use fbpack_scheduler::{Param, Store};
+use fbpack_scheduler::stats::query::{self, Filter, QueryTable, Selection, Stats};
+use fbpack_scheduler::storage::analyses::ContactGroup;
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::sweep::Param;
 
 use crate::table::Columns;
 
@@ -91,7 +92,7 @@ pub fn run(a: QueryArgs) -> Result<ExitCode> {
     let by = a.by.as_deref().map(parse_by).transpose()?;
     let store = Store::open_existing(&a.db)?;
     let table = query::query(&store, &sel, by.as_deref())?;
-    let contacts = fbpack_scheduler::analysis::query_contacts(&store, &sel, &table.by)?;
+    let contacts = fbpack_scheduler::storage::analyses::query_contacts(&store, &sel, &table.by)?;
     let gaps = crate::contacts::table_gaps(&a.gaps)?;
     print!(
         "{}",
@@ -137,7 +138,7 @@ pub fn render_query(
             cols.csv()
         }
         Format::Json => {
-            let mut rows = fbpack_scheduler::json::table_rows(t);
+            let mut rows = fbpack_scheduler::stats::json::table_rows(t);
             crate::contacts::json_rows(&mut rows, t, contacts);
             let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
             s.push('\n');

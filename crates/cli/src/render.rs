@@ -60,7 +60,7 @@ impl PackingDoc {
     /// The final packing of a finished job (`prefix`: its id or a unique prefix of it),
     /// from the results database `db`, through the same JSON as `fbpack export --job`.
     pub fn from_job(db: &Path, prefix: &str) -> Result<PackingDoc> {
-        let store = fbpack_scheduler::Store::open_existing(db)?;
+        let store = fbpack_scheduler::storage::store::Store::open_existing(db)?;
         let id = store.find_job(prefix)?;
         let packing = store.packing(&id)?;
         let bytes = crate::pack::packing_json(&packing)?;

@@ -7,12 +7,13 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbpack_scheduler::estimate;
-use fbpack_scheduler::job::JobSpec;
-use fbpack_scheduler::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::query::{self as q, Selection};
-use fbpack_scheduler::store::JobStatus;
-use fbpack_scheduler::{Store, Study};
+use fbpack_scheduler::exec::pool::{self, Event, PoolOptions};
+use fbpack_scheduler::stats::forecast;
+use fbpack_scheduler::stats::query::{self as q, Selection};
+use fbpack_scheduler::storage::store::JobStatus;
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::job::JobSpec;
+use fbpack_scheduler::study::sweep::Study;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Flags of `fbpack run`.
@@ -87,7 +88,8 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let study = Study::load(&a.sweep)?;
     let jobs = study.expand()?;
     // every job must fit this machine before anything is stored
-    fbpack_scheduler::memory::check_jobs(&jobs).with_context(|| a.sweep.display().to_string())?;
+    fbpack_scheduler::exec::memory::check_jobs(&jobs)
+        .with_context(|| a.sweep.display().to_string())?;
     let fast: Vec<&JobSpec> = jobs
         .iter()
         .filter(|j| j.params.eps > fbpack_kernel::domain::EPS_STEADY_MAX)
@@ -126,7 +128,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     let total = before.total();
     // the bar advances by each finished job's estimated CPU time (in ms), so that its ETA
     // weighs the long jobs, which run first, by their length and not as one job each
-    let estimator = estimate::Estimator::load(Some(&store))?;
+    let estimator = forecast::Estimator::load(Some(&store))?;
     let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
     let states = store.job_states(&ids)?;
     let ms = |j: &JobSpec| (estimator.of(&j.params).0 * 1000.0).round() as u64;
@@ -252,7 +254,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn study_status(store: &Store, name: &str) -> Result<fbpack_scheduler::store::StudyStatus> {
+fn study_status(
+    store: &Store,
+    name: &str,
+) -> Result<fbpack_scheduler::storage::store::StudyStatus> {
     store
         .status()?
         .into_iter()
@@ -262,7 +267,7 @@ fn study_status(store: &Store, name: &str) -> Result<fbpack_scheduler::store::St
 
 fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Result<ExitCode> {
     let store = Store::open_read_only(&a.db)?;
-    let plan = estimate::plan(store.as_ref(), jobs)?;
+    let plan = forecast::plan(store.as_ref(), jobs)?;
     println!(
         "{:<12}  {:<8}  {:>10}  parameters",
         "job", "state", "est. cpu s"

@@ -9,8 +9,9 @@ use std::sync::Arc;
 use anyhow::{bail, Result};
 use clap::Args;
 use fbpack_kernel::HistoryPoint;
-use fbpack_scheduler::query::{query, Selection};
-use fbpack_scheduler::{Param, Store};
+use fbpack_scheduler::stats::query::{query, Selection};
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::sweep::Param;
 use fbpack_serve::{Figures, Options};
 
 use fbpack_paper::figures::{Figure, PaperFigure, Point, Series};

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Args;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::storage::store::Store;
 
 use crate::table::Columns;
 

@@ -2,7 +2,7 @@
 //! `Store::choose_study`; this says it on standard error when it fell back).
 
 use anyhow::Result;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::storage::store::Store;
 
 /// The study to read: `asked` if given (it must exist), else `default` if the database
 /// has it, else the database's only study (said on standard error); otherwise an error

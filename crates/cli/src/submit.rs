@@ -10,11 +10,12 @@ use std::time::Duration;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use fbpack_scheduler::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::shard::{self, Submission};
-use fbpack_scheduler::slurm::{self, SbatchOptions, SIGNAL_SECONDS};
-use fbpack_scheduler::submit::{self as plan, Request};
-use fbpack_scheduler::{Store, Study};
+use fbpack_scheduler::exec::pool::{self, Event, PoolOptions};
+use fbpack_scheduler::exec::slurm::{self, SbatchOptions, SIGNAL_SECONDS};
+use fbpack_scheduler::exec::submit::{self as plan, Request};
+use fbpack_scheduler::storage::shard::{self, Submission};
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::sweep::Study;
 
 /// Flags of `fbpack submit`.
 #[derive(Args, Debug)]

@@ -17,10 +17,10 @@ use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 use fbpack_kernel::{Packer, Params};
-use fbpack_scheduler::pool::{self, PoolOptions};
-use fbpack_scheduler::query::{query, Selection};
-use fbpack_scheduler::store::{Finished, Store};
-use fbpack_scheduler::{Param, Study};
+use fbpack_scheduler::exec::pool::{self, PoolOptions};
+use fbpack_scheduler::stats::query::{query, Selection};
+use fbpack_scheduler::storage::store::{Finished, Store};
+use fbpack_scheduler::study::sweep::{Param, Study};
 
 fn run_study(db: &Path, text: &str, workers: usize) -> (Duration, f64, usize) {
     let t0 = Instant::now();

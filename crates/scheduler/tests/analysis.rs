@@ -5,10 +5,11 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use fbpack_scheduler::analysis::{query_contacts, StoredAnalysis};
-use fbpack_scheduler::pool::{self, PoolOptions};
-use fbpack_scheduler::query::Selection;
-use fbpack_scheduler::{Param, Store, Study};
+use fbpack_scheduler::exec::pool::{self, PoolOptions};
+use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::storage::analyses::{query_contacts, StoredAnalysis};
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::sweep::{Param, Study};
 
 const TINY: &str = r#"
 name = "tiny"
@@ -93,7 +94,7 @@ fn finished_jobs_store_their_analysis_and_query_folds_it() {
         vec![victim.clone()]
     );
     assert_eq!(store.jobs_to_analyse(Some("tiny"), true).unwrap().len(), 6);
-    let a = fbpack_scheduler::analysis::analyse(&store.packing(&victim).unwrap());
+    let a = fbpack_scheduler::storage::analyses::analyse(&store.packing(&victim).unwrap());
     store.put_analysis(&victim, &a).unwrap();
     assert!(store.jobs_to_analyse(None, false).unwrap().is_empty());
     // prefixes: the empty prefix matches every job, a full id one

@@ -2,7 +2,7 @@
 //! file and the key (issue 5: "refused by validation with a message ... in the CLI and
 //! sweep files"). TOML itself can spell `nan`, `inf` and `-inf`.
 
-use fbpack_scheduler::sweep::Study;
+use fbpack_scheduler::study::sweep::Study;
 
 fn refused(text: &str) -> String {
     let full = format!("name = \"bad\"\n{text}");

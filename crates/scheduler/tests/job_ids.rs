@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use fbpack_scheduler::Study;
+use fbpack_scheduler::study::sweep::Study;
 
 fn current() -> BTreeMap<String, Vec<String>> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps");

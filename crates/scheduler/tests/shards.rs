@@ -7,11 +7,13 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use fbpack_scheduler::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::query::Selection;
-use fbpack_scheduler::shard::{self, merge_shard, Submission};
-use fbpack_scheduler::store::JobStatus;
-use fbpack_scheduler::{JobSpec, Store, Study};
+use fbpack_scheduler::exec::pool::{self, Event, PoolOptions};
+use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::storage::shard::{self, merge_shard, Submission};
+use fbpack_scheduler::storage::store::JobStatus;
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::job::JobSpec;
+use fbpack_scheduler::study::sweep::Study;
 
 const TINY: &str = r#"
 name = "tiny"

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fbpack_scheduler::Study;
+use fbpack_scheduler::study::sweep::Study;
 
 fn fixtures(kind: &str) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))

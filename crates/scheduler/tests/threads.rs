@@ -5,10 +5,11 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-use fbpack_scheduler::pool::{self, PoolOptions};
-use fbpack_scheduler::query::Selection;
-use fbpack_scheduler::store::ResultRow;
-use fbpack_scheduler::{Store, Study};
+use fbpack_scheduler::exec::pool::{self, PoolOptions};
+use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::storage::store::ResultRow;
+use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::study::sweep::Study;
 
 // Two mixtures (spheres with rods, and two kinds of rods); N = 300 splits into several chunks of
 // the packer's neighbour list, so three threads really share the work.

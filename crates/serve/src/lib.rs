@@ -43,10 +43,10 @@ use axum::routing::get;
 use axum::Router;
 use base64::Engine as _;
 use fbpack_kernel::HistoryPoint;
-use fbpack_scheduler::query::{query, QueryTable, Selection};
-use fbpack_scheduler::store::{JobStatus, StudyStatus};
-use fbpack_scheduler::watch::{self, Estimate, JobSummary};
-use fbpack_scheduler::{Store, StoreError};
+use fbpack_scheduler::stats::query::{query, QueryTable, Selection};
+use fbpack_scheduler::storage::store::{JobStatus, StudyStatus};
+use fbpack_scheduler::storage::store::{Store, StoreError};
+use fbpack_scheduler::storage::watch::{self, Estimate, JobSummary};
 use serde_json::{json, Value};
 use sha2::{Digest, Sha256};
 
@@ -657,11 +657,11 @@ async fn job_history(
 // --- the JSON API ----------------------------------------------------------------------
 
 /// A query table as `fbpack query --format json` lays it out: the grouping parameters
-/// and one object per row ([`fbpack_scheduler::json::table_rows`]).
+/// and one object per row ([`fbpack_scheduler::stats::json::table_rows`]).
 fn table_json(t: &QueryTable) -> Value {
     json!({
         "by": t.by.iter().map(|p| p.name()).collect::<Vec<_>>(),
-        "rows": fbpack_scheduler::json::table_rows(t),
+        "rows": fbpack_scheduler::stats::json::table_rows(t),
     })
 }
 
@@ -799,7 +799,7 @@ async fn api_job(
     let res = app
         .with_store(move |app, store| {
             let (_, d) = app.job(store, q.as_deref(), &[], &prefix)?;
-            let result = d.result.as_ref().map(fbpack_scheduler::json::result);
+            let result = d.result.as_ref().map(fbpack_scheduler::stats::json::result);
             let mut v = job_json(&d.summary);
             v["canonical"] = json!(d.canonical);
             v["studies"] = json!(d.studies);

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbpack_paper::claims;
-use fbpack_scheduler::Store;
+use fbpack_scheduler::storage::store::Store;
 
 pub use render::{render, Style};
 

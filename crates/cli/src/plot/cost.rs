@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 
 use anyhow::{bail, Result};
 use fbpack_paper::figures::{Figure, Point, Reference, Series};
-use fbpack_scheduler::cost::CostReport;
+use fbpack_scheduler::stats::accuracy::CostReport;
 
 /// Shortest decimal text of a parameter value.
 fn num(v: f64) -> String {
@@ -12,7 +12,7 @@ fn num(v: f64) -> String {
 }
 
 /// What accuracy costs: the error of one packing's φ (√(bias² + sd²), see
-/// `fbpack_scheduler::cost`) on a log₁₀ ordinate against its CPU seconds (meant for a
+/// `fbpack_scheduler::stats::accuracy`) on a log₁₀ ordinate against its CPU seconds (meant for a
 /// logarithmic abscissa), one series per family and N (its points are the N_τ values),
 /// and per family a black line through the front. Families are labelled by the
 /// parameters that tell them apart. The error bars carry the bias's standard error into

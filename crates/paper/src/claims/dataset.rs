@@ -3,8 +3,8 @@
 
 use std::fmt;
 
-use fbpack_scheduler::query::{GroupRow, QueryTable};
-use fbpack_scheduler::Param;
+use fbpack_scheduler::stats::query::{GroupRow, QueryTable};
+use fbpack_scheduler::study::sweep::Param;
 
 use super::measured::Measured;
 use super::spec::Quantity;

@@ -3,8 +3,8 @@
 //! has none of them), one setting per point. This is the only part of the engine that
 //! reads the database; [`super::assess`] is a pure function of what it returns.
 
-use fbpack_scheduler::query::{query, Filter, QueryTable, Selection};
-use fbpack_scheduler::store::{Store, StoreError};
+use fbpack_scheduler::stats::query::{query, Filter, QueryTable, Selection};
+use fbpack_scheduler::storage::store::{Store, StoreError};
 use thiserror::Error;
 
 use super::assess::{assess, Report};

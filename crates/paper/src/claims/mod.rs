@@ -7,7 +7,7 @@
 //!
 //! ```no_run
 //! use fbpack_paper::claims::compare;
-//! use fbpack_scheduler::Store;
+//! use fbpack_scheduler::storage::store::Store;
 //! let paper = fbpack_paper::paper("bargiel2008").unwrap();
 //! let store = Store::open_read_only("fbpack.sqlite".as_ref()).unwrap().unwrap();
 //! for row in compare(&store, &paper).unwrap().rows {

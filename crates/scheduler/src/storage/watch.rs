@@ -8,9 +8,11 @@
 use rusqlite::types::Value as SqlValue;
 use rusqlite::OptionalExtension;
 
-use crate::estimate::Estimator;
-use crate::job::JobParams;
-use crate::store::{decode_params, now, JobStatus, ResultRow, Store, StoreError, RESULT_COLUMNS};
+use crate::stats::forecast::Estimator;
+use crate::storage::store::{
+    decode_params, now, JobStatus, ResultRow, Store, StoreError, RESULT_COLUMNS,
+};
+use crate::study::job::JobParams;
 
 /// One job of a study, as the database holds it now.
 #[derive(Clone, Debug, PartialEq)]
@@ -188,7 +190,7 @@ pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
 }
 
 /// The CPU seconds still to run, by the rule of `fbpack run --dry-run`
-/// ([`crate::estimate::Estimator`]).
+/// ([`crate::stats::forecast::Estimator`]).
 #[derive(Clone, Debug)]
 pub struct Estimate(Estimator);
 

@@ -1,7 +1,7 @@
 //! Slurm: the sbatch scripts of a submission, `sbatch` and `squeue`.
 //!
 //! A submission is one job array (task `I` runs `fbpack worker --shard I/M` on its own
-//! shard, see [`crate::shard`]) and one merge job that depends on it
+//! shard, see [`crate::storage::shard`]) and one merge job that depends on it
 //! (`--dependency=afterany`: it also runs after a task died or hit its time limit, so the
 //! checkpoints of every task reach the main database; merging is idempotent, so running
 //! it after a failed task does no harm). Tasks get `--signal=B:USR1@SECS`: Slurm sends

@@ -19,8 +19,8 @@ use std::time::{Duration, Instant};
 use crossbeam_channel::{unbounded, Receiver, RecvTimeoutError, Sender};
 use fbpack_kernel::{Packer, Packing, RunState, Snapshot};
 
-use crate::job::JobSpec;
-use crate::store::{host_name, Checkpoint, Claim, Finished, Store, StoreError};
+use crate::storage::store::{host_name, Checkpoint, Claim, Finished, Store, StoreError};
+use crate::study::job::JobSpec;
 
 /// How long one chunk of kernel steps should take (the worker adapts the chunk size).
 pub const CHUNK_TARGET: Duration = Duration::from_millis(100);
@@ -149,7 +149,7 @@ enum Msg {
         packing: Box<Packing>,
         cpu: f64,
         wall: f64,
-        analysis: Option<Box<crate::analysis::StoredAnalysis>>,
+        analysis: Option<Box<crate::storage::analyses::StoredAnalysis>>,
     },
     Failed {
         id: String,
@@ -531,7 +531,7 @@ fn run_job(
         Ok(s) => s,
         Err(e) => return fail(format!("invalid parameters: {e}")),
     };
-    if let Err(e) = crate::memory::check_machine(&scene) {
+    if let Err(e) = crate::exec::memory::check_machine(&scene) {
         return fail(e.to_string());
     }
     let resumed = claim.checkpoint.as_ref().and_then(|cp| {
@@ -654,7 +654,7 @@ fn run_job(
     let (cpu, wall) = (cpu(), wall());
     // a failure of the analysis never costs the packing: `fbpack analyze --db` retries it
     let analysis = std::panic::catch_unwind(AssertUnwindSafe(|| {
-        Box::new(crate::analysis::analyse(&packing))
+        Box::new(crate::storage::analyses::analyse(&packing))
     }))
     .ok();
     Msg::Finished {

@@ -20,7 +20,7 @@
 
 use rusqlite::{Connection, Transaction, TransactionBehavior};
 
-use crate::job::JobParams;
+use crate::study::job::JobParams;
 
 mod calibration;
 mod error;

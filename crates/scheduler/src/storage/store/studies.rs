@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use rusqlite::{params, Connection, OptionalExtension};
 
 use super::{now, Ctx, JobStatus, Store, StoreError};
-use crate::job::JobSpec;
-use crate::sweep::{Param, Study};
+use crate::study::job::JobSpec;
+use crate::study::sweep::{Param, Study};
 
 /// Inserts a job as pending unless the database knows it (a known job keeps its state
 /// and results).

@@ -22,10 +22,10 @@ use rusqlite::{params, OptionalExtension, TransactionBehavior};
 use serde::Deserialize;
 use thiserror::Error;
 
-use crate::analysis::{write_analysis, StoredAnalysis, StoredContacts};
-use crate::job::{JobParams, JobSpec, CANONICAL_FORMAT};
-use crate::store::{insert_job, now, write_history, Store, StoreError};
-use crate::sweep::Study;
+use crate::storage::analyses::{write_analysis, StoredAnalysis, StoredContacts};
+use crate::storage::store::{insert_job, now, write_history, Store, StoreError};
+use crate::study::job::{JobParams, JobSpec, CANONICAL_FORMAT};
+use crate::study::sweep::Study;
 
 /// The file of finished jobs in a dataset directory.
 pub const JOBS_FILE: &str = "jobs.jsonl";

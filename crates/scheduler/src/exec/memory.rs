@@ -65,7 +65,7 @@ pub fn check_machine(scene: &Scene) -> Result<(), MemoryError> {
 #[error("job {} ({}): {why}", job.short_id(), job.describe())]
 pub struct JobTooLarge {
     /// The job.
-    pub job: Box<crate::job::JobSpec>,
+    pub job: Box<crate::study::job::JobSpec>,
     /// Why.
     pub why: MemoryError,
 }
@@ -73,7 +73,7 @@ pub struct JobTooLarge {
 /// [`check_machine`] for every job of a study whose parameters make a valid scene (an
 /// invalid one is refused elsewhere, with its parameter named): the first that would not
 /// fit is refused, before anything is stored.
-pub fn check_jobs(jobs: &[crate::job::JobSpec]) -> Result<(), JobTooLarge> {
+pub fn check_jobs(jobs: &[crate::study::job::JobSpec]) -> Result<(), JobTooLarge> {
     for j in jobs {
         if let Ok(scene) = j.params.to_kernel().validate() {
             check_machine(&scene).map_err(|why| JobTooLarge {

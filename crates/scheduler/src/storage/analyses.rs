@@ -6,7 +6,7 @@
 //! ([`Store::put_analysis`]); `fbpack analyze --db` fills in the jobs that finished
 //! before, or under an older [`fbpack_analysis::ANALYSIS_VERSION`]
 //! ([`Store::jobs_to_analyse`]). [`query_contacts`] folds the seeds of each grid point
-//! like [`crate::query::query`] folds φ.
+//! like [`crate::stats::query::query`] folds φ.
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -14,9 +14,9 @@ use fbpack_analysis::{Summary, ANALYSIS_VERSION};
 use fbpack_kernel::Packing;
 use rusqlite::{params, OptionalExtension, TransactionBehavior};
 
-use crate::query::{Selection, Stats};
-use crate::store::{now, Store, StoreError};
-use crate::sweep::Param;
+use crate::stats::query::{Selection, Stats};
+use crate::storage::store::{now, Store, StoreError};
+use crate::study::sweep::Param;
 
 /// The contacts of one job at one gap tolerance, as stored.
 #[derive(Clone, Debug, PartialEq)]
@@ -267,7 +267,7 @@ impl Store {
 /// The stored contacts of one grid point, seeds folded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactGroup {
-    /// The values of the grouping parameters, as in [`crate::query::GroupRow::key`].
+    /// The values of the grouping parameters, as in [`crate::stats::query::GroupRow::key`].
     pub key: Vec<Option<f64>>,
     /// Analysed jobs folded.
     pub count: u64,
@@ -291,7 +291,7 @@ impl ContactGroup {
 }
 
 /// Folds the stored analyses of the selected finished jobs per distinct value of `by`
-/// (rows in the order of [`crate::query::query`]'s, only the points with analyses).
+/// (rows in the order of [`crate::stats::query::query`]'s, only the points with analyses).
 pub fn query_contacts(
     store: &Store,
     sel: &Selection,

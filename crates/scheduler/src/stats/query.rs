@@ -2,8 +2,9 @@
 //! standard error of φ and S, mean iterations and CPU seconds.
 //!
 //! ```no_run
-//! use fbpack_scheduler::query::{query, Selection};
-//! use fbpack_scheduler::{store::Store, Param};
+//! use fbpack_scheduler::stats::query::{query, Selection};
+//! use fbpack_scheduler::storage::store::Store;
+//! use fbpack_scheduler::study::sweep::Param;
 //! let store = Store::open_existing("fbpack.sqlite".as_ref()).unwrap();
 //! let sel = Selection { study: Some("fig3".into()), filters: vec!["eps_r=0.02".parse().unwrap()] };
 //! let table = query(&store, &sel, Some(&[Param::Gamma1])).unwrap();
@@ -20,9 +21,9 @@ use std::str::FromStr;
 use rusqlite::types::Value as SqlValue;
 use thiserror::Error;
 
-use crate::job::JobParams;
-use crate::store::{ResultRow, Store, StoreError, JOB_COLUMNS, RESULT_COLUMNS};
-use crate::sweep::Param;
+use crate::storage::store::{ResultRow, Store, StoreError, JOB_COLUMNS, RESULT_COLUMNS};
+use crate::study::job::JobParams;
+use crate::study::sweep::Param;
 
 /// A comparison operator of a filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

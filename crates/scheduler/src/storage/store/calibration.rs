@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use super::{Ctx, Store, StoreError};
-use crate::job::{setting_key, JobParams};
+use crate::study::job::{setting_key, JobParams};
 
 impl Store {
     /// CPU seconds per unit of [`JobParams::cost`] over the finished jobs, if any.

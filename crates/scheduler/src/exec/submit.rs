@@ -13,11 +13,11 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use crate::job::JobSpec;
-use crate::shard::{self, MergeReport, ShardError, Submission};
-use crate::slurm::{self, QueuedTask, SbatchOptions, SlurmError};
-use crate::store::{now, JobStatus, Store, StoreError};
-use crate::sweep::Study;
+use crate::exec::slurm::{self, QueuedTask, SbatchOptions, SlurmError};
+use crate::storage::shard::{self, MergeReport, ShardError, Submission};
+use crate::storage::store::{now, JobStatus, Store, StoreError};
+use crate::study::job::JobSpec;
+use crate::study::sweep::Study;
 
 /// Why a submission could not be planned, written, submitted or merged.
 #[derive(Debug, Error)]
@@ -135,7 +135,7 @@ pub fn held_jobs(live: &[Live]) -> HashSet<String> {
 }
 
 /// Readies the main database for a submission: the study and its jobs are stored,
-/// claims of runners silent for [`crate::pool::STALE_AFTER`] are released, and the
+/// claims of runners silent for [`crate::exec::pool::STALE_AFTER`] are released, and the
 /// finished work of earlier submissions under `root` is merged first (idempotent).
 /// Returns how many submission directories were merged.
 pub fn prepare(
@@ -145,7 +145,7 @@ pub fn prepare(
     root: &Path,
 ) -> Result<usize, SubmitError> {
     store.sync_study(study, jobs)?;
-    store.reclaim_stale(None, crate::pool::STALE_AFTER.as_secs_f64())?;
+    store.reclaim_stale(None, crate::exec::pool::STALE_AFTER.as_secs_f64())?;
     Ok(merge_all(store, root, &[])?.1.len())
 }
 

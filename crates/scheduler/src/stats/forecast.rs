@@ -8,8 +8,8 @@
 
 use std::collections::HashMap;
 
-use crate::job::{setting_key, JobParams, JobSpec, COST_SECONDS_PER_UNIT};
-use crate::store::{JobStatus, Store, StoreError};
+use crate::storage::store::{JobStatus, Store, StoreError};
+use crate::study::job::{setting_key, JobParams, JobSpec, COST_SECONDS_PER_UNIT};
 
 /// Estimates the CPU seconds of jobs.
 #[derive(Clone, Debug)]

@@ -16,15 +16,15 @@ use super::{Ctx, Store, StoreError};
 pub const MIGRATIONS: &[(&str, &str)] = &[
     (
         "0001_init",
-        include_str!("../../../../migrations/0001_init.sql"),
+        include_str!("../../../../../migrations/0001_init.sql"),
     ),
     (
         "0002_analysis",
-        include_str!("../../../../migrations/0002_analysis.sql"),
+        include_str!("../../../../../migrations/0002_analysis.sql"),
     ),
     (
         "0003_provenance",
-        include_str!("../../../../migrations/0003_provenance.sql"),
+        include_str!("../../../../../migrations/0003_provenance.sql"),
     ),
 ];
 

@@ -4,8 +4,8 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::query::{QueryTable, Stats};
-use crate::store::ResultRow;
+use crate::stats::query::{QueryTable, Stats};
+use crate::storage::store::ResultRow;
 
 /// `{"mean", "std", "sem", "count"}`, or `null`.
 pub fn stats(st: Option<&Stats>) -> Value {

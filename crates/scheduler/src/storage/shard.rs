@@ -6,7 +6,7 @@
 //! [`create_shards`] writes, on the submitting host, one shard file per task — made with
 //! the same migrations as any database ([`Store::open`]), holding the study, the task's
 //! jobs (pending) and their latest checkpoints copied from the main database. Each task
-//! then runs the ordinary worker pool ([`crate::pool::run`]) on its own shard and never
+//! then runs the ordinary worker pool ([`crate::exec::pool::run`]) on its own shard and never
 //! opens the main database. [`merge_shard`] folds a shard back, in one transaction:
 //!
 //! - a finished job's result, packing and history are inserted if the main database has
@@ -25,12 +25,12 @@ use std::path::{Path, PathBuf};
 use rusqlite::{params, OptionalExtension, Transaction, TransactionBehavior};
 use serde::{Deserialize, Serialize};
 
-use crate::job::JobSpec;
-use crate::store::{
+use crate::storage::store::{
     read_history, sqlite_error, write_checkpoint, write_history, Checkpoint, JobStatus, Store,
     StoreError,
 };
-use crate::sweep::Study;
+use crate::study::job::JobSpec;
+use crate::study::sweep::Study;
 
 /// The file of one submission that describes it (in its directory, beside the shards).
 pub const SUBMISSION_FILE: &str = "submission.json";

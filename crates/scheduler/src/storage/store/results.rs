@@ -5,7 +5,7 @@ use fbpack_kernel::{HistoryPoint, Packing};
 use rusqlite::{params, Connection, OptionalExtension};
 
 use super::{Ctx, Store, StoreError};
-use crate::job::JobParams;
+use crate::study::job::JobParams;
 
 /// One finished job, for export.
 #[derive(Clone, Debug, PartialEq)]

@@ -2,7 +2,7 @@
 //! job by an id prefix.
 
 use super::{decode_params, now, Ctx, JobStatus, Store, StoreError, JOB_COLUMNS};
-use crate::job::JobParams;
+use crate::study::job::JobParams;
 
 /// Job counts of one study.
 #[derive(Clone, Debug, Default, PartialEq)]

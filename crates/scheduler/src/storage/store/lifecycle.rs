@@ -5,7 +5,7 @@ use fbpack_kernel::Packing;
 use rusqlite::{params, Connection, OptionalExtension, Transaction};
 
 use super::{decode_params, now, write_history, Ctx, Store, StoreError, JOB_COLUMNS};
-use crate::job::JobSpec;
+use crate::study::job::JobSpec;
 
 /// The git commit (short hash) of this build, written beside every result it computes
 /// (`unknown` for a build outside a git checkout).

@@ -7,8 +7,8 @@ use rusqlite::{params, Connection};
 
 use super::host::pid_alive;
 use super::*;
-use crate::job::{setting_key, JobSpec};
-use crate::sweep::Study;
+use crate::study::job::{setting_key, JobSpec};
+use crate::study::sweep::Study;
 
 fn tmp() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();

@@ -14,8 +14,8 @@ use std::collections::{BTreeMap, HashSet};
 use fbpack_kernel::scene::defaults;
 use fbpack_kernel::{ParamError, Settings};
 
-use crate::job::{JobParams, JobSpec, CANONICAL_FORMAT, HISTORY_STRIDE};
-use crate::sweep::{Param, Study, SweepError, Value};
+use crate::study::job::{JobParams, JobSpec, CANONICAL_FORMAT, HISTORY_STRIDE};
+use crate::study::sweep::{Param, Study, SweepError, Value};
 
 /// The smallest N `n = "auto"` gives.
 pub const AUTO_N_MIN: u64 = 2000;

@@ -1,0 +1,10 @@
+//! Storage: the SQLite store ([`store`]), the analyses it stores beside results
+//! ([`analyses`]), the shipped results dataset and its import ([`dataset`]), one shard
+//! file per cluster task and their merge ([`shard`]), and read-only views for a live page
+//! ([`watch`]).
+
+pub mod analyses;
+pub mod dataset;
+pub mod shard;
+pub mod store;
+pub mod watch;
