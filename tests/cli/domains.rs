@@ -6,7 +6,8 @@
 
 use std::path::Path;
 
-use fbpack_kernel::domain::{domain, Domain, Knob, DOMAINS};
+use fbpack_kernel::param::value::Default;
+use fbpack_kernel::param::{Param, Spec, Value, SPECS};
 
 use crate::support::*;
 
@@ -17,25 +18,25 @@ fn code_and_stderr(args: &[&str], dir: &Path) -> (i32, String) {
 }
 
 /// The flags of `pack` and the parameter each sets.
-const FLAGS: [(&str, Knob); 13] = [
-    ("--n", Knob::N),
-    ("--gamma", Knob::Gamma1),
-    ("--gamma2", Knob::Gamma2),
-    ("--x1", Knob::X1),
-    ("--eps", Knob::Eps),
-    ("--eps-r", Knob::EpsR),
-    ("--n-tau", Knob::NTau),
-    ("--eta0", Knob::Eta0),
-    ("--seed", Knob::Seed),
-    ("--max-iter", Knob::MaxIter),
-    ("--growth-g0", Knob::GrowthG0),
-    ("--growth-iter", Knob::GrowthIter),
-    ("--growth-tol", Knob::GrowthTol),
+const FLAGS: [(&str, Param); 13] = [
+    ("--n", Param::N),
+    ("--gamma", Param::Gamma1),
+    ("--gamma2", Param::Gamma2),
+    ("--x1", Param::X1),
+    ("--eps", Param::Eps),
+    ("--eps-r", Param::EpsR),
+    ("--n-tau", Param::NTau),
+    ("--eta0", Param::Eta0),
+    ("--seed", Param::Seed),
+    ("--max-iter", Param::MaxIter),
+    ("--growth-g0", Param::GrowthG0),
+    ("--growth-iter", Param::GrowthIter),
+    ("--growth-tol", Param::GrowthTol),
 ];
 
-fn fmt(d: &Domain, x: f64) -> String {
+fn fmt(d: &Spec, x: f64) -> String {
     // 2⁶³ − 1 and 2⁶³ are the same f64: write the seed's edges exactly
-    if d.knob == Knob::Seed && x >= 9.2e18 {
+    if d.name == "seed" && x >= 9.2e18 {
         return if x > d.hi {
             "9223372036854775808".into()
         } else {
@@ -51,7 +52,7 @@ fn fmt(d: &Domain, x: f64) -> String {
 
 /// The two edges of a row and the values just beyond them (`None` where beyond is not
 /// expressible, such as an integer below 0).
-fn edges(d: &Domain) -> [(f64, Option<f64>); 2] {
+fn edges(d: &Spec) -> [(f64, Option<f64>); 2] {
     let eps_lo = if d.integer {
         1.0
     } else {
@@ -67,7 +68,7 @@ fn edges(d: &Domain) -> [(f64, Option<f64>); 2] {
     let beyond_lo = if d.lo_open { d.lo } else { d.lo - eps_lo };
     let beyond_hi = if d.hi_open {
         d.hi
-    } else if d.knob == Knob::Seed {
+    } else if d.name == "seed" {
         f64::INFINITY // written as 2⁶³ by `fmt`
     } else {
         d.hi + eps_hi
@@ -108,15 +109,15 @@ fn pack_with(flag: &str, value: &str, dir: &Path) -> (i32, String) {
 fn every_pack_flag_is_refused_beyond_its_domain_and_not_at_its_edge() {
     let dir = tempdir();
     for (flag, knob) in FLAGS {
-        let d = domain(knob).unwrap();
-        let name = if knob == Knob::Gamma1 || knob == Knob::Gamma2 {
+        let d = knob.spec();
+        let name = if knob == Param::Gamma1 || knob == Param::Gamma2 {
             "gamma"
         } else {
             knob.name()
         };
         for (inside, beyond) in edges(d) {
             // 5e7 particles would be allocated on a machine with the memory for them
-            if !(knob == Knob::N && inside == d.hi) {
+            if !(knob == Param::N && inside == d.hi) {
                 let (_, err) = pack_with(flag, &fmt(d, inside), dir.path());
                 assert!(
                     !refuses(&err, name) && !err.contains("panicked"),
@@ -132,22 +133,39 @@ fn every_pack_flag_is_refused_beyond_its_domain_and_not_at_its_edge() {
     }
 }
 
+/// `replicas` is a study's key, not a parameter: its domain as the sweep format states it.
+fn replicas_row() -> Spec {
+    Spec {
+        name: "replicas",
+        flag: None,
+        integer: true,
+        default: Default::Is(Value::Int(1)),
+        lo: 1.0,
+        lo_open: false,
+        hi: 100_000.0,
+        hi_open: false,
+        text: "an integer in [1, 100000]",
+        why: "",
+        help: "",
+    }
+}
+
 #[test]
 fn every_sweep_key_is_refused_beyond_its_domain_and_not_at_its_edge() {
     let dir = tempdir();
     let db = dir.path().join("db.sqlite");
-    let keys: Vec<(&str, Knob)> = FLAGS
+    let replicas = replicas_row();
+    let keys: Vec<(&str, &Spec)> = FLAGS
         .iter()
-        .map(|(_, k)| (k.name(), *k))
-        .chain([("replicas", Knob::Replicas)])
+        .map(|(_, k)| (k.name(), k.spec()))
+        .chain([("replicas", &replicas)])
         .collect();
-    for (key, knob) in keys {
-        let d = domain(knob).unwrap();
+    for (key, d) in keys {
         for (inside, beyond) in edges(d) {
             for (x, should_refuse) in [(Some(inside), false), (beyond, true)] {
                 let Some(x) = x else { continue };
                 // an integer beyond i64 cannot be written in TOML at all
-                if d.knob == Knob::Seed && x > d.hi {
+                if d.name == "seed" && x > d.hi {
                     continue;
                 }
                 let mut text = String::from("name = \"edge\"\n");
@@ -189,7 +207,7 @@ fn every_pack_flag_help_states_its_domain_and_the_docs_print_the_table() {
     let help = stdout(&["pack", "--help"], Path::new("."));
     let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
     for (flag, knob) in FLAGS {
-        let d = domain(knob).unwrap();
+        let d = knob.spec();
         // the first words of the domain, e.g. "in [0, 100]" or "an integer in [1, 1000000]"
         let core = d
             .text
@@ -215,8 +233,8 @@ fn every_pack_flag_help_states_its_domain_and_the_docs_print_the_table() {
         );
     }
     let doc = std::fs::read_to_string(repo().join("docs/PARAMETERS.md")).unwrap();
-    for d in DOMAINS {
-        let row = format!("| `{}` | {} |", d.knob.name(), d.text);
+    for d in SPECS.iter().chain([&replicas_row()]) {
+        let row = format!("| `{}` | {} |", d.name, d.text);
         assert!(doc.contains(&row), "docs/PARAMETERS.md lacks the row {row}");
     }
 }

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use fbpack_kernel::param::{Param, Value};
 use fbpack_scheduler::storage::store::ResultRow;
 use fbpack_scheduler::storage::store::Store;
 
@@ -100,22 +101,9 @@ fn emit(out: &Option<PathBuf>, bytes: &[u8]) -> Result<()> {
     }
 }
 
-/// The columns of a finished job in `fbpack export`'s CSV.
-const COLUMNS: [&str; 27] = [
-    "job",
-    "n",
-    "gamma1",
-    "gamma2",
-    "x1",
-    "eps",
-    "eps_r",
-    "n_tau",
-    "eta0",
-    "seed",
-    "max_iter",
-    "growth_g0",
-    "growth_iter",
-    "growth_tol",
+/// The result columns of a finished job in `fbpack export`'s CSV, after its id and one
+/// column per settable parameter (the kernel's table, in its order).
+const RESULT_COLUMNS: [&str; 13] = [
     "phi",
     "nematic_s",
     "iterations",
@@ -131,28 +119,27 @@ const COLUMNS: [&str; 27] = [
     "finished_at",
 ];
 
+/// A parameter's value as export text (empty where absent).
+fn value_text(v: Option<Value>) -> String {
+    match v {
+        Some(Value::Int(n)) => n.to_string(),
+        Some(Value::Float(x)) => x.to_string(),
+        Some(Value::Auto) | None => String::new(),
+    }
+}
+
 /// One row per finished job (written as CSV by the `csv` crate, which quotes a host
 /// name with a comma).
 fn columns(rows: &[ResultRow]) -> Columns {
     let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
-    let mut c = Columns::new(COLUMNS);
+    let header = std::iter::once("job")
+        .chain(Param::SETTABLE.iter().map(|p| p.name()))
+        .chain(RESULT_COLUMNS);
+    let mut c = Columns::new(header);
     for r in rows {
-        let p = &r.params;
-        c.rows.push(vec![
-            r.id.clone(),
-            p.n.to_string(),
-            p.gamma1.to_string(),
-            o(p.gamma2),
-            o(p.x1),
-            p.eps.to_string(),
-            p.eps_r.to_string(),
-            p.n_tau.to_string(),
-            p.eta0.to_string(),
-            p.seed.to_string(),
-            p.max_iter.to_string(),
-            p.growth_g0.to_string(),
-            p.growth_iter.to_string(),
-            p.growth_tol.to_string(),
+        let mut row = vec![r.id.clone()];
+        row.extend(Param::SETTABLE.iter().map(|p| value_text(r.params.get(*p))));
+        row.extend([
             r.phi.to_string(),
             o(r.nematic_s),
             r.iterations.to_string(),
@@ -167,6 +154,7 @@ fn columns(rows: &[ResultRow]) -> Columns {
             r.started_at.to_string(),
             r.finished_at.to_string(),
         ]);
+        c.rows.push(row);
     }
     c
 }

@@ -92,13 +92,13 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         .with_context(|| a.sweep.display().to_string())?;
     let fast: Vec<&JobSpec> = jobs
         .iter()
-        .filter(|j| j.params.eps > fbpack_kernel::domain::EPS_STEADY_MAX)
+        .filter(|j| j.params.eps > fbpack_kernel::param::EPS_STEADY_MAX)
         .collect();
     if let Some(w) = fast
         .iter()
         .map(|j| j.params.eps)
         .reduce(f64::max)
-        .and_then(fbpack_kernel::domain::eps_warning)
+        .and_then(fbpack_kernel::param::eps_warning)
     {
         eprintln!(
             "warning: {}: {} of {} jobs: {w}",

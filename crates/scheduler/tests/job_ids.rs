@@ -83,7 +83,7 @@ fn sweep_jobs_closest_to_the_contraction_rule() {
         }
         for j in Study::load(&f).unwrap().expand().unwrap() {
             let p = j.params.to_kernel();
-            let margin = p.eta0 / fbpack_kernel::domain::min_eta0(&p.species);
+            let margin = p.eta0 / fbpack_kernel::contraction::min_eta0(&p.species);
             let name = f.file_name().unwrap().to_string_lossy().into_owned();
             rows.push((
                 margin,

@@ -61,6 +61,15 @@ impl Settings {
     /// - `eta0 = "auto"` is [`auto_eta0`] at that N; `max_iter = "auto"` is
     ///   [`default_max_iter`].
     pub fn resolve(&self) -> Result<Resolved, ParamError> {
+        let r = self.resolve_numbers()?;
+        r.scene()?;
+        Ok(r)
+    }
+
+    /// [`Settings::resolve`] without the validation of the scene: the numbers the
+    /// parameters resolve to (for a message about a refused one). Refuses only `x1`
+    /// without `gamma2`.
+    pub fn resolve_numbers(&self) -> Result<Resolved, ParamError> {
         let gamma2 = self.given(Param::Gamma2).and_then(Value::number);
         if gamma2.is_none() && self.given(Param::X1).is_some() {
             return Err(ParamError::Conflict {
@@ -97,7 +106,6 @@ impl Settings {
                 }
             }
         }
-        r.scene()?;
         Ok(r)
     }
 }

@@ -2,7 +2,7 @@
 //! pack` and by `fbpack run` for every job of a study, so that a request too large is
 //! refused with both numbers instead of being killed by the operating system.
 
-use fbpack_kernel::domain::{bytes_per_particle, memory_bytes};
+use fbpack_kernel::memory::{bytes_per_particle, memory_bytes};
 use fbpack_kernel::Scene;
 use thiserror::Error;
 

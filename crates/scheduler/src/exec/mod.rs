@@ -4,5 +4,6 @@
 
 pub mod memory;
 pub mod pool;
+pub mod run;
 pub mod slurm;
 pub mod submit;

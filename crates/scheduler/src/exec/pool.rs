@@ -4,7 +4,7 @@
 //! worker is idle (so nothing claimed ever waits in a queue), hands it over a channel,
 //! and writes every checkpoint, result, failure and heartbeat the workers report. The
 //! workers never touch the database. Each worker steps its packer in chunks of about
-//! [`CHUNK_TARGET`], checkpoints every `checkpoint_every`, and on a stop request
+//! [`crate::exec::run::CHUNK_TARGET`] (the run loop of [`crate::exec::run`]), checkpoints every `checkpoint_every`, and on a stop request
 //! snapshots its job and gives it back.
 //!
 //! Determinism: a job starts from `Packer::new(scene, seed)` or resumes from its stored
@@ -17,13 +17,11 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use crossbeam_channel::{unbounded, Receiver, RecvTimeoutError, Sender};
-use fbpack_kernel::{Packer, Packing, RunState, Snapshot};
+use fbpack_kernel::{Packer, Packing, Snapshot};
 
+use crate::exec::run::{drive, finish, prepare, Ended, Next};
 use crate::storage::store::{host_name, Checkpoint, Claim, Finished, Store, StoreError};
 use crate::study::job::JobSpec;
-
-/// How long one chunk of kernel steps should take (the worker adapts the chunk size).
-pub const CHUNK_TARGET: Duration = Duration::from_millis(100);
 
 /// How the pool runs.
 #[derive(Clone, Debug)]
@@ -527,13 +525,10 @@ fn run_job(
         id: id.clone(),
         error,
     };
-    let scene = match params.to_kernel().validate() {
+    let scene = match prepare(params) {
         Ok(s) => s,
-        Err(e) => return fail(format!("invalid parameters: {e}")),
+        Err(e) => return fail(e.to_string()),
     };
-    if let Err(e) = crate::exec::memory::check_machine(&scene) {
-        return fail(e.to_string());
-    }
     let resumed = claim.checkpoint.as_ref().and_then(|cp| {
         let snap: Snapshot = postcard::from_bytes(&cp.snapshot).ok()?;
         if snap.seed != params.seed {
@@ -580,39 +575,18 @@ fn run_job(
             wall_seconds: wall(),
         }
     };
-    let mut chunk: u64 = 16;
     let mut last_cp = Instant::now();
     let mut last_report = Instant::now();
-    let progress = loop {
-        let t = Instant::now();
-        if own.is_none() {
-            packer.set_threads(tail.threads());
-        }
-        let pr = packer.step(chunk);
-        let dt = t.elapsed();
-        if dt < CHUNK_TARGET / 2 {
-            chunk = (chunk * 2).min(1 << 20);
-        } else if dt > CHUNK_TARGET * 2 {
-            chunk = (chunk / 2).max(1);
-        }
-        if !(pr.eta_act.is_finite() && pr.eta_nom.is_finite()) {
-            return fail(format!(
-                "non-finite density at iteration {}: eta_nom = {}, eta_act = {}",
-                pr.iteration, pr.eta_nom, pr.eta_act
-            ));
-        }
-        if pr.state.is_finished() {
-            break pr;
-        }
+    if own.is_none() {
+        packer.set_threads(tail.threads());
+    }
+    let ended = drive(&mut packer, |packer, pr| {
         if stopped() {
-            return Msg::Stopped {
-                id: id.clone(),
-                cp: Some(checkpoint(&packer)),
-            };
+            return Next::Stop;
         }
         if last_cp.elapsed() >= every {
             let t = Instant::now();
-            let cp = checkpoint(&packer);
+            let cp = checkpoint(packer);
             let _ = msgs.send(Msg::Checkpoint {
                 id: id.clone(),
                 cp,
@@ -628,27 +602,21 @@ fn run_job(
             });
             last_report = Instant::now();
         }
-    };
-    if progress.state == RunState::IterationLimit {
-        return fail(format!(
-            "reached the iteration limit (max_iter = {}) before converging, at eta_nom = {}, eta_act = {}",
-            params.max_iter, progress.eta_nom, progress.eta_act
-        ));
-    }
-    let packing = match packer.packed() {
-        None => {
-            return fail(format!(
-                "the packer stopped in state {:?} without a packing",
-                progress.state
-            ))
+        if own.is_none() {
+            packer.set_threads(tail.threads());
         }
-        // converged without contracting: nothing was packed (docs/PARAMETERS.md)
-        Some(Err(why)) => return fail(why.to_string()),
-        Some(Ok(p)) => p,
-    };
-    if let Err(why) = fbpack_kernel::check::verify(&packing, all_pairs) {
-        return fail(why.to_string());
+        Next::Continue
+    });
+    if let Ended::Stopped(_) = ended {
+        return Msg::Stopped {
+            id: id.clone(),
+            cp: Some(checkpoint(&packer)),
+        };
     }
+    let packing = match finish(&packer, &ended, all_pairs) {
+        Ok(p) => p,
+        Err(why) => return fail(why.to_string()),
+    };
     // the job's CPU seconds end here; the analysis (docs/ANALYSIS.md: a few per cent of
     // the packing's time) is timed on its own
     let (cpu, wall) = (cpu(), wall());

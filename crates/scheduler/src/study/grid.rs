@@ -1,24 +1,14 @@
-//! Grid expansion: a [`Study`] into its jobs, every "auto" resolved to a number.
-//!
-//! Defaults of absent keys: `eps` 0.1, `eps_r` 0.02, `n_tau` 10⁴, `eta0` auto
-//! ([`fbpack_kernel::auto_eta0`]), `max_iter` auto
-//! ([`fbpack_kernel::scene::default_max_iter`]), `growth_g0` 0 (off), `growth_iter` 200,
-//! `growth_tol` 10⁻⁴, `x1` 0.5 (with `gamma2` only), `gamma1` 0, `n` auto.
-//!
-//! `n = "auto"` is `max(2000, N_min)` with `N_min` the smallest N eq. (17) allows at the
-//! job's `eta0` (0.8 when `eta0` is auto too; the auto `eta0` is then computed at that N,
-//! which always satisfies eq. 17).
+//! Grid expansion: a [`Study`] into its jobs, every "auto" and every absent key resolved
+//! by the kernel's one resolution ([`Settings::resolve`], the same as `fbpack pack`'s:
+//! defaults, eq. 17 for `n = "auto"`, the scene's `eta0`, the iteration budget), and a
+//! kernel refusal mapped to the key responsible.
 
 use std::collections::{BTreeMap, HashSet};
 
-use fbpack_kernel::scene::defaults;
-use fbpack_kernel::{ParamError, Settings};
+use fbpack_kernel::param::{ParamError, Settings};
 
-use crate::study::job::{JobParams, JobSpec, CANONICAL_FORMAT, HISTORY_STRIDE};
+use crate::study::job::{JobParams, JobSpec};
 use crate::study::sweep::{Param, Study, SweepError, Value};
-
-/// The smallest N `n = "auto"` gives.
-pub const AUTO_N_MIN: u64 = 2000;
 
 type Point = BTreeMap<Param, (Value, String)>;
 
@@ -74,20 +64,6 @@ impl Study {
     }
 }
 
-fn float(pt: &Point, p: Param, default: f64) -> f64 {
-    match pt.get(&p) {
-        Some((Value::Float(x), _)) => *x,
-        _ => default,
-    }
-}
-
-fn int(pt: &Point, p: Param) -> Option<u64> {
-    match pt.get(&p) {
-        Some((Value::Int(x), _)) => Some(*x),
-        _ => None,
-    }
-}
-
 fn describe(pt: &Point) -> String {
     if pt.is_empty() {
         return "(all defaults)".into();
@@ -98,93 +74,37 @@ fn describe(pt: &Point) -> String {
         .join(", ")
 }
 
-/// The species of `n` particles of these shapes (the mixture rule is the kernel's).
-fn species(n: usize, gamma1: f64, gamma2: Option<f64>, x1: f64) -> Vec<fbpack_kernel::Species> {
-    Settings {
-        gamma2,
-        x1,
-        ..Settings::new(n, gamma1)
-    }
-    .species()
-}
-
 /// Resolves one grid point (all but the seed) to numbers and validates it.
 fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
-    let gamma1 = float(pt, Param::Gamma1, 0.0);
-    let gamma2 = match pt.get(&Param::Gamma2) {
-        Some((Value::Float(x), _)) => Some(*x),
-        _ => None,
-    };
-    let x1 = match (pt.get(&Param::X1), gamma2) {
-        (Some((_, key)), None) => {
-            return Err(SweepError::Conflict {
-                origin: origin.into(),
-                key: key.clone(),
-                other: "gamma2".into(),
-                why: "x1 (the number fraction of species 1) is meaningful only with gamma2",
-            })
-        }
-        (_, Some(_)) => Some(float(pt, Param::X1, defaults::X1)),
-        (None, None) => None,
-    };
-    let n_tau = float(pt, Param::NTau, defaults::N_TAU);
-    let eta0_given = match pt.get(&Param::Eta0) {
-        Some((Value::Float(x), _)) => Some(*x),
-        _ => None,
-    };
-    let n = match int(pt, Param::N) {
-        Some(n) => n,
-        None => {
-            // the number fractions are what matter to eq. (17): take them at N = 2000
-            let species = species(
-                AUTO_N_MIN as usize,
-                gamma1,
-                gamma2,
-                x1.unwrap_or(defaults::X1),
-            );
-            let eta = eta0_given.unwrap_or(fbpack_kernel::scene::DEFAULT_ETA0);
-            let (_, min_n) = fbpack_kernel::min_n_eq17(&species, eta);
-            (min_n as u64).max(AUTO_N_MIN)
-        }
-    };
-    let mut params = JobParams {
-        format: CANONICAL_FORMAT,
-        n,
-        gamma1,
-        gamma2,
-        x1,
-        eps: float(pt, Param::Eps, defaults::EPS),
-        eps_r: float(pt, Param::EpsR, defaults::EPS_R),
-        n_tau,
-        eta0: 0.0,
-        max_iter: int(pt, Param::MaxIter)
-            .unwrap_or_else(|| fbpack_kernel::scene::default_max_iter(n_tau)),
-        growth_g0: float(pt, Param::GrowthG0, defaults::GROWTH_G0),
-        growth_iter: int(pt, Param::GrowthIter).unwrap_or(defaults::GROWTH_ITER),
-        growth_tol: float(pt, Param::GrowthTol, defaults::GROWTH_TOL),
-        history_stride: HISTORY_STRIDE,
-        seed: int(pt, Param::Seed).unwrap_or(0),
-    };
-    let species = species(n as usize, gamma1, gamma2, x1.unwrap_or(defaults::X1));
-    params.eta0 = eta0_given.unwrap_or_else(|| fbpack_kernel::auto_eta0(&species));
-    if int(pt, Param::N).is_none() {
-        // rounding x1·N may shift the fractions a little: step N up until eq. (17) holds
-        for _ in 0..64 {
-            match params.to_kernel().validate() {
-                Err(ParamError::BoxTooSmall { .. }) => params.n += 1,
-                _ => break,
-            }
-        }
+    let mut settings = Settings::new();
+    for (p, (v, _)) in pt {
+        settings.set(*p, *v);
     }
-    params
-        .to_kernel()
-        .validate()
-        .map_err(|e| invalid(origin, pt, &params, e))?;
-    Ok(params)
+    if !pt.contains_key(&Param::Seed) {
+        // a study's seeds come from `replicas`/`seeds` (set per job by the caller)
+        settings.set(Param::Seed, Value::Int(0));
+    }
+    let conflict = |param: Param, needs: Param, why| SweepError::Conflict {
+        origin: origin.into(),
+        key: pt
+            .get(&param)
+            .map_or_else(|| param.name().to_string(), |(_, k)| k.clone()),
+        other: needs.name().into(),
+        why,
+    };
+    let params = match settings.resolve_numbers() {
+        Ok(r) => JobParams::new(r),
+        Err(ParamError::Conflict { param, needs, why }) => return Err(conflict(param, needs, why)),
+        Err(e) => return Err(invalid(origin, pt, None, e)),
+    };
+    match params.scene() {
+        Ok(_) => Ok(params),
+        Err(e) => Err(invalid(origin, pt, Some(&params), e)),
+    }
 }
 
 /// Maps a kernel refusal to the key responsible for it.
-fn invalid(origin: &str, pt: &Point, params: &JobParams, e: ParamError) -> SweepError {
+fn invalid(origin: &str, pt: &Point, params: Option<&JobParams>, e: ParamError) -> SweepError {
     // the kernel names the parameter; species-level values map to gamma1/gamma2
     let mut param = Some(e.param())
         .filter(|k| Param::SETTABLE.contains(k))
@@ -208,7 +128,10 @@ fn invalid(origin: &str, pt: &Point, params: &JobParams, e: ParamError) -> Sweep
     }
 }
 
-fn resolved_value(p: &JobParams, param: Param) -> String {
+fn resolved_value(p: Option<&JobParams>, param: Param) -> String {
+    let Some(p) = p else {
+        return format!("the default of {param}");
+    };
     match param {
         Param::N => format!("\"auto\" (resolved to {})", p.n),
         Param::Eta0 => format!("\"auto\" (resolved to {})", p.eta0),
@@ -240,6 +163,7 @@ mod tests {
             (j.n, j.gamma1, j.gamma2, j.x1, j.seed),
             (500, 0.0, None, None, 0)
         );
+        assert_eq!(j.history_stride, 50);
         assert_eq!((j.eps, j.eps_r, j.n_tau), (0.1, 0.02, 1e4));
         assert_eq!(j.max_iter, fbpack_kernel::scene::default_max_iter(1e4));
         assert_eq!((j.growth_g0, j.growth_iter, j.growth_tol), (0.0, 200, 1e-4));

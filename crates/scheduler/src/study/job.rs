@@ -3,8 +3,10 @@
 //! The id is the SHA-256 of the canonical serialisation ([`JobParams::canonical`]), so
 //! the same parameters always give the same job, whichever study or grid produced them.
 
-use fbpack_kernel::scene::defaults;
-use fbpack_kernel::{Growth, Params, Settings};
+use std::ops::{Deref, DerefMut};
+
+use fbpack_kernel::param::{Param, Resolved, Value};
+use fbpack_kernel::Params;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -12,70 +14,44 @@ use sha2::{Digest, Sha256};
 /// for a change that keeps results the same.
 pub const CANONICAL_FORMAT: u32 = 1;
 
-/// History stride every job uses (a point every this many iterations).
-pub const HISTORY_STRIDE: u64 = fbpack_kernel::scene::defaults::HISTORY_STRIDE;
-
-/// Every parameter of one packing, resolved to numbers (no "auto" left).
-///
-/// The field order is the canonical order; `gamma2` and `x1` are present only for a
-/// two-species mixture.
+/// A job's parameters as stored: the canonical format version, then every parameter
+/// resolved to numbers (the kernel's [`Resolved`], in the table's canonical order;
+/// `gamma2` and `x1` are present only for a two-species mixture). Its fields read
+/// through: `job.n`, `job.eps`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JobParams {
     /// Canonical format version ([`CANONICAL_FORMAT`]).
     pub format: u32,
-    /// Number of particles.
-    pub n: u64,
-    /// Aspect ratio of species 1.
-    pub gamma1: f64,
-    /// Aspect ratio of species 2 (equal particle volume), if a mixture.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gamma2: Option<f64>,
-    /// Number fraction of species 1, if a mixture.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub x1: Option<f64>,
-    /// Translation factor ε.
-    pub eps: f64,
-    /// Rotation factor ε_r.
-    pub eps_r: f64,
-    /// Contraction parameter N_τ.
-    pub n_tau: f64,
-    /// Nominal initial density η_0.
-    pub eta0: f64,
-    /// Iteration limit.
-    pub max_iter: u64,
-    /// Growth phase: first growth factor (0 = off).
-    pub growth_g0: f64,
-    /// Growth phase: iterations per attempt.
-    pub growth_iter: u64,
-    /// Growth phase: stop below this factor.
-    pub growth_tol: f64,
-    /// History stride ([`HISTORY_STRIDE`]).
-    pub history_stride: u64,
-    /// Seed of the initial configuration.
-    pub seed: u64,
+    /// Every parameter.
+    #[serde(flatten)]
+    pub params: Resolved,
+}
+
+impl Deref for JobParams {
+    type Target = Resolved;
+    fn deref(&self) -> &Resolved {
+        &self.params
+    }
+}
+
+impl DerefMut for JobParams {
+    fn deref_mut(&mut self) -> &mut Resolved {
+        &mut self.params
+    }
 }
 
 impl JobParams {
+    /// The job of resolved parameters, in today's canonical format.
+    pub fn new(params: Resolved) -> JobParams {
+        JobParams {
+            format: CANONICAL_FORMAT,
+            params,
+        }
+    }
+
     /// The kernel parameters of this job.
     pub fn to_kernel(&self) -> Params {
-        Settings {
-            n: self.n as usize,
-            gamma1: self.gamma1,
-            gamma2: self.gamma2,
-            x1: self.x1.unwrap_or(defaults::X1),
-            eps: self.eps,
-            eps_r: self.eps_r,
-            n_tau: self.n_tau,
-            eta0: Some(self.eta0),
-            max_iter: Some(self.max_iter),
-            growth: Growth {
-                g0: self.growth_g0,
-                max_iter: self.growth_iter,
-                tol: self.growth_tol,
-            },
-            history_stride: self.history_stride,
-        }
-        .params()
+        self.params.params()
     }
 
     /// The canonical serialisation: compact JSON, fields in declaration order, every
@@ -83,19 +59,11 @@ impl JobParams {
     /// written as `0.0`.
     pub fn canonical(&self) -> String {
         let mut c = self.clone();
-        for x in [
-            &mut c.gamma1,
-            &mut c.eps,
-            &mut c.eps_r,
-            &mut c.n_tau,
-            &mut c.eta0,
-            &mut c.growth_g0,
-            &mut c.growth_tol,
-        ] {
-            *x = positive_zero(*x);
+        for p in Param::ALL {
+            if let Some(Value::Float(x)) = c.get(p) {
+                c.set(p, Some(Value::Float(positive_zero(x))));
+            }
         }
-        c.gamma2 = c.gamma2.map(positive_zero);
-        c.x1 = c.x1.map(positive_zero);
         serde_json::to_string(&c).expect("JobParams serialises (finite floats)")
     }
 
@@ -119,11 +87,9 @@ impl JobParams {
 
 /// The setting of a job, its replicas' common key: the canonical text with the seed 0.
 pub fn setting_key(p: &JobParams) -> String {
-    JobParams {
-        seed: 0,
-        ..p.clone()
-    }
-    .canonical()
+    let mut q = p.clone();
+    q.seed = 0;
+    q.canonical()
 }
 
 /// CPU seconds per cost unit of [`JobParams::cost`], measured on the development machine
@@ -197,8 +163,7 @@ mod tests {
     use super::*;
 
     fn sample() -> JobParams {
-        JobParams {
-            format: CANONICAL_FORMAT,
+        JobParams::new(Resolved {
             n: 500,
             gamma1: 0.4,
             gamma2: None,
@@ -211,9 +176,9 @@ mod tests {
             growth_g0: 0.0,
             growth_iter: 200,
             growth_tol: 1e-4,
-            history_stride: HISTORY_STRIDE,
+            history_stride: 50,
             seed: 3,
-        }
+        })
     }
 
     /// Guards the id of a job against accidental changes of the canonical form: a changed

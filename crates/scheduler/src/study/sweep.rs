@@ -19,16 +19,10 @@
 //! (in `grid.rs`) turns a study into jobs.
 
 use std::collections::BTreeMap;
-use std::fmt;
 use std::path::Path;
 
-use fbpack_kernel::Knob;
+pub use fbpack_kernel::param::{Param, Value};
 use thiserror::Error;
-
-/// A parameter a sweep file may set, at top level or in a grid: one of the kernel's
-/// [`Knob::SETTABLE`], so that `pack` flags, sweep files and stored jobs name their
-/// parameters with one type.
-pub type Param = Knob;
 
 /// What kind of value a sweep file gives a parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,37 +55,11 @@ fn expected_type(p: Param) -> &'static str {
     }
 }
 
-/// Checks a value against the kernel's domain table; `Err` holds the domain in words.
+/// Checks a value against the kernel's parameter table; `Err` holds the domain in words.
 fn check(p: Param, v: Value) -> Result<(), &'static str> {
-    let x = match v {
-        Value::Auto => return Ok(()),
-        Value::Int(n) => n as f64,
-        Value::Float(x) => x,
-    };
-    match fbpack_kernel::domain::domain(p) {
-        Some(d) if !d.contains(x) => Err(d.text),
+    match v.number() {
+        Some(x) if !p.spec().contains(x) => Err(p.spec().text),
         _ => Ok(()),
-    }
-}
-
-/// One value of a parameter in a sweep file.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Value {
-    /// `"auto"`: resolved per job (n, eta0, max_iter).
-    Auto,
-    /// An integer parameter's value.
-    Int(u64),
-    /// A float parameter's value.
-    Float(f64),
-}
-
-impl fmt::Display for Value {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Value::Auto => f.write_str("\"auto\""),
-            Value::Int(n) => write!(f, "{n}"),
-            Value::Float(x) => write!(f, "{x:?}"),
-        }
     }
 }
 
@@ -360,9 +328,12 @@ fn strip_comment(line: &str) -> &str {
     line
 }
 
-fn replicas_domain() -> &'static fbpack_kernel::domain::Domain {
-    fbpack_kernel::domain::domain(Knob::Replicas).expect("the table has a row for replicas")
-}
+/// Seeds per grid point (`replicas`): a study needs a seed per point; the whole study is
+/// also capped at [`MAX_JOBS`].
+const REPLICAS: std::ops::RangeInclusive<i64> = 1..=100_000;
+
+/// [`REPLICAS`] in words.
+const REPLICAS_TEXT: &str = "an integer in [1, 100000]";
 
 const TOP_KEYS: [&str; 5] = ["name", "description", "replicas", "seeds", "grid"];
 
@@ -553,7 +524,7 @@ impl Study {
                 }
                 "description" => description = string(origin, k, v)?,
                 "replicas" => match v {
-                    toml::Value::Integer(r) if replicas_domain().contains(*r as f64) => {
+                    toml::Value::Integer(r) if REPLICAS.contains(r) => {
                         replicas = Some(*r as u64)
                     }
                     toml::Value::Integer(r) => {
@@ -561,7 +532,7 @@ impl Study {
                             origin: origin.into(),
                             key: k.clone(),
                             value: r.to_string(),
-                            expected: replicas_domain().text.into(),
+                            expected: REPLICAS_TEXT.into(),
                         })
                     }
                     other => {

@@ -1,9 +1,10 @@
 //! The schema: the append-only list of migrations, and applying them under SQLite's
 //! exclusive lock so that runners starting together never both migrate.
 
-use rusqlite::TransactionBehavior;
+use rusqlite::{Connection, TransactionBehavior};
 
 use super::{Ctx, Store, StoreError};
+use crate::study::sweep::Param;
 
 /// The schema migrations, in order. Never remove or edit an entry: append.
 ///
@@ -51,7 +52,7 @@ impl Store {
                 supported: SCHEMA_VERSION,
             });
         }
-        if found == SCHEMA_VERSION {
+        if found == SCHEMA_VERSION && self.missing_param_columns()?.is_empty() {
             return Ok(0);
         }
         let tx = self
@@ -75,10 +76,22 @@ impl Store {
                 .ctx(&p, &format!("applying migration {name}"))?;
             applied += 1;
         }
+        for param in missing_param_columns(&tx).ctx(&p, "reading the jobs table's columns")? {
+            let kind = if param.is_integer() { "INTEGER" } else { "REAL" };
+            tx.execute_batch(&format!("ALTER TABLE jobs ADD COLUMN {param} {kind}"))
+                .ctx(&p, &format!("adding the column of parameter {param}"))?;
+            applied += 1;
+        }
         tx.pragma_update(None, "user_version", SCHEMA_VERSION)
             .ctx(&p, "setting the schema version")?;
         tx.commit().ctx(&p, "committing the migration")?;
         Ok(applied)
+    }
+
+    /// The settable parameters of the kernel's table that the `jobs` table has no column
+    /// for (none, for a database of this build).
+    pub fn missing_param_columns(&self) -> Result<Vec<Param>, StoreError> {
+        missing_param_columns(&self.conn).ctx(&self.path, "reading the jobs table's columns")
     }
 
     /// `PRAGMA integrity_check`: `"ok"` for a sound database.
@@ -94,4 +107,23 @@ impl Store {
             .ctx(&self.path, "checking integrity")?;
         Ok(rows.join("\n"))
     }
+}
+
+/// The settable parameters without a column in `jobs`: each parameter of the kernel's
+/// table is a column, named as the table names it (the migrations create today's; a
+/// parameter added to the table later gets its column, `NULL` for the jobs stored before
+/// it, when a writer opens the database).
+fn missing_param_columns(conn: &Connection) -> rusqlite::Result<Vec<Param>> {
+    let mut stmt = conn.prepare("SELECT name FROM pragma_table_info('jobs')")?;
+    let have: Vec<String> = stmt
+        .query_map([], |r| r.get(0))?
+        .collect::<Result<_, _>>()?;
+    if have.is_empty() {
+        // before the first migration there is no jobs table
+        return Ok(Vec::new());
+    }
+    Ok(Param::SETTABLE
+        .into_iter()
+        .filter(|p| !have.iter().any(|c| c == p.name()))
+        .collect())
 }

@@ -7,35 +7,42 @@ use rusqlite::{params, Connection, OptionalExtension};
 
 use super::{now, Ctx, JobStatus, Store, StoreError};
 use crate::study::job::JobSpec;
-use crate::study::sweep::{Param, Study};
+use crate::study::sweep::{Param, Study, Value};
+
+/// The `INSERT` of a job: its id, canonical text and cost, and one column per settable
+/// parameter, named as the parameter table names it.
+fn insert_sql() -> String {
+    let cols: Vec<&str> = Param::SETTABLE.iter().map(|p| p.name()).collect();
+    let marks: Vec<String> = (4..4 + cols.len()).map(|k| format!("?{k}")).collect();
+    format!(
+        "INSERT OR IGNORE INTO jobs (id, canonical, cost, {}) VALUES (?1, ?2, ?3, {})",
+        cols.join(", "),
+        marks.join(", ")
+    )
+}
+
+/// A parameter's value as SQL (`NULL` where absent, as `gamma2` of one species).
+fn sql_value(v: Option<Value>) -> rusqlite::types::Value {
+    use rusqlite::types::Value as Sql;
+    match v {
+        Some(Value::Int(n)) => Sql::Integer(n as i64),
+        Some(Value::Float(x)) => Sql::Real(x),
+        Some(Value::Auto) | None => Sql::Null,
+    }
+}
 
 /// Inserts a job as pending unless the database knows it (a known job keeps its state
 /// and results).
 pub(crate) fn insert_job(tx: &Connection, j: &JobSpec) -> rusqlite::Result<()> {
     let q = &j.params;
-    tx.prepare_cached(
-        "INSERT OR IGNORE INTO jobs (id, canonical, n, gamma1, gamma2, x1, eps, eps_r, n_tau, eta0, seed,
-         max_iter, growth_g0, growth_iter, growth_tol, cost)
-         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
-    )?
-    .execute(params![
-        j.id,
-        j.canonical,
-        q.n as i64,
-        q.gamma1,
-        q.gamma2,
-        q.x1,
-        q.eps,
-        q.eps_r,
-        q.n_tau,
-        q.eta0,
-        q.seed as i64,
-        q.max_iter as i64,
-        q.growth_g0,
-        q.growth_iter as i64,
-        q.growth_tol,
-        q.cost()
-    ])?;
+    let mut values: Vec<rusqlite::types::Value> = vec![
+        j.id.clone().into(),
+        j.canonical.clone().into(),
+        q.cost().into(),
+    ];
+    values.extend(Param::SETTABLE.iter().map(|p| sql_value(q.get(*p))));
+    tx.prepare_cached(&insert_sql())?
+        .execute(rusqlite::params_from_iter(values))?;
     Ok(())
 }
 
