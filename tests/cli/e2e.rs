@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::store::ResultRow;
 use fbpack_scheduler::storage::store::Store;
 

@@ -11,7 +11,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use fbpack_analysis::{Options, Report};
 use fbpack_kernel::{Packing, Particle};
-use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::store::Store;
 use serde_json::Value;
 

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use anyhow::{bail, Result};
 use fbpack_analysis::DEFAULT_GAPS;
-use fbpack_scheduler::stats::query::{QueryTable, Stats};
+use fbpack_scheduler::stats::table::{QueryTable, Stats};
 use fbpack_scheduler::storage::analyses::{ContactGroup, StoredAnalysis};
 use fbpack_scheduler::storage::store::ResultRow;
 use serde_json::{json, Value};

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fbpack_scheduler::stats::accuracy::{self, CostReport, Family, Targets};
-use fbpack_scheduler::stats::query::query;
+use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Param;
 

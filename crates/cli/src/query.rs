@@ -5,8 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use fbpack_scheduler::stats::query::{self, Filter, QueryTable, Selection, Stats};
+use fbpack_scheduler::stats::select::{Filter, Selection};
+use fbpack_scheduler::stats::table::{QueryTable, Stats};
 use fbpack_scheduler::storage::analyses::ContactGroup;
+use fbpack_scheduler::storage::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Param;
 

@@ -4,7 +4,7 @@
 //! start densities is no grid point. `compare`, `plot` and the contact figures all go
 //! through [`most_seeds_per_point`].
 
-use fbpack_scheduler::stats::query::{GroupRow, QueryTable};
+use fbpack_scheduler::stats::table::{GroupRow, QueryTable};
 use fbpack_scheduler::study::sweep::Param;
 
 /// The grouping of a dataset's points: one row per (γ1, γ2).
@@ -95,7 +95,7 @@ pub fn one_setting_per_point(full: &QueryTable) -> (QueryTable, QueryTable, Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fbpack_scheduler::stats::query::Stats;
+    use fbpack_scheduler::stats::table::Stats;
 
     pub(crate) fn gr(key: Vec<Option<f64>>, n: u64, phi: f64) -> GroupRow {
         GroupRow {

@@ -18,7 +18,8 @@ use std::time::{Duration, Instant};
 
 use fbpack_kernel::{Packer, Params};
 use fbpack_scheduler::exec::pool::{self, PoolOptions};
-use fbpack_scheduler::stats::query::{query, Selection};
+use fbpack_scheduler::stats::select::Selection;
+use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::{Finished, Store};
 use fbpack_scheduler::study::sweep::{Param, Study};
 

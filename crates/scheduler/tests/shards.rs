@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use fbpack_scheduler::exec::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::shard::{self, merge_shard, Submission};
 use fbpack_scheduler::storage::store::JobStatus;
 use fbpack_scheduler::storage::store::Store;

@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use fbpack_scheduler::exec::pool::{self, PoolOptions};
-use fbpack_scheduler::stats::query::Selection;
+use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::store::ResultRow;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Study;

@@ -5,7 +5,7 @@
 //! its value. Nothing from the URL becomes SQL text: names map onto [`Param`]s, values
 //! are bound as numbers.
 
-use fbpack_scheduler::stats::query::Filter;
+use fbpack_scheduler::stats::select::Filter;
 use fbpack_scheduler::study::sweep::Param;
 
 /// The checked parameters of a page or API call.

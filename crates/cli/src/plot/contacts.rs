@@ -7,8 +7,10 @@ use std::process::ExitCode;
 use anyhow::{bail, Result};
 use fbpack_paper::figures::rows::one_schedule_per_point;
 use fbpack_paper::figures::{Figure, Point, Reference, Series, FIGURE_BY};
-use fbpack_scheduler::stats::query::{query, Selection, Stats};
+use fbpack_scheduler::stats::select::Selection;
+use fbpack_scheduler::stats::table::Stats;
 use fbpack_scheduler::storage::analyses::{query_contacts, ContactGroup};
+use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
 
 use super::args::PlotArgs;

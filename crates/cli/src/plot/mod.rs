@@ -16,7 +16,8 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use fbpack_paper::figures::{rows_of, Row, FIGURE_BY};
-use fbpack_scheduler::stats::query::{query, Selection};
+use fbpack_scheduler::stats::select::Selection;
+use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
 
 use crate::study::resolve_study;

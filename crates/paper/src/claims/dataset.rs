@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use fbpack_scheduler::stats::query::{GroupRow, QueryTable};
+use fbpack_scheduler::stats::table::{GroupRow, QueryTable};
 use fbpack_scheduler::study::sweep::Param;
 
 use super::measured::Measured;

@@ -1,10 +1,12 @@
-//! The queries behind a paper's datasets, on a [`Store`]: per dataset, the candidate
-//! study with the most finished jobs meeting its conditions (every job where the database
-//! has none of them), one setting per point. This is the only part of the engine that
-//! reads the database; [`super::assess`] is a pure function of what it returns.
+//! The queries behind a paper's datasets, on a source of statistics rows ([`RowSource`],
+//! e.g. a database): per dataset, the candidate study with the most finished jobs meeting
+//! its conditions (every job where the source has none of them), one setting per point.
+//! This is the only part of the engine that reads rows; [`super::assess`] is a pure
+//! function of what it returns.
 
-use fbpack_scheduler::stats::query::{query, Filter, QueryTable, Selection};
-use fbpack_scheduler::storage::store::{Store, StoreError};
+use fbpack_scheduler::stats::select::{Filter, Selection};
+use fbpack_scheduler::stats::source::RowSource;
+use fbpack_scheduler::stats::table::QueryTable;
 use thiserror::Error;
 
 use super::assess::{assess, Report};
@@ -15,18 +17,18 @@ use crate::grid::{one_setting_per_point, BY_POINT, BY_SETTING_ETA0};
 /// The datasets of a paper, by name, in the paper file's order.
 pub type Inputs = Vec<(String, Dataset)>;
 
-/// What went wrong in [`compare`].
+/// What went wrong in [`compare`], reading rows that fail with `E`.
 #[derive(Debug, Error)]
-pub enum CompareError {
-    /// The database could not be read.
+pub enum CompareError<E> {
+    /// The rows could not be read.
     #[error(transparent)]
-    Store(#[from] StoreError),
-    /// The database holds no finished job at all.
+    Rows(E),
+    /// The source holds no finished job at all.
     #[error(
         "{path}: no finished jobs yet, nothing to compare (the claims read the studies {studies}: `fbpack run sweeps/NAME.toml` fills them)"
     )]
     NoResults {
-        /// The database.
+        /// The source ([`RowSource::origin`]: a database's path).
         path: String,
         /// The studies the paper's datasets name.
         studies: String,
@@ -36,7 +38,11 @@ pub enum CompareError {
 /// Queries one dataset: from the candidate study (present in `names`) with the most
 /// finished jobs meeting `filters`, the first on a tie; from every job when no
 /// candidate study exists.
-fn dataset(store: &Store, names: &[String], spec: &DatasetSpec) -> Result<Dataset, StoreError> {
+fn dataset<R: RowSource>(
+    rows: &R,
+    names: &[String],
+    spec: &DatasetSpec,
+) -> Result<Dataset, R::Error> {
     let select = |study: Option<&str>, filters: &[Filter]| Selection {
         study: study.map(str::to_string),
         filters: filters.to_vec(),
@@ -52,7 +58,7 @@ fn dataset(store: &Store, names: &[String], spec: &DatasetSpec) -> Result<Datase
         best = Some((Source::AllJobs, 0));
     }
     for study in present {
-        let t: QueryTable = query(store, &select(Some(study), &spec.filters), Some(&BY_POINT))?;
+        let t: QueryTable = rows.table(&select(Some(study), &spec.filters), &BY_POINT)?;
         let jobs: u64 = t.rows.iter().map(|r| r.count).sum();
         if best.as_ref().is_none_or(|b| jobs > b.1) {
             best = Some((Source::Study(study.to_string()), jobs));
@@ -63,7 +69,7 @@ fn dataset(store: &Store, names: &[String], spec: &DatasetSpec) -> Result<Datase
         Source::Study(s) => Some(s.as_str()),
         Source::AllJobs => None,
     };
-    let full = query(store, &select(study, &spec.filters), Some(&BY_SETTING_ETA0))?;
+    let full = rows.table(&select(study, &spec.filters), &BY_SETTING_ETA0)?;
     let (points, settings, left_out) = one_setting_per_point(&full);
     Ok(Dataset {
         wanted: spec.studies[0].clone(),
@@ -75,18 +81,20 @@ fn dataset(store: &Store, names: &[String], spec: &DatasetSpec) -> Result<Datase
 }
 
 /// Runs the queries of every dataset of `paper`.
-pub fn gather(store: &Store, paper: &Paper) -> Result<Inputs, StoreError> {
-    let names = store.study_names()?;
+pub fn gather<R: RowSource>(rows: &R, paper: &Paper) -> Result<Inputs, R::Error> {
+    let names = rows.study_names()?;
     paper
         .datasets
         .iter()
-        .map(|d| Ok((d.name.clone(), dataset(store, &names, d)?)))
+        .map(|d| Ok((d.name.clone(), dataset(rows, &names, d)?)))
         .collect()
 }
 
-/// Gathers and assesses; refuses a database without any finished job.
-pub fn compare(store: &Store, paper: &Paper) -> Result<Report, CompareError> {
-    let all = query(store, &Selection::default(), Some(&[]))?;
+/// Gathers and assesses; refuses a source without any finished job.
+pub fn compare<R: RowSource>(rows: &R, paper: &Paper) -> Result<Report, CompareError<R::Error>> {
+    let all = rows
+        .table(&Selection::default(), &[])
+        .map_err(CompareError::Rows)?;
     if all.rows.is_empty() {
         let mut studies: Vec<&str> = Vec::new();
         for s in paper.datasets.iter().flat_map(|d| &d.studies) {
@@ -95,9 +103,115 @@ pub fn compare(store: &Store, paper: &Paper) -> Result<Report, CompareError> {
             }
         }
         return Err(CompareError::NoResults {
-            path: store.path().to_string(),
+            path: rows.origin(),
             studies: studies.join(", "),
         });
     }
-    Ok(assess(paper, &gather(store, paper)?))
+    let inputs = gather(rows, paper).map_err(CompareError::Rows)?;
+    Ok(assess(paper, &inputs))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cell::RefCell;
+    use std::convert::Infallible;
+
+    use fbpack_scheduler::stats::table::Observation;
+    use fbpack_scheduler::study::sweep::Param;
+
+    use super::*;
+
+    /// Rows in memory: per study, a number of finished jobs at one point (γ1 = 2, no
+    /// γ2, N = 100, …); the filters are not applied. It records the selections asked for.
+    struct Memory {
+        studies: Vec<(&'static str, usize)>,
+        asked: RefCell<Vec<Option<String>>>,
+    }
+
+    impl Memory {
+        fn new(studies: &[(&'static str, usize)]) -> Memory {
+            Memory {
+                studies: studies.to_vec(),
+                asked: RefCell::new(Vec::new()),
+            }
+        }
+    }
+
+    impl RowSource for Memory {
+        type Error = Infallible;
+        fn origin(&self) -> String {
+            "memory".into()
+        }
+        fn study_names(&self) -> Result<Vec<String>, Infallible> {
+            Ok(self.studies.iter().map(|(s, _)| s.to_string()).collect())
+        }
+        fn observations(
+            &self,
+            sel: &Selection,
+            by: &[Param],
+        ) -> Result<Vec<Observation>, Infallible> {
+            self.asked.borrow_mut().push(sel.study.clone());
+            let jobs: usize = self
+                .studies
+                .iter()
+                .filter(|(s, _)| sel.study.as_deref().is_none_or(|w| w == *s))
+                .map(|(_, n)| n)
+                .sum();
+            let key: Vec<Option<f64>> = by
+                .iter()
+                .map(|p| (*p != Param::Gamma2).then_some(2.0))
+                .collect();
+            Ok((0..jobs)
+                .map(|i| Observation {
+                    key: key.clone(),
+                    phi: 0.6 + 0.01 * i as f64,
+                    nematic_s: None,
+                    iterations: 10,
+                    cpu_seconds: 1.0,
+                })
+                .collect())
+        }
+    }
+
+    fn bargiel() -> Paper {
+        crate::paper("bargiel2008").unwrap()
+    }
+
+    #[test]
+    fn each_dataset_reads_the_present_study_with_the_most_jobs_or_every_job() {
+        let rows = Memory::new(&[("fig2", 2), ("fig4", 3), ("other", 7)]);
+        let inputs = gather(&rows, &bargiel()).unwrap();
+        let (name, peak) = &inputs[0];
+        assert_eq!(name, "peak");
+        assert_eq!(peak.source, Source::Study("fig4".into()));
+        assert_eq!(peak.wanted, "fig3");
+        assert_eq!(peak.points.rows.len(), 1);
+        assert_eq!(peak.points.rows[0].count, 3);
+        // no candidate study of `long_rods` (fig3) is present: every job
+        let (name, long) = &inputs[1];
+        assert_eq!(name, "long_rods");
+        assert_eq!(long.source, Source::AllJobs);
+        assert_eq!(long.points.rows[0].count, 12);
+        let asked = rows.asked.borrow();
+        assert_eq!(
+            asked[..3],
+            [
+                Some("fig2".into()),
+                Some("fig4".into()),
+                Some("fig4".into())
+            ]
+        );
+    }
+
+    #[test]
+    fn a_source_without_finished_jobs_is_refused_naming_it_and_the_studies() {
+        let rows = Memory::new(&[("fig2", 0)]);
+        match compare(&rows, &bargiel()) {
+            Err(CompareError::NoResults { path, studies }) => {
+                assert_eq!(path, "memory");
+                assert_eq!(studies, "fig3, fig2, fig4, fig5");
+            }
+            other => panic!("expected NoResults, got {other:?}"),
+        }
+    }
 }

@@ -1,5 +1,6 @@
 //! A paper's claims beside fbpack's values. A paper file ([`spec`]) names each claim's
-//! dataset, statistic and test; [`gather`] runs the queries of the datasets on a store;
+//! dataset, statistic and test; [`gather`] runs the queries of the datasets on a source
+//! of statistics rows (a database, through the scheduler's `RowSource`);
 //! [`assess`] is a pure function of the paper and those query rows: one [`Row`] per
 //! claim (several for claims made per curve or per γ), each with fbpack's value (mean ±
 //! standard error over seeds), the difference to the paper and a verdict. The CLI
@@ -7,11 +8,16 @@
 //!
 //! ```no_run
 //! use fbpack_paper::claims::compare;
-//! use fbpack_scheduler::storage::store::Store;
-//! let paper = fbpack_paper::paper("bargiel2008").unwrap();
-//! let store = Store::open_read_only("fbpack.sqlite".as_ref()).unwrap().unwrap();
-//! for row in compare(&store, &paper).unwrap().rows {
-//!     println!("{} {}: {} ({})", row.claim, row.what, row.fbpack, row.verdict);
+//! use fbpack_scheduler::stats::source::RowSource;
+//! fn print<R: RowSource>(rows: &R) -> Result<(), Box<dyn std::error::Error>>
+//! where
+//!     R::Error: std::error::Error + 'static,
+//! {
+//!     let paper = fbpack_paper::paper("bargiel2008")?;
+//!     for row in compare(rows, &paper)?.rows {
+//!         println!("{} {}: {} ({})", row.claim, row.what, row.fbpack, row.verdict);
+//!     }
+//!     Ok(())
 //! }
 //! ```
 

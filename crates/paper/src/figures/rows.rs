@@ -2,7 +2,7 @@
 //! standard error of φ and S; made from the scheduler's query rows, one setting per
 //! point ([`crate::grid`]).
 
-use fbpack_scheduler::stats::query::{GroupRow, QueryTable};
+use fbpack_scheduler::stats::table::{GroupRow, QueryTable};
 use fbpack_scheduler::study::sweep::Param;
 use serde::{Deserialize, Serialize};
 
@@ -95,7 +95,7 @@ pub fn rows_of(table: &QueryTable) -> (Vec<Row>, u64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fbpack_scheduler::stats::query::Stats;
+    use fbpack_scheduler::stats::table::Stats;
 
     fn row(gamma1: f64, n_tau: f64, count: u64, phi: f64, sem: Option<f64>) -> GroupRow {
         let st = Stats {

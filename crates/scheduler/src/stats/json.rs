@@ -4,7 +4,7 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::stats::query::{QueryTable, Stats};
+use crate::stats::table::{QueryTable, Stats};
 use crate::storage::store::ResultRow;
 
 /// `{"mean", "std", "sem", "count"}`, or `null`.

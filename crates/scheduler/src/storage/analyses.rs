@@ -6,7 +6,7 @@
 //! ([`Store::put_analysis`]); `fbpack analyze --db` fills in the jobs that finished
 //! before, or under an older [`fbpack_analysis::ANALYSIS_VERSION`]
 //! ([`Store::jobs_to_analyse`]). [`query_contacts`] folds the seeds of each grid point
-//! like [`crate::stats::query::query`] folds φ.
+//! like [`crate::storage::query::query`] folds φ.
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -14,7 +14,8 @@ use fbpack_analysis::{Summary, ANALYSIS_VERSION};
 use fbpack_kernel::Packing;
 use rusqlite::{params, OptionalExtension, TransactionBehavior};
 
-use crate::stats::query::{Selection, Stats};
+use crate::stats::select::Selection;
+use crate::stats::table::Stats;
 use crate::storage::store::{now, Store, StoreError};
 use crate::study::sweep::Param;
 
@@ -267,7 +268,7 @@ impl Store {
 /// The stored contacts of one grid point, seeds folded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactGroup {
-    /// The values of the grouping parameters, as in [`crate::stats::query::GroupRow::key`].
+    /// The values of the grouping parameters, as in [`crate::stats::table::GroupRow::key`].
     pub key: Vec<Option<f64>>,
     /// Analysed jobs folded.
     pub count: u64,
@@ -291,7 +292,7 @@ impl ContactGroup {
 }
 
 /// Folds the stored analyses of the selected finished jobs per distinct value of `by`
-/// (rows in the order of [`crate::stats::query::query`]'s, only the points with analyses).
+/// (rows in the order of [`crate::storage::query::query`]'s, only the points with analyses).
 pub fn query_contacts(
     store: &Store,
     sel: &Selection,

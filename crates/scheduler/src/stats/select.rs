@@ -1,0 +1,162 @@
+//! Which finished jobs a statistic is computed over: a [`Selection`] of one study (or
+//! all) and [`Filter`]s on parameters (`eps_r=0.02`, `gamma1>=1`, `gamma2=null`). Pure
+//! data: the storage layer turns a selection into its SQL condition.
+
+use std::fmt;
+use std::str::FromStr;
+
+use thiserror::Error;
+
+use crate::study::sweep::Param;
+
+/// A comparison operator of a filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Op {
+    /// `=` (or `==`)
+    Eq,
+    /// `!=`
+    Ne,
+    /// `<`
+    Lt,
+    /// `<=`
+    Le,
+    /// `>`
+    Gt,
+    /// `>=`
+    Ge,
+}
+
+impl Op {
+    /// The operator as SQL and filters write it.
+    pub(crate) fn sql(self) -> &'static str {
+        match self {
+            Op::Eq => "=",
+            Op::Ne => "!=",
+            Op::Lt => "<",
+            Op::Le => "<=",
+            Op::Gt => ">",
+            Op::Ge => ">=",
+        }
+    }
+}
+
+/// A condition on a parameter: `eps_r=0.02`, `gamma1>=1`, `gamma2=null`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Filter {
+    /// The parameter.
+    pub param: Param,
+    /// The comparison.
+    pub op: Op,
+    /// The value (`None`: SQL NULL, for `gamma2`/`x1` of one-species jobs).
+    pub value: Option<f64>,
+}
+
+/// A filter that does not parse.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[error("bad condition `{text}`: {why}")]
+pub struct FilterError {
+    /// The text.
+    pub text: String,
+    /// What is wrong.
+    pub why: String,
+}
+
+impl FromStr for Filter {
+    type Err = FilterError;
+    fn from_str(text: &str) -> Result<Filter, FilterError> {
+        let err = |why: String| FilterError {
+            text: text.to_string(),
+            why,
+        };
+        let pos = text
+            .find(['=', '!', '<', '>'])
+            .ok_or_else(|| err("expected KEY=VALUE (or !=, <, <=, >, >=)".into()))?;
+        let (key, rest) = text.split_at(pos);
+        let (op, value) = [
+            ("==", Op::Eq),
+            ("!=", Op::Ne),
+            ("<=", Op::Le),
+            (">=", Op::Ge),
+            ("=", Op::Eq),
+            ("<", Op::Lt),
+            (">", Op::Gt),
+        ]
+        .iter()
+        .find_map(|(s, op)| rest.strip_prefix(s).map(|v| (*op, v)))
+        .ok_or_else(|| err("expected one of = != < <= > >=".into()))?;
+        let key = key.trim();
+        let param = Param::from_name(key).ok_or_else(|| {
+            err(format!(
+                "unknown parameter `{key}`: the parameters are {}",
+                Param::SETTABLE
+                    .iter()
+                    .map(|p| p.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })?;
+        let value = value.trim();
+        let value = if value.eq_ignore_ascii_case("null") {
+            if !matches!(op, Op::Eq | Op::Ne) {
+                return Err(err("null compares with = or != only".into()));
+            }
+            None
+        } else {
+            Some(
+                value
+                    .parse::<f64>()
+                    .map_err(|_| err(format!("`{value}` is not a number")))?,
+            )
+        };
+        Ok(Filter { param, op, value })
+    }
+}
+
+impl fmt::Display for Filter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.value {
+            Some(v) => write!(f, "{}{}{v}", self.param, self.op.sql()),
+            None => write!(f, "{}{}null", self.param, self.op.sql()),
+        }
+    }
+}
+
+/// Which finished jobs: of one study (or all), meeting every filter.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selection {
+    /// Study name.
+    pub study: Option<String>,
+    /// Conditions, all of which must hold.
+    pub filters: Vec<Filter>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn filters_parse() {
+        let f: Filter = "eps_r=0.02".parse().unwrap();
+        assert_eq!(
+            f,
+            Filter {
+                param: Param::EpsR,
+                op: Op::Eq,
+                value: Some(0.02)
+            }
+        );
+        let f: Filter = " gamma1 >= 1 ".parse().unwrap();
+        assert_eq!((f.param, f.op, f.value), (Param::Gamma1, Op::Ge, Some(1.0)));
+        let f: Filter = "gamma2!=null".parse().unwrap();
+        assert_eq!((f.op, f.value), (Op::Ne, None));
+        for (bad, why) in [
+            ("eps", "expected KEY=VALUE"),
+            ("temp=3", "unknown parameter `temp`"),
+            ("eps=x", "not a number"),
+            ("gamma2<null", "null"),
+        ] {
+            let e = bad.parse::<Filter>().unwrap_err().to_string();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+    }
+}

@@ -1,0 +1,29 @@
+//! Where statistics get their rows: a [`RowSource`] names its studies and yields the
+//! observations of a selection, keyed and ordered by the grouping parameters. A database
+//! is one (the storage layer implements it); code that only computes statistics, like
+//! the papers' claims, takes any source and never sees SQL.
+
+use crate::stats::select::Selection;
+use crate::stats::table::{fold, Observation, QueryTable};
+use crate::study::sweep::Param;
+
+/// A source of finished jobs' rows.
+pub trait RowSource {
+    /// Why reading failed.
+    type Error;
+
+    /// Where the rows come from, for messages (a database's path).
+    fn origin(&self) -> String;
+
+    /// The names of the studies it holds.
+    fn study_names(&self) -> Result<Vec<String>, Self::Error>;
+
+    /// One observation per selected finished job, keyed by the values of `by`, in
+    /// ascending key order (`None` first).
+    fn observations(&self, sel: &Selection, by: &[Param]) -> Result<Vec<Observation>, Self::Error>;
+
+    /// The selected finished jobs folded per distinct value of `by`.
+    fn table(&self, sel: &Selection, by: &[Param]) -> Result<QueryTable, Self::Error> {
+        Ok(fold(by.to_vec(), self.observations(sel, by)?))
+    }
+}
