@@ -9,13 +9,12 @@ use fbpack_scheduler::stats::source::RowSource;
 use fbpack_scheduler::stats::table::QueryTable;
 use thiserror::Error;
 
-use super::assess::{assess, Report};
+use super::assess::assess;
 use super::dataset::{Dataset, Source};
+use super::inputs::Inputs;
+use super::report::Report;
 use super::spec::{DatasetSpec, Paper};
 use crate::grid::{one_setting_per_point, BY_POINT, BY_SETTING_ETA0};
-
-/// The datasets of a paper, by name, in the paper file's order.
-pub type Inputs = Vec<(String, Dataset)>;
 
 /// What went wrong in [`compare`], reading rows that fail with `E`.
 #[derive(Debug, Error)]
@@ -174,7 +173,7 @@ mod tests {
     }
 
     fn bargiel() -> Paper {
-        crate::paper("bargiel2008").unwrap()
+        Paper::parse(include_str!("../../data/bargiel2008.toml")).unwrap()
     }
 
     #[test]

@@ -25,12 +25,16 @@ pub mod assess;
 pub mod curve;
 pub mod dataset;
 pub mod gather;
+pub mod inputs;
 pub mod measured;
+pub mod report;
 pub mod spec;
 pub mod text;
 
-pub use assess::{assess, Report, Row};
+pub use assess::assess;
 pub use dataset::{Dataset, Source};
-pub use gather::{compare, gather, CompareError, Inputs};
+pub use gather::{compare, gather, CompareError};
+pub use inputs::Inputs;
 pub use measured::{Measured, Verdict};
+pub use report::{Report, Row};
 pub use spec::{Paper, SpecError};

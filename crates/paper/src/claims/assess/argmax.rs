@@ -4,11 +4,11 @@
 
 use super::super::curve::{argmax_by, first_local_max, MIN_CURVE};
 use super::super::dataset::Point;
-use super::super::gather::Inputs;
+use super::super::inputs::Inputs;
 use super::super::measured::{Measured, Verdict};
 use super::super::spec::{point_text, ClaimSpec, Statistic};
 use super::super::text::{g, pm, same, signed_g, spm};
-use super::{edge_note, too_few, Builder, On};
+use super::builder::{edge_note, too_few, Builder, On};
 
 /// A location on the grid: γ1, and γ2 where the claim is about mixtures.
 #[derive(Clone, Copy, Debug, PartialEq)]

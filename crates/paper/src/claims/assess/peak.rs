@@ -6,7 +6,7 @@ use super::super::dataset::Point;
 use super::super::measured::Measured;
 use super::super::spec::ClaimSpec;
 use super::super::text::{g, same, spm};
-use super::{Builder, On};
+use super::builder::{Builder, On};
 
 /// The rows of a peak claim on one dataset: one per γ2.
 pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, peak_at: f64) {

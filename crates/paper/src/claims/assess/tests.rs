@@ -4,9 +4,9 @@
 use fbpack_scheduler::stats::table::{GroupRow, QueryTable, Stats};
 
 use super::super::dataset::{Dataset, Source};
-use super::super::gather::Inputs;
+use super::super::inputs::Inputs;
 use super::super::measured::Measured;
-use super::{Report, Row};
+use super::super::report::{Report, Row};
 use crate::grid::{BY_POINT, BY_SETTING};
 
 /// A grid point with n seeds, φ mean/se and S mean/se.

@@ -9,7 +9,7 @@ use super::super::dataset::Point;
 use super::super::measured::{Measured, Verdict};
 use super::super::spec::{ClaimSpec, Quantity, Statistic, Test};
 use super::super::text::{g, pm, same, spm};
-use super::{edge_note, location, parens, Builder, On};
+use super::builder::{edge_note, location, parens, Builder, On};
 
 /// The rows of a value claim on one dataset.
 pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>) {
