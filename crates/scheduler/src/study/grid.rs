@@ -14,8 +14,9 @@ use std::collections::{BTreeMap, HashSet};
 use fbpack_kernel::scene::defaults;
 use fbpack_kernel::{ParamError, Settings};
 
+use crate::study::error::SweepError;
 use crate::study::job::{JobParams, JobSpec, CANONICAL_FORMAT, HISTORY_STRIDE};
-use crate::study::sweep::{Param, Study, SweepError, Value};
+use crate::study::sweep::{Param, Study, Value};
 
 /// The smallest N `n = "auto"` gives.
 pub const AUTO_N_MIN: u64 = 2000;

@@ -23,7 +23,8 @@ use std::fmt;
 use std::path::Path;
 
 use fbpack_kernel::Knob;
-use thiserror::Error;
+
+use crate::study::error::SweepError;
 
 /// A parameter a sweep file may set, at top level or in a grid: one of the kernel's
 /// [`Knob::SETTABLE`], so that `pack` flags, sweep files and stored jobs name their
@@ -136,230 +137,6 @@ pub struct Study {
 /// Most jobs one study may expand to.
 pub const MAX_JOBS: u64 = 2_000_000;
 
-/// Why a sweep file is refused. Every variant names the file (`origin`) and, where
-/// there is one, the key and the value.
-#[derive(Debug, Error)]
-pub enum SweepError {
-    /// The file could not be read.
-    #[error("{origin}: cannot read the sweep file: {source}")]
-    Io {
-        /// The path.
-        origin: String,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// The text is not TOML.
-    #[error("{origin}: line {line}{}: not valid TOML: {message}", key.as_ref().map(|k| format!(", key `{k}`")).unwrap_or_default())]
-    Toml {
-        /// The path.
-        origin: String,
-        /// The line (from 1) of the mistake: where the parser stopped, or the line of a
-        /// list it found unclosed.
-        line: usize,
-        /// The key whose value holds the mistake, where it can be known.
-        key: Option<String>,
-        /// The parser's message.
-        message: String,
-    },
-    /// A key the format does not know.
-    #[error("{origin}: unknown key `{key}`{hint}")]
-    UnknownKey {
-        /// The path.
-        origin: String,
-        /// The key.
-        key: String,
-        /// A suggestion, or the list of valid keys (starting with ": ").
-        hint: String,
-    },
-    /// A required key is missing.
-    #[error("{origin}: missing key `{key}` ({what})")]
-    Missing {
-        /// The path.
-        origin: String,
-        /// The key.
-        key: String,
-        /// What it is for.
-        what: &'static str,
-    },
-    /// A value of the wrong type.
-    #[error("{origin}: key `{key}`: {value} is not {expected}")]
-    WrongType {
-        /// The path.
-        origin: String,
-        /// The key.
-        key: String,
-        /// The value as written in TOML.
-        value: String,
-        /// The type it should have, in words.
-        expected: String,
-    },
-    /// A value out of its range.
-    #[error("{origin}: key `{key}`: {value} is out of range: it must be {expected}")]
-    OutOfRange {
-        /// The path.
-        origin: String,
-        /// The key.
-        key: String,
-        /// The value.
-        value: String,
-        /// The valid range, in words.
-        expected: String,
-    },
-    /// A grid table or list without values.
-    #[error("{origin}: key `{key}`: empty grid: {why}")]
-    EmptyGrid {
-        /// The path.
-        origin: String,
-        /// The key (`grid`, `grid.gamma1`).
-        key: String,
-        /// What is empty.
-        why: &'static str,
-    },
-    /// Two keys that exclude each other.
-    #[error("{origin}: key `{key}` conflicts with `{other}`: {why}")]
-    Conflict {
-        /// The path.
-        origin: String,
-        /// The key.
-        key: String,
-        /// The other key.
-        other: String,
-        /// Why, in words.
-        why: &'static str,
-    },
-    /// The grid expands to too many jobs.
-    #[error(
-        "{origin}: key `grid`: the study expands to {count} jobs, more than the limit of {max}"
-    )]
-    TooManyJobs {
-        /// The path.
-        origin: String,
-        /// The number of jobs (saturated at `u64::MAX`).
-        count: u64,
-        /// [`MAX_JOBS`].
-        max: u64,
-    },
-    /// A grid point the kernel refuses (e.g. an `n` that breaks eq. 17).
-    #[error("{origin}: key `{key}` = {value}: {cause} (at grid point {point})")]
-    Invalid {
-        /// The path.
-        origin: String,
-        /// The key responsible.
-        key: String,
-        /// Its value.
-        value: String,
-        /// The grid point, as `name = value` pairs.
-        point: String,
-        /// The kernel's refusal (in the message, not a separate error source, so that a
-        /// chain printer shows it once).
-        cause: Box<fbpack_kernel::ParamError>,
-    },
-}
-
-impl SweepError {
-    /// The key the error is about, if any.
-    pub fn key(&self) -> Option<&str> {
-        match self {
-            SweepError::Io { .. } => None,
-            SweepError::Toml { key, .. } => key.as_deref(),
-            SweepError::TooManyJobs { .. } => Some("grid"),
-            SweepError::UnknownKey { key, .. }
-            | SweepError::Missing { key, .. }
-            | SweepError::WrongType { key, .. }
-            | SweepError::OutOfRange { key, .. }
-            | SweepError::EmptyGrid { key, .. }
-            | SweepError::Conflict { key, .. }
-            | SweepError::Invalid { key, .. } => Some(key),
-        }
-    }
-}
-
-/// Where a TOML parse error lies, as (line from 1, key): the parser reports the byte at
-/// which it stopped, which for an unclosed list is the start of the next statement. So:
-/// the statement (`key = value`) that holds the offset names the key; when the offset
-/// lies outside any statement's line but the last statement before it left a `[` open,
-/// the mistake is that statement's, at its own line.
-fn locate_toml_error(text: &str, offset: usize) -> (usize, Option<String>) {
-    let mut table = String::new();
-    // (line number, full key, bracket depth of its value so far)
-    let mut last: Option<(usize, String, i64)> = None;
-    let mut pos = 0;
-    for (i, raw) in text.split_inclusive('\n').enumerate() {
-        let line_no = i + 1;
-        let start = pos;
-        pos += raw.len();
-        let line = strip_comment(raw);
-        let t = line.trim();
-        let continues = last.as_ref().is_some_and(|(_, _, depth)| *depth > 0);
-        let at_error = offset >= start && offset < pos.max(start + 1);
-        if !continues && t.starts_with('[') {
-            if at_error {
-                return (line_no, None);
-            }
-            table = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
-            last = None;
-        } else if !continues && t.contains('=') {
-            let k = t.split('=').next().unwrap_or("").trim().trim_matches('"');
-            let full = if table.is_empty() {
-                k.to_string()
-            } else {
-                format!("{table}.{k}")
-            };
-            let value = t.split_once('=').map_or("", |(_, v)| v);
-            last = Some((line_no, full, depth(value)));
-        } else if continues {
-            if let Some((_, _, d)) = last.as_mut() {
-                *d += depth(t);
-            }
-        }
-        if at_error || pos > offset {
-            return match &last {
-                Some((l, k, d)) if *d > 0 && !t.contains('=') => (*l, Some(k.clone())),
-                Some((l, k, _)) if *l == line_no => (line_no, Some(k.clone())),
-                Some((l, k, d)) if *d > 0 => (*l, Some(k.clone())),
-                _ => (line_no, None),
-            };
-        }
-    }
-    let l = text.lines().count().max(1);
-    match last {
-        Some((line, k, d)) if d > 0 => (line, Some(k)),
-        _ => (l, None),
-    }
-}
-
-/// The net number of `[` over `]` in a value, outside strings.
-fn depth(v: &str) -> i64 {
-    let mut d = 0;
-    let mut quote: Option<char> = None;
-    for c in v.chars() {
-        match (quote, c) {
-            (Some(q), c) if c == q => quote = None,
-            (Some(_), _) => {}
-            (None, '"' | '\'') => quote = Some(c),
-            (None, '[') => d += 1,
-            (None, ']') => d -= 1,
-            _ => {}
-        }
-    }
-    d
-}
-
-/// A line without its comment (a `#` outside a string).
-fn strip_comment(line: &str) -> &str {
-    let mut quote: Option<char> = None;
-    for (i, c) in line.char_indices() {
-        match (quote, c) {
-            (Some(q), c) if c == q => quote = None,
-            (Some(_), _) => {}
-            (None, '"' | '\'') => quote = Some(c),
-            (None, '#') => return &line[..i],
-            _ => {}
-        }
-    }
-    line
-}
-
 fn replicas_domain() -> &'static fbpack_kernel::domain::Domain {
     fbpack_kernel::domain::domain(Knob::Replicas).expect("the table has a row for replicas")
 }
@@ -374,12 +151,12 @@ fn unknown(origin: &str, key: &str, prefix: &str) -> SweepError {
     }
     let best = valid
         .iter()
-        .map(|v| edit_distance(v, bare))
+        .map(|v| strsim::levenshtein(v, bare))
         .min()
         .unwrap_or(usize::MAX);
     let close: Vec<String> = valid
         .iter()
-        .filter(|v| best <= 2 && edit_distance(v, bare) == best)
+        .filter(|v| best <= 2 && strsim::levenshtein(v, bare) == best)
         .map(|c| format!("`{prefix}{c}`"))
         .collect();
     let hint = if close.is_empty() {
@@ -392,23 +169,6 @@ fn unknown(origin: &str, key: &str, prefix: &str) -> SweepError {
         key: key.to_string(),
         hint,
     }
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur.push(
-                (prev[j] + usize::from(ca != *cb))
-                    .min(prev[j + 1] + 1)
-                    .min(cur[j] + 1),
-            );
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 fn show(v: &toml::Value) -> String {
@@ -521,16 +281,8 @@ impl Study {
     /// I/O. Does not resolve grid points: [`Study::expand`] does, and reports the points
     /// the kernel refuses.
     pub fn parse(text: &str, origin: &str) -> Result<Study, SweepError> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map_or(text.len(), |s| s.start);
-            let (line, key) = locate_toml_error(text, offset);
-            SweepError::Toml {
-                origin: origin.into(),
-                line,
-                key,
-                message: e.message().trim_end().to_string(),
-            }
-        })?;
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| SweepError::toml(origin, text, &e))?;
         let mut name = None;
         let mut description = String::new();
         let mut replicas: Option<u64> = None;
@@ -794,6 +546,8 @@ mod tests {
 
     #[test]
     fn edit_distance_counts_edits() {
+        // the distance the suggestions use (at most 2 edits)
+        let edit_distance = strsim::levenshtein;
         assert_eq!(edit_distance("gamma1", "gamma1"), 0);
         assert_eq!(edit_distance("gama1", "gamma1"), 1);
         assert_eq!(edit_distance("eps_r", "epsr"), 1);
