@@ -3,7 +3,8 @@
 
 use std::collections::HashMap;
 
-use super::{Ctx, Store, StoreError};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
 use crate::study::job::{setting_key, JobParams};
 
 impl Store {

@@ -3,8 +3,6 @@
 
 use thiserror::Error;
 
-use super::Store;
-
 /// Why a store operation failed. Each variant names the database, and the job or study
 /// where there is one.
 #[derive(Debug, Error)]
@@ -106,12 +104,5 @@ pub(crate) fn sqlite_error(path: &str, doing: &str) -> impl Fn(rusqlite::Error) 
         path: path.clone(),
         doing: doing.clone(),
         source,
-    }
-}
-
-impl Store {
-    /// [`sqlite_error`] for this database: for `map_err` on the crate's own statements.
-    pub(crate) fn sql_err(&self, doing: &str) -> impl Fn(rusqlite::Error) -> StoreError {
-        sqlite_error(&self.path, doing)
     }
 }

@@ -4,7 +4,10 @@
 use fbpack_kernel::Packing;
 use rusqlite::{params, Connection, OptionalExtension, Transaction};
 
-use super::{decode_params, now, write_history, Ctx, Store, StoreError, JOB_COLUMNS};
+use super::connection::{decode_params, Store, JOB_COLUMNS};
+use super::error::{Ctx, StoreError};
+use super::host::now;
+use super::results::write_history;
 use crate::study::job::JobSpec;
 
 /// The git commit (short hash) of this build, written beside every result it computes

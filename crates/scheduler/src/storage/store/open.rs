@@ -6,7 +6,9 @@ use std::time::Duration;
 
 use rusqlite::{Connection, OpenFlags};
 
-use super::{Ctx, Store, StoreError, SCHEMA_VERSION};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
+use super::schema::SCHEMA_VERSION;
 
 /// How long a connection waits for another writer before giving up.
 pub const BUSY_TIMEOUT: Duration = Duration::from_secs(60);

@@ -1,7 +1,10 @@
 //! Status reports: job counts per study, the running and the failed jobs, and finding a
 //! job by an id prefix.
 
-use super::{decode_params, now, Ctx, JobStatus, Store, StoreError, JOB_COLUMNS};
+use super::connection::{decode_params, Store, JOB_COLUMNS};
+use super::error::{Ctx, StoreError};
+use super::host::now;
+use super::lifecycle::JobStatus;
 use crate::study::job::JobParams;
 
 /// Job counts of one study.

@@ -4,7 +4,8 @@
 use fbpack_kernel::{HistoryPoint, Packing};
 use rusqlite::{params, Connection, OptionalExtension};
 
-use super::{Ctx, Store, StoreError};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
 use crate::study::job::JobParams;
 
 /// One finished job, for export.

@@ -3,8 +3,9 @@
 
 use rusqlite::{params, Connection};
 
-use super::host::pid_alive;
-use super::{host_name, now, Ctx, Store, StoreError};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
+use super::host::{host_name, now, pid_alive};
 
 impl Store {
     /// Registers a runner (one `fbpack run` process) and returns its id.

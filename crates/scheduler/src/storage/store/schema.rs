@@ -3,7 +3,8 @@
 
 use rusqlite::TransactionBehavior;
 
-use super::{Ctx, Store, StoreError};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
 
 /// The schema migrations, in order. Never remove or edit an entry: append.
 ///

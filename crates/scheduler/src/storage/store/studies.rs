@@ -5,7 +5,10 @@ use std::collections::HashMap;
 
 use rusqlite::{params, Connection, OptionalExtension};
 
-use super::{now, Ctx, JobStatus, Store, StoreError};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
+use super::host::now;
+use super::lifecycle::JobStatus;
 use crate::study::job::JobSpec;
 use crate::study::sweep::{Param, Study};
 
