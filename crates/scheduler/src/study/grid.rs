@@ -7,8 +7,9 @@ use std::collections::{BTreeMap, HashSet};
 
 use fbpack_kernel::param::{ParamError, Settings};
 
+use crate::study::error::SweepError;
 use crate::study::job::{JobParams, JobSpec};
-use crate::study::sweep::{Param, Study, SweepError, Value};
+use crate::study::sweep::{Param, Study, Value};
 
 type Point = BTreeMap<Param, (Value, String)>;
 

@@ -1,12 +1,12 @@
 //! The engine on the paper file bargiel2008 with known curves: every claim's rows,
 //! values and verdicts worked out by hand.
 
-use fbpack_scheduler::stats::query::{GroupRow, QueryTable, Stats};
+use fbpack_scheduler::stats::table::{GroupRow, QueryTable, Stats};
 
 use super::super::dataset::{Dataset, Source};
-use super::super::gather::Inputs;
+use super::super::inputs::Inputs;
 use super::super::measured::Measured;
-use super::{Report, Row};
+use super::super::report::{Report, Row};
 use crate::grid::{BY_POINT, BY_SETTING};
 
 /// A grid point with n seeds, φ mean/se and S mean/se.

@@ -3,7 +3,8 @@
 
 use rusqlite::{Connection, TransactionBehavior};
 
-use super::{Ctx, Store, StoreError};
+use super::connection::Store;
+use super::error::{Ctx, StoreError};
 use crate::study::sweep::Param;
 
 /// The schema migrations, in order. Never remove or edit an entry: append.
