@@ -1,6 +1,6 @@
 //! `fbpack plot` and `fbpack render` end to end: the files they write are checked as a
 //! reader would check them (SVG parsed as XML, PNG decoded, the POV-Ray scene parsed and
-//! rendered by povray where it is installed).
+//! rendered by povray in a test that needs povray: ignored by default, run by `.ci/run`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -211,13 +211,12 @@ fn povray() -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-#[test]
-fn render_writes_a_scene_that_povray_parses_and_renders() {
-    let tmp = tempdir();
-    let dir = tmp.path();
+/// A real packing, a small rods and spheres mixture (so both shapes and the periodic
+/// images of particles that cross a face appear), packed and rendered in `dir` to `p.pov`
+/// at 160 × 120 with the `extra` arguments of `render`; the scene, checked for what every
+/// scene holds: a camera, a light, both shapes, and the boundary particles cut to the box.
+fn render_mixture(dir: &Path, extra: &[&str]) -> String {
     let packing = dir.join("p.json");
-    // a real packing: small rods and spheres mixture, so both shapes and the periodic
-    // images of particles that cross a face appear
     ok(
         &[
             "pack",
@@ -235,8 +234,6 @@ fn render_writes_a_scene_that_povray_parses_and_renders() {
         dir,
     );
     let scene = dir.join("p.pov");
-    let png = dir.join("p.png");
-    let have_povray = povray().is_some();
     let mut args = vec![
         "render",
         word(&packing),
@@ -247,11 +244,7 @@ fn render_writes_a_scene_that_povray_parses_and_renders() {
         "--height",
         "120",
     ];
-    if have_povray {
-        args.extend(["--png", word(&png)]);
-    } else {
-        args.push("--no-png");
-    }
+    args.extend(extra);
     ok(&args, dir);
     let pov = std::fs::read_to_string(&scene).unwrap();
     assert!(pov.contains("camera {") && pov.contains("light_source {"));
@@ -269,10 +262,27 @@ fn render_writes_a_scene_that_povray_parses_and_renders() {
         rods >= 60 && spheres >= 60 && rods + spheres > 120,
         "{rods} rods, {spheres} spheres: images of boundary particles expected"
     );
-    if !have_povray {
-        println!("note: povray is not installed; the scene was written but not parsed by povray");
-        return;
-    }
+    pov
+}
+
+/// The scene alone (`--no-png`), without povray: see `render_mixture`.
+#[test]
+fn render_writes_a_scene_of_both_shapes_cut_to_the_box() {
+    let tmp = tempdir();
+    render_mixture(tmp.path(), &["--no-png"]);
+}
+
+/// The scene rendered by povray to a PNG of the requested size, and a broken scene refused
+/// by povray. Needs povray, so it is ignored in the default suite; `.ci/run` runs it with
+/// `--ignored` where povray is installed, and run so it fails without povray.
+#[test]
+#[ignore = "needs povray: run by .ci/run with --ignored"]
+fn render_writes_a_scene_that_povray_parses_and_renders() {
+    let povray = povray().expect("povray is not on PATH (apt-get install povray)");
+    let tmp = tempdir();
+    let dir = tmp.path();
+    let png = dir.join("p.png");
+    let pov = render_mixture(dir, &["--png", word(&png)]);
     let bytes = std::fs::read(&png).expect("povray wrote the PNG");
     let reader = png::Decoder::new(std::io::Cursor::new(&bytes))
         .read_info()
@@ -281,7 +291,7 @@ fn render_writes_a_scene_that_povray_parses_and_renders() {
     // a scene with a syntax error must make `fbpack render` fail, not pass silently
     let broken = dir.join("broken.pov");
     std::fs::write(&broken, format!("{pov}\nsphere {{ <0,0,0> 1 \n")).unwrap();
-    let out = Command::new(povray().unwrap())
+    let out = Command::new(povray)
         .args([
             format!("+I{}", broken.display()),
             format!("+O{}", dir.join("b.png").display()),

@@ -7,9 +7,10 @@
 //! the live update: jobs that start and finish while a page is open show up without a
 //! reload. A screenshot of each view is kept under `target/serve-screenshots/`.
 //!
-//! Without Chromium and chromedriver the test says so and passes, unless
-//! `FBPACK_REQUIRE_BROWSER=1` is set (as `.ci/run` does), when it fails. `FBPACK_CHROMIUM`
-//! and `FBPACK_CHROMEDRIVER` name other binaries.
+//! It needs Chromium and chromedriver, so it is ignored in the default suite (`cargo test`
+//! lists it as ignored) and run on its own where they are installed, as `.ci/run` does:
+//! `cargo test -p fbpack-cli --test cli serve_browser -- --ignored`; run so, it fails when
+//! either is missing. `FBPACK_CHROMIUM` and `FBPACK_CHROMEDRIVER` name other binaries.
 
 use std::net::{SocketAddr, TcpListener};
 use std::path::{Path, PathBuf};
@@ -354,6 +355,7 @@ fn finish(mut c: Child, what: &str) {
 }
 
 #[test]
+#[ignore = "needs chromium and chromedriver: run by .ci/run with --ignored"]
 fn each_view_shows_what_the_cli_says_and_stays_live_in_chromium() {
     let chromium = find_binary(
         "FBPACK_CHROMIUM",
@@ -361,13 +363,10 @@ fn each_view_shows_what_the_cli_says_and_stays_live_in_chromium() {
     );
     let chromedriver = find_binary("FBPACK_CHROMEDRIVER", &["chromedriver"]);
     let (Some(chromium), Some(chromedriver)) = (chromium, chromedriver) else {
-        let msg = "Chromium or chromedriver not found (apt-get install chromium chromium-driver, \
-                   or set FBPACK_CHROMIUM / FBPACK_CHROMEDRIVER)";
-        if std::env::var("FBPACK_REQUIRE_BROWSER").as_deref() == Ok("1") {
-            panic!("FBPACK_REQUIRE_BROWSER=1: {msg}");
-        }
-        println!("SKIPPED the browser test of fbpack serve: {msg}");
-        return;
+        panic!(
+            "Chromium or chromedriver not found (apt-get install chromium chromium-driver, \
+             or set FBPACK_CHROMIUM / FBPACK_CHROMEDRIVER)"
+        );
     };
     let shots = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .parent()
