@@ -1,5 +1,5 @@
 //! The brute-force segment–segment distance that the kernel's shaft distance is checked
-//! against, shared by the kernel's tests (`hard_cases.rs`, `oracles_proptest.rs`) and the
+//! against, shared by the kernel's tests (`hard_distance.rs`, `oracles_proptest.rs`) and the
 //! fuzz target `fuzz/fuzz_targets/shaft_distance.rs` (which includes this file by path).
 //!
 //! Shafts `i` (centre 0, axis `ui`, half-length `a`) and `j` (centre `r`, axis `uj`,
