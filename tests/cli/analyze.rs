@@ -4,17 +4,14 @@
 
 use crate::support::*;
 
-const SWEEP: &str = r#"
-name = "tiny"
-description = "analyze tests"
-replicas = 6
-n = 120
-n_tau = 300
-eps = 0.1
-eps_r = 0.02
-[grid]
-gamma1 = [0.0, 0.5, 1.0]
-"#;
+const SWEEP: &str = gamma1_sweep!(
+    "tiny",
+    "analyze tests",
+    replicas = 6,
+    n = 120,
+    n_tau = 300,
+    gamma1 = "[0.0, 0.5, 1.0]"
+);
 
 #[test]
 fn analyze_query_export_and_fill_agree() {

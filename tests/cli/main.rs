@@ -3,6 +3,10 @@
 //! module: running the binary, scratch folders, sweeps, importing, `fbpack serve` over
 //! HTTP. Fixtures live in `tests/fixtures/`.
 
+#[macro_use]
+#[path = "../common/sweep.rs"]
+mod sweep;
+
 mod support;
 
 mod analyze;

@@ -39,6 +39,16 @@ fn rod(c: [f64; 3], axis: [f64; 3], l: f64) -> Particle {
     }
 }
 
+/// The contact types of rods, as `contact_stats` reports them: cap–cap, cap–side and
+/// side–side counts.
+fn kinds(cap_cap: u64, cap_side: u64, side_side: u64) -> Option<KindCounts> {
+    Some(KindCounts {
+        cap_cap,
+        cap_side,
+        side_side,
+    })
+}
+
 /// A simple cubic lattice of `m³` spheres of diameter `d` at spacing `a`.
 fn cubic(m: usize, a: f64, d: f64) -> Packing {
     let mut ps = Vec::new();
@@ -171,14 +181,7 @@ fn two_parallel_rods_side_by_side_have_one_side_side_contact_each() {
         assert!((pairs[0].ratio - 1.0).abs() < 1e-12);
         let c = contact_stats(&pairs, &[5, 5], true, 1e-6);
         assert_eq!(c.z_hist, vec![0, 2]);
-        assert_eq!(
-            c.kinds,
-            Some(KindCounts {
-                cap_cap: 0,
-                cap_side: 0,
-                side_side: 1
-            })
-        );
+        assert_eq!(c.kinds, kinds(0, 0, 1));
     }
 }
 
@@ -197,14 +200,7 @@ fn a_t_of_two_rods_has_one_cap_side_contact() {
     assert_eq!(pairs.len(), 1);
     assert_eq!(pairs[0].kind, ContactKind::CapSide);
     let s = summary(&p);
-    assert_eq!(
-        s.contacts[0].kinds,
-        Some(KindCounts {
-            cap_cap: 0,
-            cap_side: 1,
-            side_side: 0
-        })
-    );
+    assert_eq!(s.contacts[0].kinds, kinds(0, 1, 0));
 }
 
 #[test]

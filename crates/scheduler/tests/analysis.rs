@@ -10,17 +10,18 @@ use fbpack_scheduler::pool::{self, PoolOptions};
 use fbpack_scheduler::query::Selection;
 use fbpack_scheduler::{Param, Store, Study};
 
-const TINY: &str = r#"
-name = "tiny"
-description = "analysis tests"
-replicas = 3
-n = 150
-n_tau = 1000
-eps = 0.1
-eps_r = 0.02
-[grid]
-gamma1 = [0.0, 1.0]
-"#;
+#[macro_use]
+#[path = "../../../tests/common/sweep.rs"]
+mod sweep;
+
+const TINY: &str = gamma1_sweep!(
+    "tiny",
+    "analysis tests",
+    replicas = 3,
+    n = 150,
+    n_tau = 1000,
+    gamma1 = "[0.0, 1.0]"
+);
 
 fn run_study(path: &std::path::Path) -> Store {
     let st = Study::parse(TINY, "t.toml").unwrap();

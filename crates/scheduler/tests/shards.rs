@@ -13,17 +13,18 @@ use fbpack_scheduler::shard::{self, merge_shard, Submission};
 use fbpack_scheduler::store::JobStatus;
 use fbpack_scheduler::{JobSpec, Store, Study};
 
-const TINY: &str = r#"
-name = "tiny"
-description = "shard tests"
-replicas = 2
-n = 100
-n_tau = 1000
-eps = 0.1
-eps_r = 0.02
-[grid]
-gamma1 = [0.0, 0.4, 1.0]
-"#;
+#[macro_use]
+#[path = "../../../tests/common/sweep.rs"]
+mod sweep;
+
+const TINY: &str = gamma1_sweep!(
+    "tiny",
+    "shard tests",
+    replicas = 2,
+    n = 100,
+    n_tau = 1000,
+    gamma1 = "[0.0, 0.4, 1.0]"
+);
 
 fn opts() -> PoolOptions {
     PoolOptions {
