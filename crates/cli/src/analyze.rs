@@ -367,22 +367,7 @@ pub fn parse_packing(bytes: &[u8]) -> Result<Packing> {
     Ok(p)
 }
 
-/// Short text of a gap tolerance: `1e-3`, `3e-2`, `1`.
-pub(crate) fn gap_text(d: f64) -> String {
-    if d == 0.0 {
-        "0".into()
-    } else {
-        let e = d.log10().floor();
-        let m = d / 10f64.powf(e);
-        if (m - m.round()).abs() < 1e-9 && e == 0.0 {
-            format!("{}", m.round())
-        } else if (m - m.round()).abs() < 1e-9 {
-            format!("{}e{}", m.round(), e)
-        } else {
-            format!("{d}")
-        }
-    }
-}
+pub(crate) use fbpack_paper::figures::contacts::gap_text;
 
 fn pct(x: f64) -> String {
     format!("{:.1} %", 100.0 * x)

@@ -10,27 +10,16 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use fbpack_paper::figures::cost::{COST_BY as BY, COST_STUDY};
 use fbpack_scheduler::cost::{self, CostReport, Family, Targets};
 use fbpack_scheduler::query::query;
-use fbpack_scheduler::{Param, Store};
+use fbpack_scheduler::Store;
 
 use crate::study::resolve_study;
 use crate::table::Columns;
 
 /// The study `fbpack cost` and `fbpack plot cost` read by default.
-pub const DEFAULT_STUDY: &str = "accuracy";
-
-/// The grouping: every physics parameter, with `n` and `n_tau`; the families are the
-/// distinct values of all but `n` and `n_tau`.
-const BY: [Param; 7] = [
-    Param::Gamma1,
-    Param::Gamma2,
-    Param::X1,
-    Param::Eps,
-    Param::EpsR,
-    Param::N,
-    Param::NTau,
-];
+pub const DEFAULT_STUDY: &str = COST_STUDY;
 
 /// Flags of `fbpack cost`.
 #[derive(Args, Debug)]

@@ -15,7 +15,9 @@ use fbpack_serve::{Figures, Options};
 
 use fbpack_paper::figures::{Figure, PaperFigure, Point, Series};
 
-use crate::plot::{cost::cost_figure, draw::svg};
+use fbpack_paper::figures::cost::cost_figure;
+
+use crate::plot::draw::svg;
 
 /// Flags of `fbpack serve`.
 #[derive(Args, Debug)]
@@ -102,9 +104,7 @@ impl Figures for PlotFigures {
             Some(p) => p.build(&crate::plot::rows_from_store(store, study)?)?,
             None if kind == "cost" => {
                 let report = crate::cost::report(store, study, &[])?;
-                let mut fig = cost_figure(&report)?;
-                fig.log_x = true;
-                fig
+                cost_figure(&report)?
             }
             None => bail!("no figure `{kind}`"),
         };

@@ -9,7 +9,8 @@
 //!   data they are measured on ([`claims::gather`]) and the engine that measures and
 //!   tests them ([`claims::assess`]).
 //! - [`figures`]: the data of the figures (series with error bars, reference curves, an
-//!   inset) made from aggregated rows; drawing them is the CLI's.
+//!   inset) made from aggregated rows, the cost report, the stored contacts and a job's
+//!   history; drawing them is `fbpack-plot`'s.
 //! - [`grid`]: a grid point is measured at one setting (the one with the most seeds).
 //!
 //! The finite-N baseline of S that both `compare` and Fig. 4 print is the kernel's

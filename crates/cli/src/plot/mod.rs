@@ -1,11 +1,10 @@
 //! `fbpack plot fig2|fig3|fig4|fig5|cost|contacts`: one of the paper's figures from
 //! aggregated rows, what accuracy costs in time, or the stored contacts. The figures'
-//! data come from `fbpack_paper::figures` ([`cost`] and [`contacts`] make fbpack's own);
+//! data come from `fbpack_paper::figures`; [`contacts`] draws the stored contacts,
 //! [`input`] reads `--rows` files; [`draw`] draws with plotters.
 
 mod args;
 pub mod contacts;
-pub mod cost;
 pub mod draw;
 pub mod input;
 
@@ -67,9 +66,7 @@ pub fn run(a: PlotArgs) -> Result<ExitCode> {
             let store = open(db)?;
             let study = resolve_study(&store, a.study.as_deref(), crate::cost::DEFAULT_STUDY)?;
             let report = crate::cost::report(&store, &study, &[])?;
-            let mut fig = cost::cost_figure(&report)?;
-            fig.log_x = true;
-            fig
+            fbpack_paper::figures::cost::cost_figure(&report)?
         }
         (None, Some(_), _) => bail!("plot cost reads a database: --db FILE"),
         (_, None, None) => bail!("give the rows to plot: --rows FILE.json|FILE.csv (or --db)"),

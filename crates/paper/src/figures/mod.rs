@@ -1,11 +1,15 @@
 //! The data of fbpack's figures: the model ([`model`]), the rows they are drawn from
-//! ([`rows`]) and the paper's Figs. 2–5 ([`paper`]). Nothing here draws: the CLI turns a
-//! [`Figure`] into SVG or PNG.
+//! ([`rows`]), the paper's Figs. 2–5 ([`paper`]), what accuracy costs ([`cost`]), the
+//! stored contacts ([`contacts`]) and a job's convergence ([`history`]). Nothing here
+//! draws: the crate `fbpack-plot` turns a [`Figure`] into SVG or PNG.
 
+pub mod contacts;
+pub mod cost;
+pub mod history;
 pub mod model;
 pub mod paper;
 pub mod rows;
 
-pub use model::{Figure, Inset, Point, Reference, Series};
-pub use paper::{fig2, fig3, fig4, fig5, FigureError, PaperFigure};
+pub use model::{Figure, FigureError, Inset, Point, Reference, Series};
+pub use paper::{fig2, fig3, fig4, fig5, PaperFigure};
 pub use rows::{rows_of, Row, FIGURE_BY, POINT_KEYS};

@@ -1,6 +1,20 @@
 //! The data of a figure, independent of how it is drawn: series of points with error
-//! bars, reference curves, an optional inset, labels and size. The CLI draws a
-//! [`Figure`] with plotters (`fbpack plot`, `fbpack serve`).
+//! bars, reference curves, an optional inset, labels and size, and why a figure cannot
+//! be made. The crate `fbpack-plot` draws a [`Figure`] with plotters (`fbpack plot`,
+//! `fbpack serve`).
+
+use thiserror::Error;
+
+/// A figure that cannot be made from the data given.
+#[derive(Debug, Error, PartialEq)]
+pub enum FigureError {
+    /// No row is of the kind the figure draws.
+    #[error("no rows for {0}")]
+    NoRows(String),
+    /// The data hold nothing to draw: says why.
+    #[error("{0}")]
+    Empty(String),
+}
 
 /// One point of a series: `y ± y_err` at `x` (`y_err` is drawn as an error bar; 0 draws none).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,18 +3,9 @@
 use std::collections::BTreeMap;
 
 use fbpack_kernel::order::random_axes_s;
-use thiserror::Error;
 
-use super::model::{Figure, Inset, Point, Reference, Series};
+use super::model::{Figure, FigureError, Inset, Point, Reference, Series};
 use super::rows::Row;
-
-/// A figure that cannot be made from the rows given.
-#[derive(Debug, Error, PartialEq)]
-pub enum FigureError {
-    /// No row is of the kind the figure draws.
-    #[error("no rows for {0}")]
-    NoRows(String),
-}
 
 /// Which of the paper's figures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

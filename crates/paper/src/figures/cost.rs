@@ -1,10 +1,27 @@
-//! `fbpack plot cost`: what accuracy costs, as a figure (the rows of `fbpack cost`).
+//! What accuracy costs, as a figure: the error of one packing's φ against its CPU
+//! seconds, from the rows of `fbpack cost` ([`CostReport`]).
 
 use std::collections::BTreeMap;
 
-use anyhow::{bail, Result};
-use fbpack_paper::figures::{Figure, Point, Reference, Series};
 use fbpack_scheduler::cost::CostReport;
+use fbpack_scheduler::Param;
+
+use super::model::{Figure, FigureError, Point, Reference, Series};
+
+/// The study the cost figure (and `fbpack cost`) reads by default.
+pub const COST_STUDY: &str = "accuracy";
+
+/// The grouping of the cost rows: every physics parameter, with `n` and `n_tau`; the
+/// families are the distinct values of all but `n` and `n_tau`.
+pub const COST_BY: [Param; 7] = [
+    Param::Gamma1,
+    Param::Gamma2,
+    Param::X1,
+    Param::Eps,
+    Param::EpsR,
+    Param::N,
+    Param::NTau,
+];
 
 /// Shortest decimal text of a parameter value.
 fn num(v: f64) -> String {
@@ -12,18 +29,19 @@ fn num(v: f64) -> String {
 }
 
 /// What accuracy costs: the error of one packing's φ (√(bias² + sd²), see
-/// `fbpack_scheduler::cost`) on a log₁₀ ordinate against its CPU seconds (meant for a
-/// logarithmic abscissa), one series per family and N (its points are the N_τ values),
+/// `fbpack_scheduler::cost`) on a log₁₀ ordinate against its CPU seconds on a
+/// logarithmic abscissa, one series per family and N (its points are the N_τ values),
 /// and per family a black line through the front. Families are labelled by the
 /// parameters that tell them apart. The error bars carry the bias's standard error into
 /// the error (|bias| · se(bias) / error, then to log₁₀); the uncertainty of sd itself is
 /// left out. Settings with one packing (no sd) are left out.
-pub fn cost_figure(rep: &CostReport) -> Result<Figure> {
+pub fn cost_figure(rep: &CostReport) -> Result<Figure, FigureError> {
     let mut fig = Figure::new(
         "What accuracy costs: error of one packing against its CPU time",
         "CPU seconds per packing",
         "log₁₀ of the error of one packing's φ, √(bias² + sd²)",
     );
+    fig.log_x = true;
     // label families by the key values that differ between them
     let differs = |i: usize| {
         rep.families
@@ -87,7 +105,9 @@ pub fn cost_figure(rep: &CostReport) -> Result<Figure> {
         }
     }
     if fig.series.is_empty() {
-        bail!("no setting has two or more packings: nothing to draw");
+        return Err(FigureError::Empty(
+            "no setting has two or more packings: nothing to draw".into(),
+        ));
     }
     Ok(fig)
 }
