@@ -17,7 +17,7 @@ use fbpack_paper::figures::{Figure, PaperFigure, Point, Series};
 
 use fbpack_paper::figures::cost::cost_figure;
 
-use crate::plot::draw::svg;
+use fbpack_plot::svg;
 
 /// Flags of `fbpack serve`.
 #[derive(Args, Debug)]
@@ -101,7 +101,7 @@ impl Figures for PlotFigures {
     /// What `fbpack plot KIND --db DB --study STUDY --out F.svg` writes to F.svg.
     fn study_svg(&self, store: &Store, study: &str, kind: &str) -> Result<String> {
         let fig = match paper(kind) {
-            Some(p) => p.build(&crate::plot::rows_from_store(store, study)?)?,
+            Some(p) => p.build(&fbpack_plot::study::rows_from_store(store, study)?)?,
             None if kind == "cost" => {
                 let report = crate::cost::report(store, study, &[])?;
                 cost_figure(&report)?

@@ -36,6 +36,18 @@ impl PlotWhat {
             PlotWhat::Cost | PlotWhat::Contacts => None,
         }
     }
+
+    /// Its name among `fbpack_plot::study::KINDS` (`contacts` is none of them).
+    pub fn kind(self) -> &'static str {
+        match self {
+            PlotWhat::Fig2 => "fig2",
+            PlotWhat::Fig3 => "fig3",
+            PlotWhat::Fig4 => "fig4",
+            PlotWhat::Fig5 => "fig5",
+            PlotWhat::Cost => "cost",
+            PlotWhat::Contacts => "contacts",
+        }
+    }
 }
 
 /// Flags of `fbpack plot`.

@@ -6,38 +6,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Result};
-use fbpack_paper::figures::contacts::{
-    contact_points, rce_figure, z_figure, ContactPoint, DEFAULT_FIGURE_GAPS, LONG_RODS,
-};
-use fbpack_paper::figures::FIGURE_BY;
-use fbpack_scheduler::analysis::query_contacts;
-use fbpack_scheduler::query::{query, Selection};
+use fbpack_paper::figures::contacts::{rce_figure, z_figure, DEFAULT_FIGURE_GAPS, LONG_RODS};
+use fbpack_plot::draw;
+use fbpack_plot::study::contacts_from_store;
 use fbpack_scheduler::Store;
 
 use super::args::PlotArgs;
-use super::draw::draw;
 use crate::contacts::table_gaps;
 use crate::study::resolve_study;
-
-/// The monodisperse points of a study with stored contacts, one schedule per point.
-pub fn points(store: &Store, study: &str) -> Result<Vec<ContactPoint>> {
-    let sel = Selection {
-        study: Some(study.into()),
-        filters: vec![],
-    };
-    let table = query(store, &sel, Some(&FIGURE_BY))?;
-    let contacts = query_contacts(store, &sel, &FIGURE_BY)?;
-    let out = contact_points(&table, &contacts);
-    if out.is_empty() {
-        bail!(
-            "study `{study}` in {} has no finished monodisperse jobs with a stored analysis \
-             (fbpack analyze --db {} --study {study} stores them)",
-            store.path(),
-            store.path()
-        );
-    }
-    Ok(out)
-}
 
 /// `<stem>-rce.<ext>` beside `out`.
 pub fn rce_path(out: &Path) -> PathBuf {
@@ -57,7 +33,7 @@ pub fn plot(a: &PlotArgs) -> Result<ExitCode> {
     };
     let store = Store::open_existing(db)?;
     let study = resolve_study(&store, a.study.as_deref(), "fig3")?;
-    let pts = points(&store, &study)?;
+    let pts = contacts_from_store(&store, &study)?;
     let gaps = if a.gaps.is_empty() {
         DEFAULT_FIGURE_GAPS.to_vec()
     } else {

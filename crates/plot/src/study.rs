@@ -1,0 +1,146 @@
+//! A study's figures from the results database: the kinds there are ([`KINDS`]), the
+//! one a study is shown as first ([`default_kind`]), the figure of a kind
+//! ([`study_figure`], what `fbpack plot KIND --db` draws and `fbpack serve` shows), and
+//! the rows they are made from.
+
+use anyhow::{bail, Context, Result};
+use fbpack_kernel::HistoryPoint;
+use fbpack_paper::figures::contacts::{contact_points, ContactPoint};
+use fbpack_paper::figures::cost::{cost_figure, COST_BY, COST_STUDY};
+use fbpack_paper::figures::history::history_figure;
+use fbpack_paper::figures::{rows_of, Figure, PaperFigure, Row, FIGURE_BY};
+use fbpack_scheduler::analysis::query_contacts;
+use fbpack_scheduler::cost::{self, CostReport};
+use fbpack_scheduler::query::{query, Selection};
+use fbpack_scheduler::{Param, Store};
+
+use crate::draw::svg;
+
+/// The figures a study can be drawn as: the name (`fbpack plot NAME`, `?figure=NAME`),
+/// and what it shows.
+pub const KINDS: [(&str, &str); 5] = [
+    ("fig2", "φ against γ, one curve per (ε, ε_r)"),
+    ("fig3", "φ against γ over the whole range, with φ = 4.5/γ"),
+    ("fig4", "the nematic order S against γ"),
+    (
+        "fig5",
+        "bidisperse mixtures: φ against γ1, one curve per γ2",
+    ),
+    ("cost", "error of one packing against its CPU seconds"),
+];
+
+/// The paper figure of this kind, if it is one.
+pub fn paper_figure(kind: &str) -> Option<PaperFigure> {
+    match kind {
+        "fig2" => Some(PaperFigure::Fig2),
+        "fig3" => Some(PaperFigure::Fig3),
+        "fig4" => Some(PaperFigure::Fig4),
+        "fig5" => Some(PaperFigure::Fig5),
+        _ => None,
+    }
+}
+
+/// The study a figure of this kind is drawn from by default: the paper figure's own
+/// (`fig2` … `fig5`), [`COST_STUDY`] for `cost`.
+pub fn default_study(kind: &str) -> &str {
+    match paper_figure(kind) {
+        Some(p) => p.study(),
+        None if kind == "cost" => COST_STUDY,
+        None => kind,
+    }
+}
+
+/// The figure a study is shown as first: the one named by the study's name
+/// (`fig3-quick` → fig3, `accuracy…` → cost), else fig5 for a study of mixtures, else
+/// fig3.
+pub fn default_kind(store: &Store, study: &str) -> Result<String> {
+    for (kind, _) in KINDS {
+        if study.starts_with(default_study(kind)) {
+            return Ok(kind.to_string());
+        }
+    }
+    let sel = Selection {
+        study: Some(study.into()),
+        filters: vec!["gamma2!=null".parse()?],
+    };
+    let mixtures = query(store, &sel, Some(&[Param::Gamma2]))?;
+    Ok(if mixtures.rows.is_empty() {
+        "fig3"
+    } else {
+        "fig5"
+    }
+    .to_string())
+}
+
+/// Study `study`'s figure `kind` (one of [`KINDS`]); an error says why it cannot be
+/// drawn (no finished jobs, no rods for S, ...).
+pub fn study_figure(store: &Store, study: &str, kind: &str) -> Result<Figure> {
+    Ok(match paper_figure(kind) {
+        Some(p) => p.build(&rows_from_store(store, study)?)?,
+        None if kind == "cost" => cost_figure(&cost_report(store, study)?)?,
+        None => bail!("no figure `{kind}`"),
+    })
+}
+
+/// What `fbpack plot KIND --db DB --study STUDY --out F.svg` writes to F.svg.
+pub fn study_svg(store: &Store, study: &str, kind: &str) -> Result<String> {
+    svg(&study_figure(store, study, kind)?)
+}
+
+/// A job's convergence history, η_nom and η_act against the iteration, as SVG text.
+pub fn history_svg(job: &str, history: &[HistoryPoint]) -> Result<String> {
+    svg(&history_figure(job, history))
+}
+
+/// The rows of study `study`, read from the results database: mean and standard error
+/// of φ and S per (γ1, γ2, x1, ε, ε_r, N), seeds folded; where the study holds several
+/// n_tau or η_0 for a point, the one with the most seeds (said on stderr).
+pub fn rows_from_store(store: &Store, study: &str) -> Result<Vec<Row>> {
+    let table = query(store, &whole(study), Some(&FIGURE_BY))?;
+    let (rows, left) = rows_of(&table);
+    if left > 0 {
+        eprintln!(
+            "study `{study}` holds several n_tau or eta0 for some points: drawing the one \
+             with the most seeds per point, {left} jobs left out (fbpack query --study \
+             {study} --by gamma1,n_tau,eta0 lists them all)"
+        );
+    }
+    if rows.is_empty() {
+        bail!(
+            "study `{study}` in {} has no finished jobs yet (fbpack status)",
+            store.path()
+        );
+    }
+    Ok(rows)
+}
+
+/// The costed rows of the whole of `study` (what `fbpack cost --study STUDY` prints).
+pub fn cost_report(store: &Store, study: &str) -> Result<CostReport> {
+    let table = query(store, &whole(study), Some(&COST_BY))?;
+    cost::assess(&table).with_context(|| format!("costing study `{study}`"))
+}
+
+/// The monodisperse points of a study with stored contacts, one schedule per point.
+pub fn contacts_from_store(store: &Store, study: &str) -> Result<Vec<ContactPoint>> {
+    let sel = whole(study);
+    let table = query(store, &sel, Some(&FIGURE_BY))?;
+    let contacts = query_contacts(store, &sel, &FIGURE_BY)?;
+    let out = contact_points(&table, &contacts);
+    if out.is_empty() {
+        bail!(
+            "study `{study}` in {} has no finished monodisperse jobs with a stored analysis \
+             (fbpack analyze --db {} --study {study} stores them)",
+            store.path(),
+            store.path()
+        );
+    }
+    Ok(out)
+}
+
+/// Every job of `study`.
+fn whole(study: &str) -> Selection {
+    Selection {
+        study: Some(study.into()),
+        filters: vec![],
+    }
+}
