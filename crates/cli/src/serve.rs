@@ -1,23 +1,13 @@
-//! `fbpack serve`: a live local web page of a results database (crate `fbpack-serve`),
-//! with the study figures drawn by the code of `fbpack plot`.
+//! `fbpack serve`: a live local web page of a results database (crate `fbpack-serve`,
+//! which draws the study figures with `fbpack-plot`, as `fbpack plot` does).
 
 use std::net::IpAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
-use fbpack_kernel::HistoryPoint;
-use fbpack_scheduler::query::{query, Selection};
-use fbpack_scheduler::{Param, Store};
-use fbpack_serve::{Figures, Options};
-
-use fbpack_paper::figures::{Figure, PaperFigure, Point, Series};
-
-use fbpack_paper::figures::cost::cost_figure;
-
-use fbpack_plot::svg;
+use fbpack_serve::Options;
 
 /// Flags of `fbpack serve`.
 #[derive(Args, Debug)]
@@ -37,118 +27,6 @@ pub struct ServeArgs {
     pub bind: IpAddr,
 }
 
-/// The figures of `fbpack plot`, drawn as SVG text.
-struct PlotFigures;
-
-const KINDS: [(&str, &str); 5] = [
-    ("fig2", "φ against γ, one curve per (ε, ε_r)"),
-    ("fig3", "φ against γ over the whole range, with φ = 4.5/γ"),
-    ("fig4", "the nematic order S against γ"),
-    (
-        "fig5",
-        "bidisperse mixtures: φ against γ1, one curve per γ2",
-    ),
-    ("cost", "error of one packing against its CPU seconds"),
-];
-
-fn paper(kind: &str) -> Option<PaperFigure> {
-    match kind {
-        "fig2" => Some(PaperFigure::Fig2),
-        "fig3" => Some(PaperFigure::Fig3),
-        "fig4" => Some(PaperFigure::Fig4),
-        "fig5" => Some(PaperFigure::Fig5),
-        _ => None,
-    }
-}
-
-/// The most points of a history drawn (evenly thinned beyond, the last one always kept).
-const HISTORY_POINTS: usize = 400;
-
-impl Figures for PlotFigures {
-    fn kinds(&self) -> Vec<(String, String)> {
-        KINDS
-            .iter()
-            .map(|(n, d)| (n.to_string(), d.to_string()))
-            .collect()
-    }
-
-    /// The figure named by the study's name (`fig3-quick` → fig3, `accuracy…` → cost), else
-    /// fig5 for a study of mixtures, else fig3.
-    fn default_kind(&self, store: &Store, study: &str) -> Result<String> {
-        for (kind, _) in KINDS {
-            let own = if kind == "cost" {
-                crate::cost::DEFAULT_STUDY
-            } else {
-                kind
-            };
-            if study.starts_with(own) {
-                return Ok(kind.to_string());
-            }
-        }
-        let sel = Selection {
-            study: Some(study.into()),
-            filters: vec!["gamma2!=null".parse()?],
-        };
-        let mixtures = query(store, &sel, Some(&[Param::Gamma2]))?;
-        Ok(if mixtures.rows.is_empty() {
-            "fig3"
-        } else {
-            "fig5"
-        }
-        .to_string())
-    }
-
-    /// What `fbpack plot KIND --db DB --study STUDY --out F.svg` writes to F.svg.
-    fn study_svg(&self, store: &Store, study: &str, kind: &str) -> Result<String> {
-        let fig = match paper(kind) {
-            Some(p) => p.build(&fbpack_plot::study::rows_from_store(store, study)?)?,
-            None if kind == "cost" => {
-                let report = crate::cost::report(store, study, &[])?;
-                cost_figure(&report)?
-            }
-            None => bail!("no figure `{kind}`"),
-        };
-        svg(&fig)
-    }
-
-    fn history_svg(&self, job: &str, history: &[HistoryPoint]) -> Result<String> {
-        let step = history.len().div_ceil(HISTORY_POINTS).max(1);
-        let mut kept: Vec<&HistoryPoint> = history.iter().step_by(step).collect();
-        if let Some(last) = history.last() {
-            if !std::ptr::eq(*kept.last().expect("a history has points"), last) {
-                kept.push(last);
-            }
-        }
-        let note = if step > 1 {
-            format!(", every {step}th of {} points", history.len())
-        } else {
-            String::new()
-        };
-        let mut fig = Figure::new(
-            &format!("Convergence of job {}{note}", &job[..job.len().min(12)]),
-            "iteration",
-            "density η",
-        );
-        let series = |label: &str, f: fn(&HistoryPoint) -> f64| Series {
-            label: label.into(),
-            points: kept
-                .iter()
-                .map(|h| Point {
-                    x: h.iteration as f64,
-                    y: f(h),
-                    y_err: 0.0,
-                })
-                .collect(),
-        };
-        fig.series = vec![
-            series("η_nom (outer diameters)", |h| h.eta_nom),
-            series("η_act (inner diameters, overlap-free)", |h| h.eta_act),
-        ];
-        fig.size = (760, 420);
-        svg(&fig)
-    }
-}
-
 /// Runs `fbpack serve`.
 pub fn run(a: ServeArgs) -> Result<ExitCode> {
     let opts = Options {
@@ -156,7 +34,7 @@ pub fn run(a: ServeArgs) -> Result<ExitCode> {
         bind: a.bind,
         port: a.port,
     };
-    let server = fbpack_serve::bind(&opts, Arc::new(PlotFigures))?;
+    let server = fbpack_serve::bind(&opts)?;
     let addr = server.local_addr();
     let open = if addr.ip().is_unspecified() {
         format!("http://127.0.0.1:{}/", addr.port())

@@ -5,8 +5,8 @@
 //!
 //! - `/` — the studies, each with its jobs by state, CPU seconds and an ETA;
 //! - `/study/NAME` — the `fbpack query` table of a study (`?by=`, `?where=` as the
-//!   flags), its figure (`?figure=`; drawn by the caller's [`Figures`], which the CLI
-//!   backs with the code of `fbpack plot`), its running jobs and all its jobs;
+//!   flags), its figure (`?figure=`; drawn by `fbpack_plot`, as `fbpack plot` draws
+//!   it), its running jobs and all its jobs;
 //! - `/job/ID` (or an id prefix) — a job's parameters, result, history plot and its
 //!   final packing in a 3D view (three.js, vendored and embedded: no network needed).
 //!
@@ -42,7 +42,7 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 use axum::Router;
 use base64::Engine as _;
-use fbpack_kernel::HistoryPoint;
+use fbpack_plot::study;
 use fbpack_scheduler::query::{query, QueryTable, Selection};
 use fbpack_scheduler::store::{JobStatus, StudyStatus};
 use fbpack_scheduler::watch::{self, Estimate, JobSummary};
@@ -52,20 +52,6 @@ use sha2::{Digest, Sha256};
 
 use crate::html::Trail;
 use crate::params::UrlParams;
-
-/// What draws the figures: `fbpack serve` passes the code of `fbpack plot`.
-pub trait Figures: Send + Sync + 'static {
-    /// The figures a study can be drawn as: the name taken by `?figure=`, and what it
-    /// shows.
-    fn kinds(&self) -> Vec<(String, String)>;
-    /// The figure a study's page shows first.
-    fn default_kind(&self, store: &Store, study: &str) -> Result<String>;
-    /// Study `study`'s figure `kind` (one of [`Figures::kinds`]) as SVG text; an error
-    /// says why it cannot be drawn (no finished jobs, no rods for S, ...).
-    fn study_svg(&self, store: &Store, study: &str, kind: &str) -> Result<String>;
-    /// A job's convergence history, η_nom and η_act against the iteration, as SVG text.
-    fn history_svg(&self, job: &str, history: &[HistoryPoint]) -> Result<String>;
-}
 
 /// Where to serve what.
 #[derive(Clone, Debug)]
@@ -86,7 +72,7 @@ pub struct Server {
 
 /// Opens the database (refusing a missing file, a file that is not an fbpack database
 /// and a newer schema, each with its own message) and binds the address.
-pub fn bind(opts: &Options, figures: Arc<dyn Figures>) -> Result<Server> {
+pub fn bind(opts: &Options) -> Result<Server> {
     let store = Store::open_reader(&opts.db)
         .with_context(|| format!("cannot serve --db {}", opts.db.display()))?;
     let listener = std::net::TcpListener::bind((opts.bind, opts.port)).with_context(|| {
@@ -128,7 +114,6 @@ pub fn bind(opts: &Options, figures: Arc<dyn Figures>) -> Result<Server> {
             db_label: opts.db.display().to_string(),
             db: opts.db.clone(),
             pool: Mutex::new(vec![store]),
-            figures,
             figure_cache: Mutex::new(HashMap::new()),
             estimate: Mutex::new(None),
             hosts,
@@ -201,7 +186,6 @@ struct App {
     db_label: String,
     /// Idle read-only connections.
     pool: Mutex<Vec<Store>>,
-    figures: Arc<dyn Figures>,
     figure_cache: Mutex<HashMap<FigureKey, Arc<String>>>,
     /// The CPU-time estimate, with the finished jobs' count and CPU seconds it was
     /// calibrated on (it changes only when a job finishes).
@@ -317,13 +301,8 @@ impl App {
         Ok(e)
     }
 
-    fn figure_names(&self) -> Vec<String> {
-        self.figures.kinds().into_iter().map(|(n, _)| n).collect()
-    }
-
     fn params(&self, raw: Option<&str>, allowed: &[&str]) -> Result<UrlParams, Fail> {
-        let names = self.figure_names();
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let names: Vec<&str> = study::KINDS.iter().map(|(n, _)| *n).collect();
         params::parse(raw, allowed, &names).map_err(Fail::Bad)
     }
 
@@ -490,9 +469,7 @@ async fn study_page(
             let p = app.params(q.as_deref(), TABLE_PARAMS)?;
             let figure = match p.figure.clone() {
                 Some(f) => f,
-                None => app
-                    .figures
-                    .default_kind(store, &name)
+                None => study::default_kind(store, &name)
                     .map_err(|e| Fail::Internal(format!("{e:#}")))?,
             };
             let by =
@@ -593,9 +570,7 @@ async fn study_figure(
             let p = app.params(q.as_deref(), FIGURE_PARAMS)?;
             let kind = match p.figure {
                 Some(f) => f,
-                None => app
-                    .figures
-                    .default_kind(store, &name)
+                None => study::default_kind(store, &name)
                     .map_err(|e| Fail::Internal(format!("{e:#}")))?,
             };
             let st = status_of(&store.status()?, &name);
@@ -608,7 +583,7 @@ async fn study_figure(
             if let Some(hit) = app.figure_cache.lock().expect("cache lock").get(&key) {
                 return Ok(hit.clone());
             }
-            let text = app.figures.study_svg(store, &name, &kind).map_err(|e| {
+            let text = study::study_svg(store, &name, &kind).map_err(|e| {
                 Fail::NotFound(format!("no figure {kind} of study `{name}`: {e:#}"))
             })?;
             let text = Arc::new(text);
@@ -641,9 +616,7 @@ async fn job_history(
                     "job {id} has no history yet (it is stored when the job finishes)"
                 )));
             }
-            let text = app
-                .figures
-                .history_svg(&id, &history)
+            let text = study::history_svg(&id, &history)
                 .map_err(|e| Fail::Internal(format!("drawing the history of job {id}: {e:#}")))?;
             Ok(Arc::new(text))
         })
@@ -765,14 +738,10 @@ async fn api_study(
             };
             let table = query(store, &sel, p.by.as_deref())?;
             let grid: Vec<&str> = store.grid_keys(&name)?.iter().map(|p| p.name()).collect();
-            let default_figure = app
-                .figures
-                .default_kind(store, &name)
-                .map_err(|e| Fail::Internal(format!("{e:#}")))?;
-            let figures: Vec<Value> = app
-                .figures
-                .kinds()
-                .into_iter()
+            let default_figure =
+                study::default_kind(store, &name).map_err(|e| Fail::Internal(format!("{e:#}")))?;
+            let figures: Vec<Value> = study::KINDS
+                .iter()
                 .map(|(n, d)| json!({"name": n, "description": d}))
                 .collect();
             Ok(json!({
