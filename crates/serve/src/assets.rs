@@ -4,6 +4,10 @@
 //! An asset is found by exact name in a fixed table, never through the file system, so
 //! no URL (`..`, encoded or not, absolute paths) can reach a file outside this table.
 
+use std::collections::HashMap;
+
+use sha2::{Digest, Sha256};
+
 /// One embedded file.
 #[derive(Clone, Copy, Debug)]
 pub struct Asset {
@@ -17,43 +21,26 @@ pub struct Asset {
 
 const JS: &str = "text/javascript; charset=utf-8";
 
+/// The entry of [`ASSETS`] for the file `assets/NAME`, served as `/assets/NAME`.
+macro_rules! asset {
+    ($name:literal, $content_type:expr) => {
+        Asset {
+            name: $name,
+            content_type: $content_type,
+            bytes: include_bytes!(concat!("../assets/", $name)),
+        }
+    };
+}
+
 /// Every asset there is.
 pub const ASSETS: &[Asset] = &[
-    Asset {
-        name: "app.js",
-        content_type: JS,
-        bytes: include_bytes!("../assets/app.js"),
-    },
-    Asset {
-        name: "viewer.js",
-        content_type: JS,
-        bytes: include_bytes!("../assets/viewer.js"),
-    },
-    Asset {
-        name: "style.css",
-        content_type: "text/css; charset=utf-8",
-        bytes: include_bytes!("../assets/style.css"),
-    },
-    Asset {
-        name: "vendor/three/three.module.min.js",
-        content_type: JS,
-        bytes: include_bytes!("../assets/vendor/three/three.module.min.js"),
-    },
-    Asset {
-        name: "vendor/three/three.core.min.js",
-        content_type: JS,
-        bytes: include_bytes!("../assets/vendor/three/three.core.min.js"),
-    },
-    Asset {
-        name: "vendor/three/addons/controls/OrbitControls.js",
-        content_type: JS,
-        bytes: include_bytes!("../assets/vendor/three/addons/controls/OrbitControls.js"),
-    },
-    Asset {
-        name: "vendor/three/LICENSE",
-        content_type: "text/plain; charset=utf-8",
-        bytes: include_bytes!("../assets/vendor/three/LICENSE"),
-    },
+    asset!("app.js", JS),
+    asset!("viewer.js", JS),
+    asset!("style.css", "text/css; charset=utf-8"),
+    asset!("vendor/three/three.module.min.js", JS),
+    asset!("vendor/three/three.core.min.js", JS),
+    asset!("vendor/three/addons/controls/OrbitControls.js", JS),
+    asset!("vendor/three/LICENSE", "text/plain; charset=utf-8"),
 ];
 
 /// The version of the vendored three.js.
@@ -62,6 +49,18 @@ pub const THREE_VERSION: &str = include_str!("../assets/vendor/three/VERSION");
 /// The asset of exactly this name, if there is one.
 pub fn find(name: &str) -> Option<&'static Asset> {
     ASSETS.iter().find(|a| a.name == name)
+}
+
+/// The entity tag of each asset, by name: the first 8 bytes of its SHA-256, quoted.
+pub fn etags() -> HashMap<&'static str, String> {
+    ASSETS
+        .iter()
+        .map(|a| {
+            let h = Sha256::digest(a.bytes);
+            let hex: String = h[..8].iter().map(|b| format!("{b:02x}")).collect();
+            (a.name, format!("\"{hex}\""))
+        })
+        .collect()
 }
 
 /// The import map that lets the page's modules import `three` and its add-ons by name.

@@ -198,3 +198,18 @@ pub fn job_main(id: &str) -> String {
         short = escape(&id[..id.len().min(12)])
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{escape, segment};
+
+    #[test]
+    fn escaping_leaves_no_markup() {
+        assert_eq!(
+            escape(r#"<script>alert("x")</script> & 'y'"#),
+            "&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &#39;y&#39;"
+        );
+        assert_eq!(segment("fig3-quick"), "fig3-quick");
+        assert_eq!(segment("a b/../c"), "a%20b%2F..%2Fc");
+    }
+}

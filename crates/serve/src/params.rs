@@ -19,6 +19,12 @@ pub struct UrlParams {
     pub figure: Option<String>,
 }
 
+/// The query parameters of the study's page and table: its grouping, conditions and figure.
+pub const TABLE_PARAMS: &[&str] = &["by", "where", "figure"];
+
+/// The query parameters of a figure: which one, and a cache-busting version.
+pub const FIGURE_PARAMS: &[&str] = &["figure", "v"];
+
 /// The longest query string taken (a page's own links are far shorter).
 const MAX_QUERY: usize = 2000;
 
