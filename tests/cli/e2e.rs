@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::store::ResultRow;
 use fbpack_scheduler::storage::store::Store;
+use fbpack_stats::select::Selection;
 
 use crate::support::*;
 

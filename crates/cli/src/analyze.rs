@@ -11,8 +11,8 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use fbpack_analysis::{Options, Report};
 use fbpack_kernel::{Packing, Particle};
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::store::Store;
+use fbpack_stats::select::Selection;
 use serde_json::Value;
 
 /// Output format of `fbpack analyze`.

@@ -5,9 +5,10 @@ use std::collections::HashMap;
 
 use anyhow::{bail, Result};
 use fbpack_analysis::DEFAULT_GAPS;
-use fbpack_scheduler::stats::table::{QueryTable, Stats};
-use fbpack_scheduler::storage::analyses::{ContactGroup, StoredAnalysis};
+use fbpack_scheduler::storage::analyses::StoredAnalysis;
 use fbpack_scheduler::storage::store::ResultRow;
+use fbpack_stats::contacts::ContactGroup;
+use fbpack_stats::table::{QueryTable, Stats};
 use serde_json::{json, Value};
 
 use crate::analyze::gap_text;
@@ -155,17 +156,17 @@ fn group_json(c: &ContactGroup) -> Value {
                 |v: &[(f64, Option<Stats>)]| v.iter().find(|(x, _)| x == g).and_then(|(_, s)| *s);
             json!({
                 "gap": g,
-                "z": fbpack_scheduler::stats::json::stats(Some(z)),
-                "z_backbone": fbpack_scheduler::stats::json::stats(find(&c.z_backbone).as_ref()),
-                "rattlers": fbpack_scheduler::stats::json::stats(c.rattlers.iter().find(|(x, _)| x == g).map(|(_, s)| s)),
-                "side_side": fbpack_scheduler::stats::json::stats(find(&c.side_side).as_ref()),
+                "z": fbpack_scheduler::storage::json::stats(Some(z)),
+                "z_backbone": fbpack_scheduler::storage::json::stats(find(&c.z_backbone).as_ref()),
+                "rattlers": fbpack_scheduler::storage::json::stats(c.rattlers.iter().find(|(x, _)| x == g).map(|(_, s)| s)),
+                "side_side": fbpack_scheduler::storage::json::stats(find(&c.side_side).as_ref()),
             })
         })
         .collect();
     json!({
         "analysed": c.count,
         "gaps": per_gap,
-        "crystal_share": fbpack_scheduler::stats::json::stats(c.crystal_share.as_ref()),
+        "crystal_share": fbpack_scheduler::storage::json::stats(c.crystal_share.as_ref()),
     })
 }
 

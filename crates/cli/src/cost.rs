@@ -2,7 +2,7 @@
 //! and the other physics parameters), φ ± standard error, the bias against the family's
 //! reference setting, the error of one packing, CPU seconds per packing and whether the
 //! setting is on the front; with targets, the cheapest (N, N_τ, replicas) that meets
-//! them. The definitions live in `fbpack_scheduler::stats::accuracy`.
+//! them. The definitions live in `fbpack_stats::accuracy`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -11,9 +11,9 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use fbpack_paper::figures::cost::{COST_BY as BY, COST_STUDY};
-use fbpack_scheduler::stats::accuracy::{self, CostReport, Family, Targets};
 use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
+use fbpack_stats::accuracy::{self, CostReport, Family, Targets};
 
 use crate::study::resolve_study;
 use crate::table::Columns;

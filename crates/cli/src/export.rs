@@ -64,7 +64,7 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         Format::Json => {
             let with = |r: &ResultRow| {
                 crate::contacts::export_json(
-                    fbpack_scheduler::stats::json::result(r),
+                    fbpack_scheduler::storage::json::result(r),
                     an.get(&r.id),
                 )
             };

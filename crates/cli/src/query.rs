@@ -5,12 +5,12 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use fbpack_scheduler::stats::select::{Filter, Selection};
-use fbpack_scheduler::stats::table::{QueryTable, Stats};
-use fbpack_scheduler::storage::analyses::ContactGroup;
 use fbpack_scheduler::storage::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Param;
+use fbpack_stats::contacts::ContactGroup;
+use fbpack_stats::select::{Filter, Selection};
+use fbpack_stats::table::{QueryTable, Stats};
 
 use crate::table::Columns;
 
@@ -140,7 +140,7 @@ pub fn render_query(
             cols.csv()
         }
         Format::Json => {
-            let mut rows = fbpack_scheduler::stats::json::table_rows(t);
+            let mut rows = fbpack_scheduler::storage::json::table_rows(t);
             crate::contacts::json_rows(&mut rows, t, contacts);
             let mut s = serde_json::to_string_pretty(&rows).expect("plain values serialise");
             s.push('\n');

@@ -7,14 +7,14 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use fbpack_scheduler::exec::forecast;
 use fbpack_scheduler::exec::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::stats::forecast;
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::query as q;
 use fbpack_scheduler::storage::store::JobStatus;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::job::JobSpec;
 use fbpack_scheduler::study::sweep::Study;
+use fbpack_stats::select::Selection;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Flags of `fbpack run`.

@@ -436,4 +436,3 @@ pub fn brute_force_pairs(g: &Geometry, skin: f64) -> Vec<(u32, u32)> {
     }
     out
 }
-

@@ -46,5 +46,5 @@ pub use fb::{
 };
 pub use param::{Param, ParamError, Resolved, Settings, Value};
 pub use scene::{auto_eta0, max_eta0, min_n_eq17, Growth, Params, Scene};
-pub use species::Species;
 pub use snapshot::{Phase, Snapshot};
+pub use species::Species;

@@ -7,8 +7,8 @@
 
 use crate::contraction::{min_eta0, start_overlaps};
 use crate::param::error::{check, ParamError};
-use crate::param::table::{Param, Resolved, DEFAULT_ETA0};
 pub use crate::param::table::MAX_PARTICLES;
+use crate::param::table::{Param, Resolved, DEFAULT_ETA0};
 use crate::species::equal_volume_species;
 pub use crate::species::Species;
 

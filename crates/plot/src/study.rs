@@ -10,11 +10,11 @@ use fbpack_paper::figures::cost::{cost_figure, COST_BY, COST_STUDY};
 use fbpack_paper::figures::history::history_figure;
 use fbpack_paper::figures::{rows_of, Figure, PaperFigure, Row, FIGURE_BY};
 use fbpack_scheduler::storage::analyses::query_contacts;
-use fbpack_scheduler::stats::accuracy::{self, CostReport};
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Param;
+use fbpack_stats::accuracy::{self, CostReport};
+use fbpack_stats::select::Selection;
 
 use crate::draw::svg;
 

@@ -18,10 +18,10 @@ use std::time::{Duration, Instant};
 
 use fbpack_kernel::{Packer, Params};
 use fbpack_scheduler::exec::pool::{self, PoolOptions};
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::{Finished, Store};
 use fbpack_scheduler::study::sweep::{Param, Study};
+use fbpack_stats::select::Selection;
 
 fn run_study(db: &Path, text: &str, workers: usize) -> (Duration, f64, usize) {
     let t0 = Instant::now();

@@ -1,20 +1,19 @@
 //! # fbpack-scheduler
 //!
-//! Parameter studies of force-biased packings, in four concerns:
+//! Parameter studies of force-biased packings. With the statistics (crate `fbpack-stats`,
+//! which computes from plain rows and knows no database), a study has four concerns; this
+//! crate holds three:
 //!
 //! - [`study`]: what a study is — sweep files ([`study::sweep`]) and their expansion into
 //!   jobs ([`study::grid`], [`study::job`]); pure, no I/O;
-//! - [`stats`]: statistics computed from plain rows, with no SQL — per-grid-point
-//!   aggregates ([`stats::table`]) of a selection of jobs ([`stats::select`]) from any
-//!   source of rows ([`stats::source`]), what their accuracy costs in time
-//!   ([`stats::accuracy`]), the predicted CPU time of jobs ([`stats::forecast`]) and the
-//!   JSON forms of rows ([`stats::json`]);
 //! - [`storage`]: the SQLite store of jobs, checkpoints and results ([`storage::store`]),
-//!   the reads that feed the statistics ([`storage::query`]), the stored analyses, the
+//!   the reads that feed the statistics ([`storage::query`]: `fbpack_stats::source::RowSource`
+//!   for a store), the JSON forms of rows ([`storage::json`]), the stored analyses, the
 //!   shipped dataset, cluster shards and read-only views for a live page
 //!   ([`storage::watch`]);
-//! - [`exec`]: running jobs — the bounded worker pool ([`exec::pool`]), the memory check
-//!   ([`exec::memory`]) and Slurm submission ([`exec::slurm`], [`exec::submit`]).
+//! - [`exec`]: running jobs — one packing's run loop ([`exec::run`]), the bounded worker
+//!   pool ([`exec::pool`]), the memory check ([`exec::memory`]), the predicted CPU time of
+//!   jobs ([`exec::forecast`]) and Slurm submission ([`exec::slurm`], [`exec::submit`]).
 //!
 //! The papers' claims are measured on these rows by the crate `fbpack-paper`.
 //!
@@ -26,6 +25,5 @@
 #![warn(missing_docs)]
 
 pub mod exec;
-pub mod stats;
 pub mod storage;
 pub mod study;

@@ -6,10 +6,10 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use fbpack_scheduler::exec::pool::{self, PoolOptions};
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::analyses::{query_contacts, StoredAnalysis};
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::{Param, Study};
+use fbpack_stats::select::Selection;
 
 #[macro_use]
 #[path = "../../../tests/common/sweep.rs"]

@@ -8,12 +8,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use fbpack_scheduler::exec::pool::{self, Event, PoolOptions};
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::shard::{self, merge_shard, Submission};
 use fbpack_scheduler::storage::store::JobStatus;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::job::JobSpec;
 use fbpack_scheduler::study::sweep::Study;
+use fbpack_stats::select::Selection;
 
 #[macro_use]
 #[path = "../../../tests/common/sweep.rs"]

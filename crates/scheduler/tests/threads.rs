@@ -6,10 +6,10 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use fbpack_scheduler::exec::pool::{self, PoolOptions};
-use fbpack_scheduler::stats::select::Selection;
 use fbpack_scheduler::storage::store::ResultRow;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Study;
+use fbpack_stats::select::Selection;
 
 // Two mixtures (spheres with rods, and two kinds of rods); N = 300 splits into several chunks of
 // the packer's neighbour list, so three threads really share the work.

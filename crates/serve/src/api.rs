@@ -2,12 +2,12 @@
 //! `/api/job/ID/packing`.
 
 use fbpack_plot::study::{default_kind, KINDS};
-use fbpack_scheduler::stats::select::Selection;
-use fbpack_scheduler::stats::table::QueryTable;
 use fbpack_scheduler::storage::query::query;
+use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::storage::store::{JobStatus, StudyStatus};
 use fbpack_scheduler::storage::watch::{self, Estimate, JobSummary};
-use fbpack_scheduler::storage::store::Store;
+use fbpack_stats::select::Selection;
+use fbpack_stats::table::QueryTable;
 use serde_json::{json, Value};
 
 use crate::error::Fail;
@@ -19,11 +19,11 @@ use crate::state::App;
 const JOB_LIST: usize = 500;
 
 /// A query table as `fbpack query --format json` lays it out: the grouping parameters
-/// and one object per row ([`fbpack_scheduler::stats::json::table_rows`]).
+/// and one object per row ([`fbpack_scheduler::storage::json::table_rows`]).
 fn table_json(t: &QueryTable) -> Value {
     json!({
         "by": t.by.iter().map(|p| p.name()).collect::<Vec<_>>(),
-        "rows": fbpack_scheduler::stats::json::table_rows(t),
+        "rows": fbpack_scheduler::storage::json::table_rows(t),
     })
 }
 
@@ -141,7 +141,10 @@ pub fn study(app: &App, store: &Store, name: &str, q: Option<&str>) -> Result<Js
 /// `/api/job/ID`: a job's summary, canonical parameters, studies and result.
 pub fn job(app: &App, store: &Store, prefix: &str, q: Option<&str>) -> Result<Json, Fail> {
     let (_, d) = app.job(store, q, &[], prefix)?;
-    let result = d.result.as_ref().map(fbpack_scheduler::stats::json::result);
+    let result = d
+        .result
+        .as_ref()
+        .map(fbpack_scheduler::storage::json::result);
     let mut v = job_json(&d.summary);
     v["canonical"] = json!(d.canonical);
     v["studies"] = json!(d.studies);

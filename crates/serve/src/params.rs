@@ -5,8 +5,8 @@
 //! its value. Nothing from the URL becomes SQL text: names map onto [`Param`]s, values
 //! are bound as numbers.
 
-use fbpack_scheduler::stats::select::Filter;
 use fbpack_scheduler::study::sweep::Param;
+use fbpack_stats::select::Filter;
 
 /// The checked parameters of a page or API call.
 #[derive(Clone, Debug, Default, PartialEq)]

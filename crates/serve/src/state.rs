@@ -7,9 +7,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use fbpack_plot::study::KINDS;
+use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::storage::store::StudyStatus;
 use fbpack_scheduler::storage::watch::{self, Estimate};
-use fbpack_scheduler::storage::store::Store;
 
 use crate::error::Fail;
 use crate::params::{self, UrlParams};

@@ -17,8 +17,8 @@
 use nalgebra::Vector3;
 
 use crate::cells::Sampling;
-use crate::memory::vec_bytes as bytes;
 use crate::distance::shaft_shaft;
+use crate::memory::vec_bytes as bytes;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
 
 /// Particles per chunk: at least 64 and at most 4096, about a sixteenth of the scene

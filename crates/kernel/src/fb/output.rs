@@ -18,7 +18,11 @@ impl Packer {
     pub fn packed(&self) -> Option<Result<Packing, NotPacked>> {
         let packing = self.packing()?;
         let eta0 = self.scene.params.eta0;
-        let rule = check_contracted(eta0, packing.phi_contraction, packing.contraction_iterations);
+        let rule = check_contracted(
+            eta0,
+            packing.phi_contraction,
+            packing.contraction_iterations,
+        );
         Some(rule.map(|()| packing))
     }
 

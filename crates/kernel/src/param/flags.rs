@@ -103,7 +103,10 @@ mod tests {
     #[test]
     fn a_bad_flag_names_the_parameter() {
         let e = parse_args(&["--n", "2.5"]).unwrap_err().to_string();
-        assert!(e.contains("--n") && e.contains("n must be an integer in [2"), "{e}");
+        assert!(
+            e.contains("--n") && e.contains("n must be an integer in [2"),
+            "{e}"
+        );
         let e = parse_args(&["--eps", "x"]).unwrap_err().to_string();
         assert!(e.contains("eps must be a number"), "{e}");
         assert!(parse_args(&["--seed", "auto"]).is_err());

@@ -125,9 +125,21 @@ fn x1_goes_with_gamma2() {
 fn values_outside_the_table_are_refused_by_name() {
     for (p, v, want) in [
         (Param::Eps, Value::Float(0.0), "eps = 0.0 is out of range"),
-        (Param::NTau, Value::Float(f64::NAN), "n_tau = NaN is not a finite"),
-        (Param::GrowthIter, Value::Int(0), "growth_iter = 0.0 is out of range"),
-        (Param::Seed, Value::Int(1 << 63), "seed = 9.223372036854776e18 is out of range"),
+        (
+            Param::NTau,
+            Value::Float(f64::NAN),
+            "n_tau = NaN is not a finite",
+        ),
+        (
+            Param::GrowthIter,
+            Value::Int(0),
+            "growth_iter = 0.0 is out of range",
+        ),
+        (
+            Param::Seed,
+            Value::Int(1 << 63),
+            "seed = 9.223372036854776e18 is out of range",
+        ),
     ] {
         let e = Settings::new().with(p, v).resolve().unwrap_err();
         assert_eq!(e.param(), p);

@@ -3,8 +3,8 @@
 
 use std::fmt;
 
-use fbpack_scheduler::stats::table::{GroupRow, QueryTable};
-use fbpack_scheduler::study::sweep::Param;
+use fbpack_kernel::param::Param;
+use fbpack_stats::table::{GroupRow, QueryTable};
 
 use super::measured::Measured;
 use super::spec::Quantity;

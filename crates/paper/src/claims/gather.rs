@@ -4,9 +4,9 @@
 //! This is the only part of the engine that reads rows; [`super::assess`] is a pure
 //! function of what it returns.
 
-use fbpack_scheduler::stats::select::{Filter, Selection};
-use fbpack_scheduler::stats::source::RowSource;
-use fbpack_scheduler::stats::table::QueryTable;
+use fbpack_stats::select::{Filter, Selection};
+use fbpack_stats::source::RowSource;
+use fbpack_stats::table::QueryTable;
 use thiserror::Error;
 
 use super::assess::assess;
@@ -115,8 +115,8 @@ mod tests {
     use std::cell::RefCell;
     use std::convert::Infallible;
 
-    use fbpack_scheduler::stats::table::Observation;
-    use fbpack_scheduler::study::sweep::Param;
+    use fbpack_kernel::param::Param;
+    use fbpack_stats::table::Observation;
 
     use super::*;
 

@@ -8,7 +8,7 @@
 //!
 //! ```no_run
 //! use fbpack_paper::claims::compare;
-//! use fbpack_scheduler::stats::source::RowSource;
+//! use fbpack_stats::source::RowSource;
 //! fn print<R: RowSource>(rows: &R) -> Result<(), Box<dyn std::error::Error>>
 //! where
 //!     R::Error: std::error::Error + 'static,

@@ -18,7 +18,7 @@
 
 use std::collections::BTreeSet;
 
-use fbpack_scheduler::stats::select::Filter;
+use fbpack_stats::select::Filter;
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -38,7 +38,7 @@ pub enum SpecError {
         /// The dataset.
         dataset: String,
         /// What is wrong with the condition.
-        source: fbpack_scheduler::stats::select::FilterError,
+        source: fbpack_stats::select::FilterError,
     },
     /// A claim's fields do not fit its statistic, or name what does not exist.
     #[error("paper {paper}, claim {claim}: {why}")]

@@ -3,8 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use fbpack_scheduler::stats::accuracy::CostReport;
-use fbpack_scheduler::study::sweep::Param;
+use fbpack_kernel::param::Param;
+use fbpack_stats::accuracy::CostReport;
 
 use super::model::{Figure, FigureError, Point, Reference, Series};
 
@@ -29,7 +29,7 @@ fn num(v: f64) -> String {
 }
 
 /// What accuracy costs: the error of one packing's φ (√(bias² + sd²), see
-/// `fbpack_scheduler::stats::accuracy`) on a log₁₀ ordinate against its CPU seconds on a
+/// `fbpack_stats::accuracy`) on a log₁₀ ordinate against its CPU seconds on a
 /// logarithmic abscissa, one series per family and N (its points are the N_τ values),
 /// and per family a black line through the front. Families are labelled by the
 /// parameters that tell them apart. The error bars carry the bias's standard error into

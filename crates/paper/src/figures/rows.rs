@@ -2,8 +2,8 @@
 //! standard error of φ and S; made from the scheduler's query rows, one setting per
 //! point ([`crate::grid`]).
 
-use fbpack_scheduler::stats::table::{GroupRow, QueryTable};
-use fbpack_scheduler::study::sweep::Param;
+use fbpack_kernel::param::Param;
+use fbpack_stats::table::{GroupRow, QueryTable};
 use serde::{Deserialize, Serialize};
 
 use crate::grid::most_seeds_per_point;
@@ -95,7 +95,7 @@ pub fn rows_of(table: &QueryTable) -> (Vec<Row>, u64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fbpack_scheduler::stats::table::Stats;
+    use fbpack_stats::table::Stats;
 
     fn row(gamma1: f64, n_tau: f64, count: u64, phi: f64, sem: Option<f64>) -> GroupRow {
         let st = Stats {

@@ -14,10 +14,12 @@ use fbpack_analysis::{Summary, ANALYSIS_VERSION};
 use fbpack_kernel::Packing;
 use rusqlite::{params, OptionalExtension, TransactionBehavior};
 
-use crate::stats::select::Selection;
-use crate::stats::table::Stats;
+use crate::storage::query::selection_sql;
 use crate::storage::store::{now, Store, StoreError};
 use crate::study::sweep::Param;
+use fbpack_stats::contacts::ContactGroup;
+use fbpack_stats::select::Selection;
+use fbpack_stats::table::Stats;
 
 /// The contacts of one job at one gap tolerance, as stored.
 #[derive(Clone, Debug, PartialEq)]
@@ -152,7 +154,7 @@ impl Store {
 
     /// The stored analyses of the selected finished jobs, by job id.
     pub fn analyses(&self, sel: &Selection) -> Result<HashMap<String, StoredAnalysis>, StoreError> {
-        let (clause, args) = sel.sql(self)?;
+        let (clause, args) = selection_sql(sel, self)?;
         self.analyses_where(&clause, &args)
     }
 
@@ -217,7 +219,7 @@ impl Store {
             study: study.map(str::to_string),
             filters: Vec::new(),
         };
-        let (clause, args) = sel.sql(self)?;
+        let (clause, args) = selection_sql(&sel, self)?;
         let e = self.sql_err("listing jobs to analyse");
         let missing = if all {
             "1"
@@ -265,32 +267,6 @@ impl Store {
     }
 }
 
-/// The stored contacts of one grid point, seeds folded.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ContactGroup {
-    /// The values of the grouping parameters, as in [`crate::stats::table::GroupRow::key`].
-    pub key: Vec<Option<f64>>,
-    /// Analysed jobs folded.
-    pub count: u64,
-    /// Per stored δ (increasing): `⟨z⟩` over seeds.
-    pub z: Vec<(f64, Stats)>,
-    /// Per stored δ: `⟨z⟩` of the non-rattlers over the seeds that have some.
-    pub z_backbone: Vec<(f64, Option<Stats>)>,
-    /// Per stored δ: the rattler share over seeds.
-    pub rattlers: Vec<(f64, Stats)>,
-    /// Per stored δ: the side–side share over the seeds with rod contacts.
-    pub side_side: Vec<(f64, Option<Stats>)>,
-    /// Crystal-like share over the seeds that have one.
-    pub crystal_share: Option<Stats>,
-}
-
-impl ContactGroup {
-    /// `⟨z⟩` at δ = `gap`, if stored.
-    pub fn z_at(&self, gap: f64) -> Option<&Stats> {
-        self.z.iter().find(|(g, _)| *g == gap).map(|(_, s)| s)
-    }
-}
-
 /// Folds the stored analyses of the selected finished jobs per distinct value of `by`
 /// (rows in the order of [`crate::storage::query::query`]'s, only the points with analyses).
 pub fn query_contacts(
@@ -298,7 +274,7 @@ pub fn query_contacts(
     sel: &Selection,
     by: &[Param],
 ) -> Result<Vec<ContactGroup>, StoreError> {
-    let (clause, args) = sel.sql(store)?;
+    let (clause, args) = selection_sql(sel, store)?;
     let cols: Vec<String> = by.iter().map(|p| format!("j.{}", p.name())).collect();
     let select = cols.iter().map(|c| format!("{c}, ")).collect::<String>();
     let order = cols.iter().map(|c| format!("{c}, ")).collect::<String>();

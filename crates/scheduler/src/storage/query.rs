@@ -3,7 +3,7 @@
 //! [`RowSource`] of a database) and [`query`], which folds them into a [`QueryTable`].
 //!
 //! ```no_run
-//! use fbpack_scheduler::stats::select::Selection;
+//! use fbpack_stats::select::Selection;
 //! use fbpack_scheduler::storage::query::query;
 //! use fbpack_scheduler::storage::store::Store;
 //! use fbpack_scheduler::study::sweep::Param;
@@ -17,47 +17,47 @@
 
 use rusqlite::types::Value as SqlValue;
 
-use crate::stats::select::{Op, Selection};
-use crate::stats::source::RowSource;
-use crate::stats::table::{fold, Observation, QueryTable};
 use crate::storage::store::{ResultRow, Store, StoreError, JOB_COLUMNS, RESULT_COLUMNS};
 use crate::study::job::JobParams;
 use crate::study::sweep::Param;
+use fbpack_stats::select::{Op, Selection};
+use fbpack_stats::source::RowSource;
+use fbpack_stats::table::{fold, Observation, QueryTable};
 
-impl Selection {
-    /// The SQL condition on `jobs j` and its arguments.
-    pub(crate) fn sql(&self, store: &Store) -> Result<(String, Vec<SqlValue>), StoreError> {
-        let mut clause = vec!["1".to_string()];
-        let mut args = Vec::new();
-        if let Some(name) = &self.study {
-            let id = store.study_id(name)?;
-            clause.push(
-                "EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ? AND s.job_key = j.key)"
-                    .into(),
-            );
-            args.push(SqlValue::Integer(id));
-        }
-        for f in &self.filters {
-            // the column name comes from Param::name (a fixed list), never from the user
-            let col = f.param.name();
-            match (f.value, f.op) {
-                (None, Op::Eq) => clause.push(format!("j.{col} IS NULL")),
-                (None, _) => clause.push(format!("j.{col} IS NOT NULL")),
-                (Some(v), op) => {
-                    clause.push(format!("j.{col} {} ?", op.sql()));
-                    args.push(SqlValue::Real(v));
-                }
+/// The SQL condition of a selection on `jobs j` and its arguments.
+pub(crate) fn selection_sql(
+    sel: &Selection,
+    store: &Store,
+) -> Result<(String, Vec<SqlValue>), StoreError> {
+    let mut clause = vec!["1".to_string()];
+    let mut args = Vec::new();
+    if let Some(name) = &sel.study {
+        let id = store.study_id(name)?;
+        clause.push(
+            "EXISTS (SELECT 1 FROM study_jobs s WHERE s.study_id = ? AND s.job_key = j.key)".into(),
+        );
+        args.push(SqlValue::Integer(id));
+    }
+    for f in &sel.filters {
+        // the column name comes from Param::name (a fixed list), never from the user
+        let col = f.param.name();
+        match (f.value, f.op) {
+            (None, Op::Eq) => clause.push(format!("j.{col} IS NULL")),
+            (None, _) => clause.push(format!("j.{col} IS NOT NULL")),
+            (Some(v), op) => {
+                clause.push(format!("j.{col} {} ?", op.sql()));
+                args.push(SqlValue::Real(v));
             }
         }
-        Ok((clause.join(" AND "), args))
     }
+    Ok((clause.join(" AND "), args))
 }
 
 impl Store {
     /// Finished jobs, filtered like [`query`] (study and conditions), in id order.
     pub fn results(&self, sel: &Selection) -> Result<Vec<ResultRow>, StoreError> {
         let e = self.sql_err("reading results");
-        let (clause, args) = sel.sql(self)?;
+        let (clause, args) = selection_sql(sel, self)?;
         let sql = format!(
             "SELECT {JOB_COLUMNS}, {RESULT_COLUMNS}
              FROM results r JOIN jobs j ON j.key = r.job_key WHERE {clause} ORDER BY j.id"
@@ -114,7 +114,7 @@ fn observations(
     sel: &Selection,
     by: &[Param],
 ) -> Result<Vec<Observation>, StoreError> {
-    let (clause, args) = sel.sql(store)?;
+    let (clause, args) = selection_sql(sel, store)?;
     let cols: Vec<String> = by.iter().map(|p| format!("j.{}", p.name())).collect();
     let select = cols.iter().map(|c| format!("{c}, ")).collect::<String>();
     let order = if cols.is_empty() {

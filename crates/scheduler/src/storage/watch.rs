@@ -8,7 +8,7 @@
 use rusqlite::types::Value as SqlValue;
 use rusqlite::OptionalExtension;
 
-use crate::stats::forecast::Estimator;
+use crate::exec::forecast::Estimator;
 use crate::storage::store::{
     decode_params, now, JobStatus, ResultRow, Store, StoreError, RESULT_COLUMNS,
 };
@@ -190,7 +190,7 @@ pub fn job_detail(store: &Store, id: &str) -> Result<JobDetail, StoreError> {
 }
 
 /// The CPU seconds still to run, by the rule of `fbpack run --dry-run`
-/// ([`crate::stats::forecast::Estimator`]).
+/// ([`crate::exec::forecast::Estimator`]).
 #[derive(Clone, Debug)]
 pub struct Estimate(Estimator);
 

@@ -25,7 +25,6 @@ pub use fbpack_kernel::param::{Param, Value};
 
 use crate::study::error::SweepError;
 
-
 /// What kind of value a sweep file gives a parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
@@ -277,9 +276,7 @@ impl Study {
                 }
                 "description" => description = string(origin, k, v)?,
                 "replicas" => match v {
-                    toml::Value::Integer(r) if REPLICAS.contains(r) => {
-                        replicas = Some(*r as u64)
-                    }
+                    toml::Value::Integer(r) if REPLICAS.contains(r) => replicas = Some(*r as u64),
                     toml::Value::Integer(r) => {
                         return Err(SweepError::OutOfRange {
                             origin: origin.into(),

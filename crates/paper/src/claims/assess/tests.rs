@@ -1,7 +1,7 @@
 //! The engine on the paper file bargiel2008 with known curves: every claim's rows,
 //! values and verdicts worked out by hand.
 
-use fbpack_scheduler::stats::table::{GroupRow, QueryTable, Stats};
+use fbpack_stats::table::{GroupRow, QueryTable, Stats};
 
 use super::super::dataset::{Dataset, Source};
 use super::super::inputs::Inputs;

@@ -78,7 +78,11 @@ impl Store {
             applied += 1;
         }
         for param in missing_param_columns(&tx).ctx(&p, "reading the jobs table's columns")? {
-            let kind = if param.is_integer() { "INTEGER" } else { "REAL" };
+            let kind = if param.is_integer() {
+                "INTEGER"
+            } else {
+                "REAL"
+            };
             tx.execute_batch(&format!("ALTER TABLE jobs ADD COLUMN {param} {kind}"))
                 .ctx(&p, &format!("adding the column of parameter {param}"))?;
             applied += 1;

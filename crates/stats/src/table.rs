@@ -6,7 +6,7 @@
 //!
 //! The statistics are computed in Rust (two passes; the bundled SQLite has no `sqrt`).
 
-use crate::study::sweep::Param;
+use fbpack_kernel::param::Param;
 
 /// Mean, sample standard deviation and standard error of the mean.
 #[derive(Clone, Copy, Debug, PartialEq)]

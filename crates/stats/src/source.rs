@@ -3,9 +3,9 @@
 //! is one (the storage layer implements it); code that only computes statistics, like
 //! the papers' claims, takes any source and never sees SQL.
 
-use crate::stats::select::Selection;
-use crate::stats::table::{fold, Observation, QueryTable};
-use crate::study::sweep::Param;
+use crate::select::Selection;
+use crate::table::{fold, Observation, QueryTable};
+use fbpack_kernel::param::Param;
 
 /// A source of finished jobs' rows.
 pub trait RowSource {

@@ -4,8 +4,8 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::stats::table::{QueryTable, Stats};
 use crate::storage::store::ResultRow;
+use fbpack_stats::table::{QueryTable, Stats};
 
 /// `{"mean", "std", "sem", "count"}`, or `null`.
 pub fn stats(st: Option<&Stats>) -> Value {

@@ -7,7 +7,7 @@ use std::str::FromStr;
 
 use thiserror::Error;
 
-use crate::study::sweep::Param;
+use fbpack_kernel::param::Param;
 
 /// A comparison operator of a filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,7 +28,7 @@ pub enum Op {
 
 impl Op {
     /// The operator as SQL and filters write it.
-    pub(crate) fn sql(self) -> &'static str {
+    pub fn sql(self) -> &'static str {
         match self {
             Op::Eq => "=",
             Op::Ne => "!=",

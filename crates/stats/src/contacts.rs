@@ -1,0 +1,29 @@
+//! The stored contact analyses of a grid point, folded over its seeds ([`ContactGroup`]).
+
+use crate::table::Stats;
+
+/// The stored contacts of one grid point, seeds folded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactGroup {
+    /// The values of the grouping parameters, as in [`crate::table::GroupRow::key`].
+    pub key: Vec<Option<f64>>,
+    /// Analysed jobs folded.
+    pub count: u64,
+    /// Per stored δ (increasing): `⟨z⟩` over seeds.
+    pub z: Vec<(f64, Stats)>,
+    /// Per stored δ: `⟨z⟩` of the non-rattlers over the seeds that have some.
+    pub z_backbone: Vec<(f64, Option<Stats>)>,
+    /// Per stored δ: the rattler share over seeds.
+    pub rattlers: Vec<(f64, Stats)>,
+    /// Per stored δ: the side–side share over the seeds with rod contacts.
+    pub side_side: Vec<(f64, Option<Stats>)>,
+    /// Crystal-like share over the seeds that have one.
+    pub crystal_share: Option<Stats>,
+}
+
+impl ContactGroup {
+    /// `⟨z⟩` at δ = `gap`, if stored.
+    pub fn z_at(&self, gap: f64) -> Option<&Stats> {
+        self.z.iter().find(|(g, _)| *g == gap).map(|(_, s)| s)
+    }
+}
