@@ -126,7 +126,7 @@ pub fn finish(packer: &Packer, ended: &Ended, all_pairs: bool) -> Result<Packing
         Ended::Finished(p) => p,
         Ended::NonFinite(p) => {
             return Err(Failure::NonFinite {
-                progress: p.clone(),
+                progress: *p,
             })
         }
         Ended::Stopped(p) => return Err(Failure::NoPacking { state: p.state }),
@@ -134,7 +134,7 @@ pub fn finish(packer: &Packer, ended: &Ended, all_pairs: bool) -> Result<Packing
     if progress.state == RunState::IterationLimit {
         return Err(Failure::IterationLimit {
             max_iter: packer.scene().params().max_iter,
-            progress: progress.clone(),
+            progress: *progress,
         });
     }
     let packing = match packer.packed() {
