@@ -124,11 +124,7 @@ pub enum Failure {
 pub fn finish(packer: &Packer, ended: &Ended, all_pairs: bool) -> Result<Packing, Failure> {
     let progress = match ended {
         Ended::Finished(p) => p,
-        Ended::NonFinite(p) => {
-            return Err(Failure::NonFinite {
-                progress: *p,
-            })
-        }
+        Ended::NonFinite(p) => return Err(Failure::NonFinite { progress: *p }),
         Ended::Stopped(p) => return Err(Failure::NoPacking { state: p.state }),
     };
     if progress.state == RunState::IterationLimit {
