@@ -7,8 +7,8 @@ use anyhow::{bail, Result};
 use fbpack_analysis::DEFAULT_GAPS;
 use fbpack_scheduler::storage::analyses::StoredAnalysis;
 use fbpack_scheduler::storage::store::ResultRow;
+use fbpack_stats::aggregate::{QueryTable, Stats};
 use fbpack_stats::contacts::ContactGroup;
-use fbpack_stats::table::{QueryTable, Stats};
 use serde_json::{json, Value};
 
 use crate::analyze::gap_text;

@@ -8,9 +8,9 @@ use clap::{Args, ValueEnum};
 use fbpack_scheduler::storage::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Param;
+use fbpack_stats::aggregate::{QueryTable, Stats};
 use fbpack_stats::contacts::ContactGroup;
 use fbpack_stats::select::{Filter, Selection};
-use fbpack_stats::table::{QueryTable, Stats};
 
 use crate::table::Columns;
 

@@ -20,7 +20,7 @@
 
 pub mod claims;
 pub mod figures;
-pub mod grid;
+pub mod setting;
 
 use claims::{Paper, SpecError};
 

@@ -6,8 +6,8 @@ use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::storage::store::{JobStatus, StudyStatus};
 use fbpack_scheduler::storage::watch::{self, Estimate, JobSummary};
+use fbpack_stats::aggregate::QueryTable;
 use fbpack_stats::select::Selection;
-use fbpack_stats::table::QueryTable;
 use serde_json::{json, Value};
 
 use crate::error::Fail;

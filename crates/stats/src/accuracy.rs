@@ -23,7 +23,7 @@
 
 use thiserror::Error;
 
-use crate::table::QueryTable;
+use crate::aggregate::QueryTable;
 use fbpack_kernel::param::Param;
 
 /// Why a table cannot be costed.
@@ -246,7 +246,7 @@ pub fn recommend(family: &Family, targets: Targets) -> Option<Recommendation> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::table::{GroupRow, Stats};
+    use crate::aggregate::{GroupRow, Stats};
 
     /// A row with the given key (gamma1, n, n_tau), mean, sd, count and CPU seconds.
     fn row(gamma: f64, n: u64, n_tau: f64, mean: f64, sd: f64, count: u64, cpu: f64) -> GroupRow {

@@ -1,11 +1,11 @@
 //! The stored contact analyses of a grid point, folded over its seeds ([`ContactGroup`]).
 
-use crate::table::Stats;
+use crate::aggregate::Stats;
 
 /// The stored contacts of one grid point, seeds folded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactGroup {
-    /// The values of the grouping parameters, as in [`crate::table::GroupRow::key`].
+    /// The values of the grouping parameters, as in [`crate::aggregate::GroupRow::key`].
     pub key: Vec<Option<f64>>,
     /// Analysed jobs folded.
     pub count: u64,

@@ -2,7 +2,7 @@
 //!
 //! Statistics of finished jobs, computed from plain rows, with no database: which jobs
 //! ([`select`]), where their rows come from ([`source`]: a database implements it, so do
-//! rows in memory), their per-grid-point aggregates ([`table`]: mean, sd and sem of φ and
+//! rows in memory), their per-grid-point aggregates ([`aggregate`]: mean, sd and sem of φ and
 //! S), the stored contacts folded per point ([`contacts`]), and what accuracy costs in
 //! time ([`accuracy`]).
 //!
@@ -13,7 +13,7 @@
 #![warn(missing_docs)]
 
 pub mod accuracy;
+pub mod aggregate;
 pub mod contacts;
 pub mod select;
 pub mod source;
-pub mod table;

@@ -3,8 +3,8 @@
 //! is one (the storage layer implements it); code that only computes statistics, like
 //! the papers' claims, takes any source and never sees SQL.
 
+use crate::aggregate::{fold, Observation, QueryTable};
 use crate::select::Selection;
-use crate::table::{fold, Observation, QueryTable};
 use fbpack_kernel::param::Param;
 
 /// A source of finished jobs' rows.

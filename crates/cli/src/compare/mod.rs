@@ -3,7 +3,7 @@
 //! measured by `fbpack_paper::claims`; this module parses flags, opens the database
 //! read-only and prints ([`render`]). Its help lists the claims from the same file.
 
-mod render;
+mod print;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -13,7 +13,7 @@ use clap::{Args, ValueEnum};
 use fbpack_paper::claims;
 use fbpack_scheduler::storage::store::Store;
 
-pub use render::{render, Style};
+pub use print::{render, Style};
 
 /// Output formats of `fbpack compare`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

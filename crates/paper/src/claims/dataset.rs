@@ -1,15 +1,15 @@
 //! A dataset as the engine sees it: the source of its jobs, its grid points (one setting
-//! each, [`crate::grid`]) and the text of the data column.
+//! each, [`crate::setting`]) and the text of the data column.
 
 use std::fmt;
 
 use fbpack_kernel::param::Param;
-use fbpack_stats::table::{GroupRow, QueryTable};
+use fbpack_stats::aggregate::{GroupRow, QueryTable};
 
 use super::measured::Measured;
 use super::spec::Quantity;
 use super::text::{plural, range_text, same};
-use crate::grid::LeftOut;
+use crate::setting::LeftOut;
 
 /// Where a dataset's jobs come from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -37,9 +37,9 @@ pub struct Dataset {
     pub wanted: String,
     /// Where the rows came from.
     pub source: Source,
-    /// Grouped by [`crate::grid::BY_POINT`].
+    /// Grouped by [`crate::setting::BY_POINT`].
     pub points: QueryTable,
-    /// Grouped by [`crate::grid::BY_SETTING`]: the N, N_τ (and x1) of each point.
+    /// Grouped by [`crate::setting::BY_SETTING`]: the N, N_τ (and x1) of each point.
     pub settings: QueryTable,
     /// Per point (γ1, γ2), the finished jobs at its other settings, left out.
     pub left_out: Vec<LeftOut>,

@@ -4,9 +4,9 @@
 //! This is the only part of the engine that reads rows; [`super::assess`] is a pure
 //! function of what it returns.
 
+use fbpack_stats::aggregate::QueryTable;
 use fbpack_stats::select::{Filter, Selection};
 use fbpack_stats::source::RowSource;
-use fbpack_stats::table::QueryTable;
 use thiserror::Error;
 
 use super::assess::assess;
@@ -14,7 +14,7 @@ use super::dataset::{Dataset, Source};
 use super::inputs::Inputs;
 use super::report::Report;
 use super::spec::{DatasetSpec, Paper};
-use crate::grid::{one_setting_per_point, BY_POINT, BY_SETTING_ETA0};
+use crate::setting::{one_setting_per_point, BY_POINT, BY_SETTING_ETA0};
 
 /// What went wrong in [`compare`], reading rows that fail with `E`.
 #[derive(Debug, Error)]
@@ -116,7 +116,7 @@ mod tests {
     use std::convert::Infallible;
 
     use fbpack_kernel::param::Param;
-    use fbpack_stats::table::Observation;
+    use fbpack_stats::aggregate::Observation;
 
     use super::*;
 

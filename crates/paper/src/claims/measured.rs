@@ -6,7 +6,7 @@
 
 use std::fmt;
 
-use fbpack_stats::table::Stats;
+use fbpack_stats::aggregate::Stats;
 
 /// A value with its standard error (`None`: a single seed, no error bar).
 #[derive(Clone, Copy, Debug, PartialEq)]

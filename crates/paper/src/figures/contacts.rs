@@ -3,8 +3,8 @@
 //! a study grouped by [`super::rows::FIGURE_BY`] and its stored contacts.
 
 use fbpack_analysis::rce::isotropic_contacts;
+use fbpack_stats::aggregate::{QueryTable, Stats};
 use fbpack_stats::contacts::ContactGroup;
-use fbpack_stats::table::{QueryTable, Stats};
 
 use super::model::{Figure, FigureError, Point, Reference, Series};
 use super::rows::one_schedule_per_point;

@@ -1,12 +1,12 @@
 //! The rows a figure is drawn from: one per grid point, its parameters and the mean and
 //! standard error of φ and S; made from the scheduler's query rows, one setting per
-//! point ([`crate::grid`]).
+//! point ([`crate::setting`]).
 
 use fbpack_kernel::param::Param;
-use fbpack_stats::table::{GroupRow, QueryTable};
+use fbpack_stats::aggregate::{GroupRow, QueryTable};
 use serde::{Deserialize, Serialize};
 
-use crate::grid::most_seeds_per_point;
+use crate::setting::most_seeds_per_point;
 
 /// One aggregated grid point: the parameters that tell the figures' curves apart, and the
 /// mean and standard error of φ and S over the `count` converged replicas.
@@ -95,7 +95,7 @@ pub fn rows_of(table: &QueryTable) -> (Vec<Row>, u64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fbpack_stats::table::Stats;
+    use fbpack_stats::aggregate::Stats;
 
     fn row(gamma1: f64, n_tau: f64, count: u64, phi: f64, sem: Option<f64>) -> GroupRow {
         let st = Stats {

@@ -17,9 +17,9 @@ use rusqlite::{params, OptionalExtension, TransactionBehavior};
 use crate::storage::query::selection_sql;
 use crate::storage::store::{now, Store, StoreError};
 use crate::study::sweep::Param;
+use fbpack_stats::aggregate::Stats;
 use fbpack_stats::contacts::ContactGroup;
 use fbpack_stats::select::Selection;
-use fbpack_stats::table::Stats;
 
 /// The contacts of one job at one gap tolerance, as stored.
 #[derive(Clone, Debug, PartialEq)]

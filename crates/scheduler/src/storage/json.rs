@@ -5,7 +5,7 @@
 use serde_json::{json, Map, Value};
 
 use crate::storage::store::ResultRow;
-use fbpack_stats::table::{QueryTable, Stats};
+use fbpack_stats::aggregate::{QueryTable, Stats};
 
 /// `{"mean", "std", "sem", "count"}`, or `null`.
 pub fn stats(st: Option<&Stats>) -> Value {

@@ -20,9 +20,9 @@ use rusqlite::types::Value as SqlValue;
 use crate::storage::store::{ResultRow, Store, StoreError, JOB_COLUMNS, RESULT_COLUMNS};
 use crate::study::job::JobParams;
 use crate::study::sweep::Param;
+use fbpack_stats::aggregate::{fold, Observation, QueryTable};
 use fbpack_stats::select::{Op, Selection};
 use fbpack_stats::source::RowSource;
-use fbpack_stats::table::{fold, Observation, QueryTable};
 
 /// The SQL condition of a selection on `jobs j` and its arguments.
 pub(crate) fn selection_sql(

@@ -1,13 +1,13 @@
 //! The engine on the paper file bargiel2008 with known curves: every claim's rows,
 //! values and verdicts worked out by hand.
 
-use fbpack_stats::table::{GroupRow, QueryTable, Stats};
+use fbpack_stats::aggregate::{GroupRow, QueryTable, Stats};
 
 use super::super::dataset::{Dataset, Source};
 use super::super::inputs::Inputs;
 use super::super::measured::Measured;
 use super::super::report::{Report, Row};
-use crate::grid::{BY_POINT, BY_SETTING};
+use crate::setting::{BY_POINT, BY_SETTING};
 
 /// A grid point with n seeds, φ mean/se and S mean/se.
 fn gr(key: Vec<Option<f64>>, n: u64, phi: (f64, f64), s: Option<(f64, f64)>) -> GroupRow {

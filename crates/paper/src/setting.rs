@@ -5,7 +5,7 @@
 //! through [`most_seeds_per_point`].
 
 use fbpack_kernel::param::Param;
-use fbpack_stats::table::{GroupRow, QueryTable};
+use fbpack_stats::aggregate::{GroupRow, QueryTable};
 
 /// The grouping of a dataset's points: one row per (γ1, γ2).
 pub const BY_POINT: [Param; 2] = [Param::Gamma1, Param::Gamma2];
@@ -95,7 +95,7 @@ pub fn one_setting_per_point(full: &QueryTable) -> (QueryTable, QueryTable, Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fbpack_stats::table::Stats;
+    use fbpack_stats::aggregate::Stats;
 
     pub(crate) fn gr(key: Vec<Option<f64>>, n: u64, phi: f64) -> GroupRow {
         GroupRow {
