@@ -5,6 +5,12 @@
 //!
 //! The rows are in canonical order: the order of a job's canonical JSON (its id), of the
 //! database's and the export's columns. The seed comes last.
+//!
+//! A row added after jobs have been stored must keep their ids and their shipped rows
+//! readable: give its field `#[cfg_attr(feature = "serde", serde(default = "...",
+//! skip_serializing_if = "..."))]`, so that at its default it is left out of the canonical
+//! JSON (as `gamma2` and `x1` are when absent). The database gets its column when a writer
+//! next opens it (`NULL` for the jobs stored before).
 
 use super::define::parameters;
 use super::value::{Default, FromValue, Spec, ToValue, Value};

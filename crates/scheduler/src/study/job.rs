@@ -160,25 +160,23 @@ impl JobSpec {
 
 #[cfg(test)]
 mod tests {
+    use fbpack_kernel::param::Settings;
+
     use super::*;
 
+    /// A job given by its non-default values (the rest at the table's defaults, so that
+    /// a parameter added later at its default leaves this canonical text unchanged).
     fn sample() -> JobParams {
-        JobParams::new(Resolved {
-            n: 500,
-            gamma1: 0.4,
-            gamma2: None,
-            x1: None,
-            eps: 0.1,
-            eps_r: 0.02,
-            n_tau: 1000.0,
-            eta0: 0.8,
-            max_iter: 74_000,
-            growth_g0: 0.0,
-            growth_iter: 200,
-            growth_tol: 1e-4,
-            history_stride: 50,
-            seed: 3,
-        })
+        let r = Settings::new()
+            .with(Param::N, Value::Int(500))
+            .with(Param::Gamma1, Value::Float(0.4))
+            .with(Param::NTau, Value::Float(1000.0))
+            .with(Param::Eta0, Value::Float(0.8))
+            .with(Param::MaxIter, Value::Int(74_000))
+            .with(Param::Seed, Value::Int(3))
+            .resolve_numbers()
+            .unwrap();
+        JobParams::new(r)
     }
 
     /// Guards the id of a job against accidental changes of the canonical form: a changed
