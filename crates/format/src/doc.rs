@@ -1,0 +1,107 @@
+//! The packing document: what a packing file holds, built from a kernel packing without a
+//! trip through bytes, and written as JSON.
+
+use fbpack_kernel::{Packing, Particle};
+use serde::Serialize;
+
+/// A packing as its file holds it.
+///
+/// The fields stand in the order the JSON has them: alphabetical, the order of the first
+/// writer (a `serde_json` map), which every packing file since has kept.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PackingDoc {
+    /// Box edge L; the box is `[0, L)³`.
+    #[serde(rename = "box")]
+    pub box_len: f64,
+    /// Iterations the packing took, growth phase included (0 where a file has none).
+    pub iterations: u64,
+    /// Nematic order parameter of the rods (`null` for spheres, and where a file has none).
+    pub nematic_s: Option<f64>,
+    /// The particles.
+    pub particles: Vec<ParticleDoc>,
+    /// Packing fraction φ (`None` where a file has none).
+    pub phi: Option<f64>,
+}
+
+/// One particle of a [`PackingDoc`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ParticleDoc {
+    /// Unit axis (any axis for a sphere).
+    pub axis: [f64; 3],
+    /// Centre.
+    pub center: [f64; 3],
+    /// Diameter.
+    pub diameter: f64,
+    /// Shaft length (0 for a sphere).
+    pub length: f64,
+    /// Index of its species (0 where a file has none).
+    pub species: usize,
+}
+
+impl PackingDoc {
+    /// The document of a kernel packing.
+    pub fn from_packing(p: &Packing) -> PackingDoc {
+        PackingDoc {
+            box_len: p.box_len,
+            iterations: p.iterations,
+            nematic_s: p.nematic_s,
+            particles: p.particles.iter().map(ParticleDoc::from_particle).collect(),
+            phi: Some(p.phi),
+        }
+    }
+
+    /// The kernel packing of the document: box, particles, φ (NaN where the file has
+    /// none), S and iterations; no contraction phase and no history (a file holds
+    /// neither).
+    pub fn to_packing(&self) -> Packing {
+        Packing {
+            box_len: self.box_len,
+            phi: self.phi.unwrap_or(f64::NAN),
+            nematic_s: self.nematic_s,
+            iterations: self.iterations,
+            contraction_iterations: 0,
+            phi_contraction: 0.0,
+            particles: self
+                .particles
+                .iter()
+                .map(ParticleDoc::to_particle)
+                .collect(),
+            history: Vec::new(),
+        }
+    }
+
+    /// The JSON value of the document (what `fbpack serve` answers for a job's packing).
+    pub fn to_json_value(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("a packing document has no map with other keys")
+    }
+
+    /// The JSON file: `serde_json`'s pretty form, without a final newline (the bytes of
+    /// `fbpack pack --out`).
+    pub fn to_json(&self) -> Vec<u8> {
+        serde_json::to_vec_pretty(self).expect("a packing document has no map with other keys")
+    }
+}
+
+impl ParticleDoc {
+    /// The document of a kernel particle.
+    pub fn from_particle(q: &Particle) -> ParticleDoc {
+        ParticleDoc {
+            axis: q.axis,
+            center: q.center,
+            diameter: q.diameter,
+            length: q.length,
+            species: q.species,
+        }
+    }
+
+    /// The kernel particle.
+    pub fn to_particle(&self) -> Particle {
+        Particle {
+            center: self.center,
+            axis: self.axis,
+            diameter: self.diameter,
+            length: self.length,
+            species: self.species,
+        }
+    }
+}

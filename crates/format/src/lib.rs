@@ -1,0 +1,29 @@
+//! The packing file of fbpack, in one place: the document ([`PackingDoc`]: box, φ, S,
+//! iterations and the particles), built from a kernel [`Packing`](fbpack_kernel::Packing)
+//! or read from a file; written as the JSON of `fbpack pack --out` or as extended XYZ;
+//! read from JSON or gzipped JSON and checked field by field; files written through a
+//! temporary sibling and a rename.
+//!
+//! The JSON, pretty-printed, two spaces of indent, keys in alphabetical order:
+//!
+//! ```text
+//! {"box": L, "iterations": n, "nematic_s": S or null, "particles": [
+//!   {"axis": [x, y, z], "center": [x, y, z], "diameter": d, "length": l, "species": k}, ...],
+//!  "phi": φ}
+//! ```
+//!
+//! JSON has no NaN or Infinity. The writer never meets them in a checked packing (and
+//! serde_json would write `null`); other writers (Python's `json.dump`, by default) do
+//! write bare `NaN`, `Infinity` and `-Infinity`, and the reader refuses them naming the
+//! field instead of failing as "not JSON" (see [`read`]).
+
+mod doc;
+mod error;
+mod file;
+mod reader;
+mod xyz;
+
+pub use doc::{PackingDoc, ParticleDoc};
+pub use error::{DocError, FormatError};
+pub use file::{read_bytes, write_atomic};
+pub use reader::{parse, read};

@@ -1,0 +1,51 @@
+//! Extended XYZ (opens in OVITO).
+
+use std::fmt::Write as _;
+
+use crate::doc::PackingDoc;
+
+impl PackingDoc {
+    /// Extended XYZ: per particle species, position, axis, diameter, length, and an OVITO
+    /// orientation quaternion that turns the z axis onto the particle axis; the comment
+    /// line holds the periodic box and φ (left out where the document has none).
+    pub fn to_xyz(&self) -> String {
+        let l = self.box_len;
+        let mut s = String::new();
+        let _ = writeln!(s, "{}", self.particles.len());
+        let _ = write!(
+            s,
+            "Lattice=\"{l} 0 0 0 {l} 0 0 0 {l}\" Origin=\"0 0 0\" pbc=\"T T T\" \
+             Properties=species:S:1:pos:R:3:axis:R:3:diameter:R:1:length:R:1:orientation:R:4"
+        );
+        match self.phi {
+            Some(phi) => {
+                let _ = writeln!(s, " phi={phi}");
+            }
+            None => s.push('\n'),
+        }
+        for q in &self.particles {
+            let [x, y, z] = q.axis;
+            let [qx, qy, qz, qw] = quaternion_from_z(q.axis);
+            let [cx, cy, cz] = q.center;
+            let _ = writeln!(
+                s,
+                "S{} {cx} {cy} {cz} {x} {y} {z} {} {} {qx} {qy} {qz} {qw}",
+                q.species, q.diameter, q.length
+            );
+        }
+        s
+    }
+}
+
+/// The quaternion `[x, y, z, w]` rotating (0, 0, 1) onto the unit vector `axis`: about
+/// (−y, x, 0) by the angle between them (half angle in the components); about x by π for
+/// the opposite direction.
+fn quaternion_from_z([x, y, z]: [f64; 3]) -> [f64; 4] {
+    let w = 1.0 + z;
+    if w < 1e-12 {
+        [1.0, 0.0, 0.0, 0.0]
+    } else {
+        let n = (2.0 * w).sqrt();
+        [-y / n, x / n, 0.0, w / n]
+    }
+}
