@@ -10,10 +10,12 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use fbpack_analysis::{Options, Report};
-use fbpack_kernel::{Packing, Particle};
+use fbpack_kernel::Packing;
 use fbpack_scheduler::query::Selection;
 use fbpack_scheduler::Store;
 use serde_json::Value;
+
+use crate::table::plain_table;
 
 /// Output format of `fbpack analyze`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -215,154 +217,10 @@ fn fill(a: &AnalyzeArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Reads a packing JSON file, refusing what is not a valid packing with a message that
-/// names the particle and the field.
+/// Reads a packing file (JSON or gzipped JSON), refusing what is not a valid packing
+/// with a message that names the particle and the field; φ recomputed from the particles.
 pub fn read_packing_file(path: &Path) -> Result<Packing> {
-    let text = crate::pack::read_packing_bytes(path)?;
-    parse_packing(&text).with_context(|| format!("{} is not a valid packing", path.display()))
-}
-
-/// `NaN`, `Infinity` and `-Infinity` outside strings (as Python's json writes them) turned
-/// into strings, so that the field check can name them instead of a parse error.
-fn quote_non_finite(text: &str) -> String {
-    let b = text.as_bytes();
-    let mut out = String::with_capacity(text.len());
-    let (mut i, mut start, mut in_str, mut esc) = (0, 0, false, false);
-    while i < b.len() {
-        let c = b[i];
-        if in_str {
-            if esc {
-                esc = false;
-            } else if c == b'\\' {
-                esc = true;
-            } else if c == b'"' {
-                in_str = false;
-            }
-            i += 1;
-            continue;
-        }
-        if c == b'"' {
-            in_str = true;
-            i += 1;
-            continue;
-        }
-        let word = ["-Infinity", "Infinity", "NaN"]
-            .into_iter()
-            .find(|w| b[i..].starts_with(w.as_bytes()));
-        if let Some(w) = word {
-            out.push_str(&text[start..i]);
-            out.push('"');
-            out.push_str(w);
-            out.push('"');
-            i += w.len();
-            start = i;
-            continue;
-        }
-        i += 1;
-    }
-    out.push_str(&text[start..]);
-    out
-}
-
-/// A number field: finite, or an error naming `what`.
-fn number(v: Option<&Value>, what: &str) -> Result<f64> {
-    match v {
-        None => bail!("{what} is missing"),
-        Some(Value::Number(n)) => n
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .with_context(|| format!("{what} = {n} is not a finite number")),
-        Some(Value::String(s)) if ["NaN", "Infinity", "-Infinity"].contains(&s.as_str()) => {
-            bail!("{what} = {s} is not a finite number")
-        }
-        Some(other) => bail!("{what} = {other} is not a number"),
-    }
-}
-
-fn vec3(v: Option<&Value>, what: &str) -> Result<[f64; 3]> {
-    let arr = match v {
-        None => bail!("{what} is missing"),
-        Some(Value::Array(a)) if a.len() == 3 => a,
-        Some(other) => bail!("{what} = {other} is not an array of three numbers"),
-    };
-    let mut out = [0.0; 3];
-    for (k, x) in arr.iter().enumerate() {
-        out[k] = number(Some(x), &format!("{what}[{k}]"))?;
-    }
-    Ok(out)
-}
-
-/// Parses and checks a packing JSON document.
-pub fn parse_packing(bytes: &[u8]) -> Result<Packing> {
-    let text = std::str::from_utf8(bytes).context("not UTF-8 text")?;
-    let doc: Value = serde_json::from_str(&quote_non_finite(text)).context("not JSON")?;
-    let Value::Object(top) = &doc else {
-        bail!("not a JSON object with `box` and `particles`");
-    };
-    let box_len = number(top.get("box"), "field `box`")?;
-    if box_len <= 0.0 {
-        bail!("field `box` = {box_len} is not positive");
-    }
-    let parts = match top.get("particles") {
-        None => bail!("field `particles` is missing"),
-        Some(Value::Array(a)) => a,
-        Some(_) => bail!("field `particles` is not an array"),
-    };
-    if parts.is_empty() {
-        bail!("field `particles` is empty");
-    }
-    let mut particles = Vec::with_capacity(parts.len());
-    for (i, p) in parts.iter().enumerate() {
-        let Value::Object(o) = p else {
-            bail!("particle {i} is not an object");
-        };
-        let field = |name: &str| format!("particle {i}: field `{name}`");
-        let center = vec3(o.get("center"), &field("center"))?;
-        for (k, c) in center.iter().enumerate() {
-            if *c < -box_len || *c >= 2.0 * box_len {
-                bail!(
-                    "particle {i}: field `center`[{k}] = {c} lies outside the box [0, {box_len}) \
-                     by more than one box length"
-                );
-            }
-        }
-        let axis = vec3(o.get("axis"), &field("axis"))?;
-        let diameter = number(o.get("diameter"), &field("diameter"))?;
-        if diameter <= 0.0 {
-            bail!("particle {i}: field `diameter` = {diameter} is not positive");
-        }
-        let length = number(o.get("length"), &field("length"))?;
-        if length < 0.0 {
-            bail!("particle {i}: field `length` = {length} is negative");
-        }
-        let norm = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-        if length > 0.0 && norm <= 1e-9 {
-            bail!("particle {i}: field `axis` = {axis:?} is zero for a rod (length {length})");
-        }
-        let species = match o.get("species") {
-            None | Some(Value::Null) => 0,
-            Some(v) => v.as_u64().with_context(|| {
-                format!("particle {i}: field `species` = {v} is not a whole number")
-            })? as usize,
-        };
-        particles.push(Particle {
-            center,
-            axis,
-            diameter,
-            length,
-            species,
-        });
-    }
-    let mut p = Packing {
-        box_len,
-        phi: 0.0,
-        nematic_s: None,
-        iterations: top.get("iterations").and_then(Value::as_u64).unwrap_or(0),
-        contraction_iterations: 0,
-        phi_contraction: 0.0,
-        particles,
-        history: Vec::new(),
-    };
+    let mut p = fbpack_format::read(path)?.to_packing();
     p.phi = fbpack_analysis::phi_of(&p);
     Ok(p)
 }
@@ -388,17 +246,16 @@ fn pct(x: f64) -> String {
     format!("{:.1} %", 100.0 * x)
 }
 
-/// Aligned columns (right-aligned), each row a list of cells.
-fn columns(rows: &[Vec<String>], indent: &str) -> String {
-    let w: Vec<usize> = (0..rows[0].len())
-        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
-        .collect();
-    let mut s = String::new();
-    for r in rows {
-        let line: Vec<String> = r.iter().zip(&w).map(|(c, w)| format!("{c:>w$}")).collect();
-        let _ = writeln!(s, "{indent}{}", line.join("  ").trim_end());
-    }
-    s
+/// A table of the report: the first row the header, every column right-aligned, each
+/// line indented by two spaces.
+fn columns(rows: &[Vec<String>]) -> String {
+    let (head, body) = rows.split_first().expect("a table has a header");
+    let head: Vec<&str> = head.iter().map(String::as_str).collect();
+    let right: Vec<usize> = (0..head.len()).collect();
+    plain_table(&head, &right, body, false)
+        .lines()
+        .map(|line| format!("  {line}\n"))
+        .collect()
 }
 
 /// The text report.
@@ -442,7 +299,7 @@ pub fn text(r: &Report, source: &str) -> String {
         }
         rows.push(row);
     }
-    s.push_str(&columns(&rows, "  "));
+    s.push_str(&columns(&rows));
     // P(z)
     let z_max = r
         .contacts
@@ -470,7 +327,7 @@ pub fn text(r: &Report, source: &str) -> String {
                 .collect(),
         );
     }
-    s.push_str(&columns(&rows, "  "));
+    s.push_str(&columns(&rows));
     if let Some(ce) = &r.contact_equation {
         let _ = writeln!(
             s,
@@ -513,7 +370,7 @@ pub fn text(r: &Report, source: &str) -> String {
         format!("> {}", gap_text(fbpack_analysis::contacts::NEAREST_REACH)),
         g.beyond.to_string(),
     ]);
-    s.push_str(&columns(&rows, "  "));
+    s.push_str(&columns(&rows));
     let pc = &r.pair_correlation;
     let _ = writeln!(
         s,
@@ -558,7 +415,7 @@ pub fn text(r: &Report, source: &str) -> String {
         rows.push(row);
         k = hi;
     }
-    s.push_str(&columns(&rows, "  "));
+    s.push_str(&columns(&rows));
     if let Some(ln) = &r.local_nematic {
         let _ = writeln!(
             s,
@@ -601,90 +458,6 @@ pub fn text(r: &Report, source: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn doc(particles: &str) -> Vec<u8> {
-        format!(r#"{{"box": 10.0, "phi": 0.1, "particles": [{particles}]}}"#).into_bytes()
-    }
-
-    const GOOD: &str =
-        r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1.0, "length": 2.0}"#;
-
-    #[test]
-    fn invalid_packings_are_refused_naming_the_particle_and_the_field() {
-        assert!(parse_packing(&doc(GOOD)).is_ok());
-        let cases = [
-            (
-                r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "length": 2.0}"#,
-                "particle 1: field `diameter` is missing",
-            ),
-            (
-                r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": -1, "length": 2.0}"#,
-                "particle 1: field `diameter` = -1 is not positive",
-            ),
-            (
-                r#"{"center": [1, NaN, 3], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
-                "particle 1: field `center`[1] = NaN is not a finite number",
-            ),
-            (
-                r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": -Infinity}"#,
-                "particle 1: field `length` = -Infinity is not a finite number",
-            ),
-            (
-                r#"{"center": [1, 2, 31], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
-                "particle 1: field `center`[2] = 31 lies outside the box",
-            ),
-            (
-                r#"{"center": [-10.5, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
-                "particle 1: field `center`[0] = -10.5 lies outside",
-            ),
-            (
-                r#"{"center": [1, 2], "axis": [0, 0, 1], "diameter": 1, "length": 2.0}"#,
-                "particle 1: field `center` = [1,2] is not an array of three numbers",
-            ),
-            (
-                r#"{"center": [1, 2, 3], "axis": [0, 0, 0], "diameter": 1, "length": 2.0}"#,
-                "particle 1: field `axis` = [0.0, 0.0, 0.0] is zero for a rod",
-            ),
-            (
-                r#"{"center": [1, 2, 3], "diameter": 1, "length": 0}"#,
-                "particle 1: field `axis` is missing",
-            ),
-        ];
-        for (bad, want) in cases {
-            let e = format!(
-                "{:#}",
-                parse_packing(&doc(&format!("{GOOD}, {bad}"))).unwrap_err()
-            );
-            assert!(e.contains(want), "{bad}: {e}");
-        }
-        // a centre just outside the box (less than one box length) is folded, not refused
-        let ok = r#"{"center": [-3, 12, 3], "axis": [0, 0, 1], "diameter": 1, "length": 0}"#;
-        assert!(parse_packing(&doc(ok)).is_ok());
-        for (top, want) in [
-            (r#"{"particles": []}"#, "field `box` is missing"),
-            (
-                r#"{"box": -2, "particles": []}"#,
-                "field `box` = -2 is not positive",
-            ),
-            (
-                r#"{"box": NaN, "particles": []}"#,
-                "field `box` = NaN is not a finite",
-            ),
-            (r#"{"box": 2}"#, "field `particles` is missing"),
-            (
-                r#"{"box": 2, "particles": []}"#,
-                "field `particles` is empty",
-            ),
-            (r#"[1, 2]"#, "not a JSON object"),
-            (r#"{"box": 2, "#, "not JSON"),
-        ] {
-            let e = format!("{:#}", parse_packing(top.as_bytes()).unwrap_err());
-            assert!(e.contains(want), "{top}: {e}");
-        }
-        // NaN inside a string is left alone
-        let named = r#"{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": 0, "note": "NaN"}"#;
-        assert!(parse_packing(&doc(named)).is_ok());
-    }
 
     #[test]
     fn gaps_are_checked() {

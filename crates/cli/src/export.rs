@@ -7,10 +7,10 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use fbpack_format::{write_atomic, PackingDoc};
 use fbpack_scheduler::store::ResultRow;
 use fbpack_scheduler::Store;
 
-use crate::pack::{packing_json, write_atomic};
 use crate::query::Format;
 use crate::table::Columns;
 
@@ -48,8 +48,7 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
     if let Some(prefix) = &a.job {
         let id = store.find_job(prefix)?;
         let packing = store.packing(&id)?;
-        let bytes = packing_json(&packing)?;
-        emit(&a.out, &bytes)?;
+        emit(&a.out, &PackingDoc::from_packing(&packing).to_json())?;
         return Ok(ExitCode::SUCCESS);
     }
     let rows = store.results(&sel)?;
@@ -76,7 +75,7 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         for r in &rows {
             let path = dir.join(format!("{}.json", r.id));
             let packing = store.packing(&r.id)?;
-            write_atomic(&path, &packing_json(&packing)?)
+            write_atomic(&path, &PackingDoc::from_packing(&packing).to_json())
                 .with_context(|| format!("writing {}", path.display()))?;
         }
         eprintln!("wrote {} packings to {}", rows.len(), dir.display());

@@ -1,13 +1,13 @@
 //! `fbpack pack`: one packing from flags.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use fbpack_format::{write_atomic, PackingDoc};
 use fbpack_kernel::scene::defaults;
-use fbpack_kernel::{Growth, Packer, Packing, Params, RunState, Settings};
+use fbpack_kernel::{Growth, Packer, Params, RunState, Settings};
 
 /// Flags of `fbpack pack`.
 #[derive(Args, Debug)]
@@ -198,106 +198,16 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
     if a.check {
         println!("check       no overlaps (all pairs)");
     }
-    if let Some(path) = &a.out {
-        write_atomic(path, &packing_json(&packing)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
-    if let Some(path) = &a.xyz {
-        write_atomic(path, packing_xyz(&packing).as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+    if a.out.is_some() || a.xyz.is_some() {
+        let doc = PackingDoc::from_packing(&packing);
+        if let Some(path) = &a.out {
+            write_atomic(path, &doc.to_json())
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+        if let Some(path) = &a.xyz {
+            write_atomic(path, doc.to_xyz().as_bytes())
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// The documented JSON format of a packing.
-/// The bytes of a packing file, gunzipped if they are gzip (the shipped packings in
-/// results/packings/ are `.json.gz`).
-pub fn read_packing_bytes(path: &std::path::Path) -> Result<Vec<u8>> {
-    use std::io::Read;
-    let raw = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    if raw.starts_with(&[0x1f, 0x8b]) {
-        let mut out = Vec::new();
-        flate2::read::GzDecoder::new(&raw[..])
-            .read_to_end(&mut out)
-            .with_context(|| format!("{}: not a valid gzip file", path.display()))?;
-        return Ok(out);
-    }
-    Ok(raw)
-}
-
-/// The `pack --out` JSON of a packing.
-pub fn packing_json(p: &Packing) -> Result<Vec<u8>> {
-    let particles: Vec<serde_json::Value> = p
-        .particles
-        .iter()
-        .map(|q| {
-            serde_json::json!({"center": q.center, "axis": q.axis, "diameter": q.diameter, "length": q.length, "species": q.species})
-        })
-        .collect();
-    let doc = serde_json::json!({
-        "box": p.box_len,
-        "phi": p.phi,
-        "nematic_s": p.nematic_s,
-        "iterations": p.iterations,
-        "particles": particles,
-    });
-    Ok(serde_json::to_vec_pretty(&doc)?)
-}
-
-/// Extended XYZ: per particle species, position, axis, diameter, length, and an OVITO
-/// orientation quaternion that turns the z axis onto the particle axis.
-pub fn packing_xyz(p: &Packing) -> String {
-    let l = p.box_len;
-    let mut s = String::new();
-    s.push_str(&format!("{}\n", p.particles.len()));
-    s.push_str(&format!(
-        "Lattice=\"{l} 0 0 0 {l} 0 0 0 {l}\" Origin=\"0 0 0\" pbc=\"T T T\" \
-         Properties=species:S:1:pos:R:3:axis:R:3:diameter:R:1:length:R:1:orientation:R:4 phi={}\n",
-        p.phi
-    ));
-    for q in &p.particles {
-        let [x, y, z] = q.axis;
-        // quaternion rotating (0,0,1) onto (x,y,z): axis (−y, x, 0), half angle
-        let (qx, qy, qz, qw) = {
-            let w = 1.0 + z;
-            if w < 1e-12 {
-                (1.0, 0.0, 0.0, 0.0)
-            } else {
-                let n = (2.0 * w).sqrt();
-                (-y / n, x / n, 0.0, w / n)
-            }
-        };
-        s.push_str(&format!(
-            "S{} {} {} {} {} {} {} {} {} {} {} {} {}\n",
-            q.species,
-            q.center[0],
-            q.center[1],
-            q.center[2],
-            x,
-            y,
-            z,
-            q.diameter,
-            q.length,
-            qx,
-            qy,
-            qz,
-            qw
-        ));
-    }
-    s
-}
-
-/// Writes a file through a temporary sibling and a rename: never half-written.
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-    }
-    std::fs::rename(&tmp, path)?;
-    Ok(())
 }

@@ -14,88 +14,17 @@ use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use serde::Deserialize;
+use fbpack_format::{write_atomic, PackingDoc};
 
-/// A packing as written by `fbpack pack --out` (the documented JSON format).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct PackingDoc {
-    /// Box edge L; the box is `[0, L)³`.
-    #[serde(rename = "box")]
-    pub box_len: f64,
-    /// Packing fraction.
-    #[serde(default)]
-    pub phi: Option<f64>,
-    /// Nematic order parameter (absent or null for spheres).
-    #[serde(default)]
-    pub nematic_s: Option<f64>,
-    /// Particles.
-    pub particles: Vec<ParticleDoc>,
-}
-
-/// One particle of a [`PackingDoc`].
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct ParticleDoc {
-    /// Centre.
-    pub center: [f64; 3],
-    /// Unit axis (ignored for spheres).
-    pub axis: [f64; 3],
-    /// Diameter.
-    pub diameter: f64,
-    /// Shaft length (0 for a sphere).
-    pub length: f64,
-    /// Species index.
-    #[serde(default)]
-    pub species: usize,
-}
-
-impl PackingDoc {
-    /// Parses and checks a packing JSON document; `what` names it in errors.
-    pub fn parse(text: &[u8], what: &str) -> Result<PackingDoc> {
-        let doc: PackingDoc = serde_json::from_slice(text)
-            .with_context(|| format!("{what} is not a packing JSON"))?;
-        doc.check().with_context(|| what.to_string())?;
-        Ok(doc)
-    }
-
-    /// The final packing of a finished job (`prefix`: its id or a unique prefix of it),
-    /// from the results database `db`, through the same JSON as `fbpack export --job`.
-    pub fn from_job(db: &Path, prefix: &str) -> Result<PackingDoc> {
-        let store = fbpack_scheduler::Store::open_existing(db)?;
-        let id = store.find_job(prefix)?;
-        let packing = store.packing(&id)?;
-        let bytes = crate::pack::packing_json(&packing)?;
-        PackingDoc::parse(&bytes, &format!("job {id} in {}", db.display()))
-    }
-
-    /// Reads and checks a packing JSON file.
-    pub fn read(path: &Path) -> Result<PackingDoc> {
-        let text = crate::pack::read_packing_bytes(path)?;
-        let doc: PackingDoc = serde_json::from_slice(&text)
-            .with_context(|| format!("{} is not a packing JSON", path.display()))?;
-        doc.check().with_context(|| format!("{}", path.display()))?;
-        Ok(doc)
-    }
-
-    /// Refuses a box or particles that cannot be drawn (non-finite, non-positive sizes).
-    pub fn check(&self) -> Result<()> {
-        if !(self.box_len.is_finite() && self.box_len > 0.0) {
-            bail!("box = {} is not a positive number", self.box_len);
-        }
-        for (i, p) in self.particles.iter().enumerate() {
-            let finite = p.center.iter().chain(&p.axis).all(|v| v.is_finite());
-            let sizes = p.diameter.is_finite()
-                && p.diameter > 0.0
-                && p.length.is_finite()
-                && p.length >= 0.0;
-            if !(finite && sizes) {
-                bail!("particle {i} has a non-finite or negative coordinate or size");
-            }
-            if p.length > 0.0 && norm(p.axis) < 1e-9 {
-                bail!("particle {i} is a rod with a zero axis");
-            }
-        }
-        Ok(())
-    }
+/// The final packing of a finished job (`prefix`: its id or a unique prefix of it), from
+/// the results database `db`, checked as a packing file is.
+pub fn job_doc(db: &Path, prefix: &str) -> Result<PackingDoc> {
+    let store = fbpack_scheduler::Store::open_existing(db)?;
+    let id = store.find_job(prefix)?;
+    let doc = PackingDoc::from_packing(&store.packing(&id)?);
+    doc.check()
+        .with_context(|| format!("job {id} in {} is not a valid packing", db.display()))?;
+    Ok(doc)
 }
 
 /// How particles are coloured.
@@ -410,15 +339,14 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
         bail!("--width and --height must be positive");
     }
     let doc = if a.packing.is_file() {
-        PackingDoc::read(&a.packing)?
+        fbpack_format::read(&a.packing)?
     } else {
         let arg = a.packing.to_string_lossy();
         let looks_like_id = !arg.is_empty() && arg.chars().all(|c| c.is_ascii_hexdigit());
         if !looks_like_id {
             bail!("{arg}: no such packing file (nor a job id, which is hexadecimal)");
         }
-        PackingDoc::from_job(&a.db, &arg)
-            .with_context(|| format!("{arg} is no file: reading it as a job id"))?
+        job_doc(&a.db, &arg).with_context(|| format!("{arg} is no file: reading it as a job id"))?
     };
     let opts = RenderOpts {
         color: a.color,
@@ -426,7 +354,7 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
         frame: !a.no_frame,
     };
     let scene = render_pov(&doc, &opts);
-    crate::pack::write_atomic(&a.out, scene.as_bytes())
+    write_atomic(&a.out, scene.as_bytes())
         .with_context(|| format!("writing {}", a.out.display()))?;
     println!(
         "wrote {} ({} particles)",
@@ -455,6 +383,7 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fbpack_format::ParticleDoc;
 
     fn rod(center: [f64; 3], axis: [f64; 3], length: f64, species: usize) -> ParticleDoc {
         ParticleDoc {
@@ -486,6 +415,7 @@ mod tests {
     fn scene_draws_rods_spheres_and_images_inside_one_box_intersection() {
         let doc = PackingDoc {
             box_len: 10.0,
+            iterations: 0,
             phi: Some(0.5),
             nematic_s: None,
             particles: vec![
@@ -543,22 +473,5 @@ mod tests {
         );
         // the box frame: 12 edges
         assert_eq!(pov.matches("  cylinder {").count(), 12);
-    }
-
-    #[test]
-    fn bad_documents_are_refused() {
-        let ok = r#"{"box": 4.0, "phi": 0.5, "nematic_s": null, "iterations": 3,
-            "particles": [{"center": [1, 2, 3], "axis": [0, 0, 1], "diameter": 1, "length": 0.4, "species": 0}]}"#;
-        let doc: PackingDoc = serde_json::from_str(ok).unwrap();
-        doc.check().unwrap();
-        let mut bad = doc.clone();
-        bad.box_len = 0.0;
-        assert!(bad.check().is_err());
-        let mut bad = doc.clone();
-        bad.particles[0].axis = [0.0; 3];
-        assert!(bad.check().is_err());
-        let mut bad = doc;
-        bad.particles[0].diameter = f64::NAN;
-        assert!(bad.check().is_err());
     }
 }

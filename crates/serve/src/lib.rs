@@ -825,20 +825,7 @@ async fn api_packing(
                 )));
             }
             let p = store.packing(&id)?;
-            let particles: Vec<Value> = p
-                .particles
-                .iter()
-                .map(|q| {
-                    json!({"center": q.center, "axis": q.axis, "diameter": q.diameter, "length": q.length, "species": q.species})
-                })
-                .collect();
-            Ok(json!({
-                "box": p.box_len,
-                "phi": p.phi,
-                "nematic_s": p.nematic_s,
-                "iterations": p.iterations,
-                "particles": particles,
-            }))
+            Ok(fbpack_format::PackingDoc::from_packing(&p).to_json_value())
         })
         .await;
     api(res)
