@@ -12,5 +12,6 @@ mod dataset;
 mod domains;
 mod e2e;
 mod figures;
+mod packing_file;
 mod serve;
 mod serve_browser;

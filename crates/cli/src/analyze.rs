@@ -4,7 +4,7 @@
 //! the finished jobs that lack one.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
@@ -15,6 +15,7 @@ use fbpack_scheduler::query::Selection;
 use fbpack_scheduler::Store;
 use serde_json::Value;
 
+use crate::store_args::{DbArg, StudyArg};
 use crate::table::plain_table;
 
 /// Output format of `fbpack analyze`.
@@ -41,14 +42,18 @@ Examples:
   fbpack analyze 3f9a1c --db fbpack.sqlite   a stored job, by id prefix
   fbpack analyze p.json --gap 1e-3 --gap 0.03 --format json
   fbpack analyze --db fbpack.sqlite          store the analysis of finished jobs that lack one")]
+#[command(mut_arg("db", |a| a.help("Results database, for a job id and for --fill")))]
+#[command(mut_arg("study", |a| a
+    .help("With --fill (or no target): only the jobs of this study")
+    .conflicts_with("target")))]
 pub struct AnalyzeArgs {
     /// A packing JSON file (the `fbpack pack --out` format), or the id (or a unique
     /// prefix of the id) of a finished job in --db. Without it, fill in the stored
     /// analyses of the finished jobs in --db that have none (as --fill).
     pub target: Option<String>,
-    /// Results database, for a job id and for --fill.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Gap tolerance delta of the contact rule dist/sigma <= 1 + delta (0 <= delta <= 1);
     /// repeat for several. Default: 1e-6 to 0.1, two values a decade (1, 3).
     #[arg(long = "gap", value_name = "DELTA", value_parser = parse_gap, allow_hyphen_values = true)]
@@ -74,9 +79,9 @@ pub struct AnalyzeArgs {
     /// With --fill (or no target): recompute the stored analysis of every finished job.
     #[arg(long, conflicts_with = "target")]
     pub all: bool,
-    /// With --fill (or no target): only the jobs of this study.
-    #[arg(long, conflicts_with = "target")]
-    pub study: Option<String>,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
 }
 
 fn parse_gap(s: &str) -> Result<f64, String> {
@@ -104,7 +109,7 @@ pub fn run(a: AnalyzeArgs) -> Result<ExitCode> {
     let Some(target) = &a.target else {
         return fill(&a);
     };
-    let (packing, source) = load(target, &a.db)?;
+    let (packing, source) = load(target, &a.db.path)?;
     let mut opts = Options {
         bins: a.bins as usize,
         r_max: a.r_max,
@@ -172,13 +177,13 @@ pub fn find_job(store: &Store, prefix: &str) -> Result<String> {
 
 /// Stores the analysis of the finished jobs that lack one.
 fn fill(a: &AnalyzeArgs) -> Result<ExitCode> {
-    let mut store = Store::open_existing(&a.db)?;
-    if let Some(s) = &a.study {
+    let mut store = Store::open_existing(&a.db.path)?;
+    if let Some(s) = a.study.name() {
         store.study_id(s)?;
     }
-    let ids = store.jobs_to_analyse(a.study.as_deref(), a.all)?;
+    let ids = store.jobs_to_analyse(a.study.name(), a.all)?;
     let sel = Selection {
-        study: a.study.clone(),
+        study: a.study.name.clone(),
         filters: vec![],
     };
     let job_cpu: std::collections::HashMap<String, f64> = store
@@ -212,7 +217,7 @@ fn fill(a: &AnalyzeArgs) -> Result<ExitCode> {
     println!(
         "analysed {} finished jobs in {}: {analysis_cpu:.2} CPU s{ratio}",
         ids.len(),
-        a.db.display()
+        a.db.path.display()
     );
     Ok(ExitCode::SUCCESS)
 }

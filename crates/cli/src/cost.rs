@@ -5,7 +5,6 @@
 //! them. The definitions live in `fbpack_scheduler::cost`.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
@@ -14,6 +13,7 @@ use fbpack_scheduler::cost::{self, CostReport, Family, Targets};
 use fbpack_scheduler::query::query;
 use fbpack_scheduler::{Param, Store};
 
+use crate::store_args::{DbArg, StudyArg, WhereArg};
 use crate::study::resolve_study;
 use crate::table::Columns;
 
@@ -34,16 +34,17 @@ const BY: [Param; 7] = [
 
 /// Flags of `fbpack cost`.
 #[derive(Args, Debug)]
+#[command(mut_arg("study", |a| a.help("Study (default: accuracy, or the database's only study)")))]
 pub struct CostArgs {
-    /// Database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
-    /// Study (default: accuracy, or the database's only study).
-    #[arg(long)]
-    pub study: Option<String>,
-    /// Conditions on parameters, as for `fbpack query` (e.g. 'gamma1=0.4').
-    #[arg(long = "where", value_name = "COND")]
-    pub conditions: Vec<String>,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
+    /// Conditions on parameters (`--where`).
+    #[command(flatten)]
+    pub filter: WhereArg,
     /// Wanted standard error of the mean φ: recommend the cheapest setting (with
     /// --target-bias).
     #[arg(long, value_name = "SE", requires = "target_bias")]
@@ -71,9 +72,9 @@ pub fn run(a: CostArgs) -> Result<ExitCode> {
         }
         _ => None,
     };
-    let store = Store::open_existing(&a.db)?;
-    let study = resolve_study(&store, a.study.as_deref(), DEFAULT_STUDY)?;
-    let rep = report(&store, &study, &a.conditions)?;
+    let store = Store::open_existing(&a.db.path)?;
+    let study = resolve_study(&store, a.study.name(), DEFAULT_STUDY)?;
+    let rep = report(&store, &study, &a.filter.conditions)?;
     print!("{}", render(&rep, targets));
     Ok(ExitCode::SUCCESS)
 }

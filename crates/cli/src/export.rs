@@ -1,6 +1,7 @@
 //! `fbpack export`: results as CSV or JSON, and final packings in the `fbpack pack --out`
 //! JSON format.
 
+use std::fmt::Display;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,20 +13,21 @@ use fbpack_scheduler::store::ResultRow;
 use fbpack_scheduler::Store;
 
 use crate::query::Format;
+use crate::store_args::{DbArg, StudyArg, WhereArg};
 use crate::table::Columns;
 
 /// Flags of `fbpack export`.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
-    /// Database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
-    /// Only the jobs of this study.
-    #[arg(long)]
-    pub study: Option<String>,
-    /// Conditions on parameters, as for `fbpack query` (e.g. 'gamma1=0.4').
-    #[arg(long = "where", value_name = "COND")]
-    pub conditions: Vec<String>,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
+    /// Conditions on parameters (`--where`).
+    #[command(flatten)]
+    pub filter: WhereArg,
     /// Format of the results (csv or json; one row per finished job).
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     pub format: Format,
@@ -43,8 +45,8 @@ pub struct ExportArgs {
 
 /// Runs `fbpack export`.
 pub fn run(a: ExportArgs) -> Result<ExitCode> {
-    let sel = crate::query::selection(&a.study, &a.conditions)?;
-    let store = Store::open_existing(&a.db)?;
+    let sel = crate::query::selection(&a.study.name, &a.filter.conditions)?;
+    let store = Store::open_existing(&a.db.path)?;
     if let Some(prefix) = &a.job {
         let id = store.find_job(prefix)?;
         let packing = store.packing(&id)?;
@@ -128,41 +130,35 @@ const COLUMNS: [&str; 27] = [
 ];
 
 /// One row per finished job (written as CSV by the `csv` crate, which quotes a host
-/// name with a comma).
+/// name with a comma): the job, its parameters, its result, where and when it ran.
 fn columns(rows: &[ResultRow]) -> Columns {
-    let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
     let mut c = Columns::new(COLUMNS);
     for r in rows {
         let p = &r.params;
-        c.rows.push(vec![
-            r.id.clone(),
-            p.n.to_string(),
-            p.gamma1.to_string(),
-            o(p.gamma2),
-            o(p.x1),
-            p.eps.to_string(),
-            p.eps_r.to_string(),
-            p.n_tau.to_string(),
-            p.eta0.to_string(),
-            p.seed.to_string(),
-            p.max_iter.to_string(),
-            p.growth_g0.to_string(),
-            p.growth_iter.to_string(),
-            p.growth_tol.to_string(),
-            r.phi.to_string(),
-            o(r.nematic_s),
-            r.iterations.to_string(),
-            r.contraction_iterations.to_string(),
-            r.phi_contraction.to_string(),
-            r.converged.to_string(),
-            r.cpu_seconds.to_string(),
-            r.wall_seconds.to_string(),
-            r.attempts.to_string(),
-            r.fbpack_version.clone(),
-            r.host.clone(),
-            r.started_at.to_string(),
-            r.finished_at.to_string(),
-        ]);
+        let (gamma2, x1, s) = (Blank(p.gamma2), Blank(p.x1), Blank(r.nematic_s));
+        // one cell per name of COLUMNS, in its order
+        #[rustfmt::skip]
+        let cells: [&dyn Display; COLUMNS.len()] = [
+            &r.id,
+            &p.n, &p.gamma1, &gamma2, &x1, &p.eps, &p.eps_r, &p.n_tau, &p.eta0, &p.seed,
+            &p.max_iter, &p.growth_g0, &p.growth_iter, &p.growth_tol,
+            &r.phi, &s, &r.iterations, &r.contraction_iterations, &r.phi_contraction,
+            &r.converged, &r.cpu_seconds, &r.wall_seconds, &r.attempts,
+            &r.fbpack_version, &r.host, &r.started_at, &r.finished_at,
+        ];
+        c.rows.push(cells.iter().map(|v| v.to_string()).collect());
     }
     c
+}
+
+/// A number, or nothing (an empty cell) where there is none.
+struct Blank(Option<f64>);
+
+impl Display for Blank {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(v) => write!(f, "{v}"),
+            None => Ok(()),
+        }
+    }
 }

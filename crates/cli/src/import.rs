@@ -8,27 +8,32 @@ use clap::Args;
 use fbpack_scheduler::dataset;
 use fbpack_scheduler::Store;
 
+use crate::store_args::DbArg;
+
 /// Flags of `fbpack import`.
 #[derive(Args, Debug)]
+#[command(mut_arg("db", |a| a.help(
+    "Database file to import into (created if missing; an existing one keeps what it \
+     holds, and a job it holds with a different result refuses the import)"
+)))]
 pub struct ImportArgs {
     /// The dataset: a directory holding jobs.jsonl and studies.jsonl (such as the
     /// repository's results/), or a jobs.jsonl file.
     #[arg(value_name = "DATASET")]
     pub dataset: PathBuf,
-    /// Database file to import into (created if missing; an existing one keeps what it
-    /// holds, and a job it holds with a different result refuses the import).
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
 }
 
 /// Runs `fbpack import`.
 pub fn run(a: ImportArgs) -> Result<ExitCode> {
-    let mut store = Store::open(&a.db)?;
+    let mut store = Store::open(&a.db.path)?;
     let r = dataset::import(&mut store, &a.dataset)?;
     println!(
         "{}: imported {} rows from {}: {} results new, {} already stored; {} analyses new; \
          studies: {} new, {} already stored; {} jobs of the studies have no result yet (pending)",
-        a.db.display(),
+        a.db.path.display(),
         r.rows,
         a.dataset.display(),
         r.results_new,

@@ -19,6 +19,7 @@ mod render;
 mod run;
 mod serve;
 mod status;
+mod store_args;
 mod study;
 mod submit;
 mod table;

@@ -1,6 +1,5 @@
 //! `fbpack query`: per-grid-point aggregates of finished jobs, as a table, CSV or JSON.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
@@ -9,6 +8,7 @@ use fbpack_scheduler::analysis::ContactGroup;
 use fbpack_scheduler::query::{self, Filter, QueryTable, Selection, Stats};
 use fbpack_scheduler::{Param, Store};
 
+use crate::store_args::{DbArg, StudyArg, WhereArg};
 use crate::table::Columns;
 
 /// Output formats of `query` and `export`.
@@ -24,17 +24,23 @@ pub enum Format {
 
 /// Flags of `fbpack query`.
 #[derive(Args, Debug)]
+#[command(mut_arg("study", |a| a.help(
+    "Only the jobs of this study (default: every finished job in the database)"
+)))]
+#[command(mut_arg("where", |a| a.help(
+    "Conditions on parameters, e.g. 'eps_r=0.02' or 'gamma1>=1,n=2000' (operators = != < \
+     <= > >=; 'gamma2=null' for one species); repeat or separate with commas"
+)))]
 pub struct QueryArgs {
-    /// Database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
-    /// Only the jobs of this study (default: every finished job in the database).
-    #[arg(long)]
-    pub study: Option<String>,
-    /// Conditions on parameters, e.g. 'eps_r=0.02' or 'gamma1>=1,n=2000' (operators
-    /// = != < <= > >=; 'gamma2=null' for one species); repeat or separate with commas.
-    #[arg(long = "where", value_name = "COND")]
-    pub conditions: Vec<String>,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
+    /// Conditions on parameters (`--where`).
+    #[command(flatten)]
+    pub filter: WhereArg,
     /// Parameters to group by, e.g. 'gamma1,eps_r' (default: the study's grid
     /// parameters, or every parameter but the seed; the table then hides the columns
     /// that are the same in every row).
@@ -87,9 +93,9 @@ pub fn parse_by(by: &str) -> Result<Vec<Param>> {
 
 /// Runs `fbpack query`.
 pub fn run(a: QueryArgs) -> Result<ExitCode> {
-    let sel = selection(&a.study, &a.conditions)?;
+    let sel = selection(&a.study.name, &a.filter.conditions)?;
     let by = a.by.as_deref().map(parse_by).transpose()?;
-    let store = Store::open_existing(&a.db)?;
+    let store = Store::open_existing(&a.db.path)?;
     let table = query::query(&store, &sel, by.as_deref())?;
     let contacts = fbpack_scheduler::analysis::query_contacts(&store, &sel, &table.by)?;
     let gaps = crate::contacts::table_gaps(&a.gaps)?;

@@ -16,6 +16,8 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use fbpack_format::{write_atomic, PackingDoc};
 
+use crate::store_args::DbArg;
+
 /// The final packing of a finished job (`prefix`: its id or a unique prefix of it), from
 /// the results database `db`, checked as a packing file is.
 pub fn job_doc(db: &Path, prefix: &str) -> Result<PackingDoc> {
@@ -252,14 +254,15 @@ pub fn render_pov(doc: &PackingDoc, opts: &RenderOpts) -> String {
 
 /// Flags of `fbpack render`.
 #[derive(Args, Debug)]
+#[command(mut_arg("db", |a| a.help("Results database a job's packing is read from")))]
 pub struct RenderArgs {
     /// Packing JSON, as written by `fbpack pack --out`; or, where no such file exists, a
     /// job id (or a unique prefix of one) whose final packing is read from --db.
     #[arg(value_name = "JOB|PACKING.json")]
     pub packing: PathBuf,
-    /// Results database a job's packing is read from.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// The POV-Ray scene to write (.pov).
     #[arg(long)]
     pub out: PathBuf,
@@ -346,7 +349,8 @@ pub fn run(a: RenderArgs) -> Result<ExitCode> {
         if !looks_like_id {
             bail!("{arg}: no such packing file (nor a job id, which is hexadecimal)");
         }
-        job_doc(&a.db, &arg).with_context(|| format!("{arg} is no file: reading it as a job id"))?
+        job_doc(&a.db.path, &arg)
+            .with_context(|| format!("{arg} is no file: reading it as a job id"))?
     };
     let opts = RenderOpts {
         color: a.color,

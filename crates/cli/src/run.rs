@@ -15,15 +15,20 @@ use fbpack_scheduler::store::JobStatus;
 use fbpack_scheduler::{Store, Study};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::store_args::DbArg;
+
 /// Flags of `fbpack run`.
 #[derive(Args, Debug)]
+#[command(mut_arg("db", |a| a.help(
+    "Database file; created if missing. Running a study again resumes it: finished jobs \
+     are kept, interrupted ones resume from their last checkpoint"
+)))]
 pub struct RunArgs {
     /// The study's sweep file (TOML; see sweeps/quick.toml).
     pub sweep: PathBuf,
-    /// Database file; created if missing. Running a study again resumes it: finished
-    /// jobs are kept, interrupted ones resume from their last checkpoint.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Number of worker threads (default: the available cores).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
@@ -109,7 +114,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
     if a.dry_run {
         return dry_run(&a, &study, &jobs, workers);
     }
-    let mut store = Store::open(&a.db)?;
+    let mut store = Store::open(&a.db.path)?;
     let study_id = store.sync_study(&study, &jobs)?;
     ctrlc::set_handler(|| {
         if SIGNALS.fetch_add(1, Ordering::SeqCst) > 0 {
@@ -261,7 +266,7 @@ fn study_status(store: &Store, name: &str) -> Result<fbpack_scheduler::store::St
 }
 
 fn dry_run(a: &RunArgs, study: &Study, jobs: &[JobSpec], workers: usize) -> Result<ExitCode> {
-    let store = Store::open_read_only(&a.db)?;
+    let store = Store::open_read_only(&a.db.path)?;
     let plan = estimate::plan(store.as_ref(), jobs)?;
     println!(
         "{:<12}  {:<8}  {:>10}  parameters",

@@ -2,7 +2,6 @@
 //! with the study figures drawn by the code of `fbpack plot`.
 
 use std::net::IpAddr;
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -16,15 +15,19 @@ use fbpack_serve::{Figures, Options};
 use fbpack_paper::figures::{Figure, PaperFigure, Point, Series};
 
 use crate::plot::{cost::cost_figure, draw::svg};
+use crate::store_args::DbArg;
 
 /// Flags of `fbpack serve`.
 #[derive(Args, Debug)]
+#[command(mut_arg("db", |a| a.help(
+    "Database file. It is opened read-only and may be written by `fbpack run` workers \
+     meanwhile; a missing file, a file that is not an fbpack database and a newer schema \
+     are refused at start"
+)))]
 pub struct ServeArgs {
-    /// Database file. It is opened read-only and may be written by `fbpack run` workers
-    /// meanwhile; a missing file, a file that is not an fbpack database and a newer
-    /// schema are refused at start.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Port to listen on; 0 takes any free port (the address is printed on start).
     #[arg(long, default_value_t = 8080)]
     pub port: u16,
@@ -152,7 +155,7 @@ impl Figures for PlotFigures {
 /// Runs `fbpack serve`.
 pub fn run(a: ServeArgs) -> Result<ExitCode> {
     let opts = Options {
-        db: a.db.clone(),
+        db: a.db.path.clone(),
         bind: a.bind,
         port: a.port,
     };
@@ -165,7 +168,7 @@ pub fn run(a: ServeArgs) -> Result<ExitCode> {
     };
     println!(
         "fbpack serve: {open} (database {}, read-only; Ctrl-C stops)",
-        a.db.display()
+        a.db.path.display()
     );
     if !addr.ip().is_loopback() {
         eprintln!(
@@ -173,7 +176,7 @@ pub fn run(a: ServeArgs) -> Result<ExitCode> {
              of {}, are reachable from other machines, without a password; the default \
              --bind 127.0.0.1 serves this machine only",
             a.bind,
-            a.db.display()
+            a.db.path.display()
         );
     }
     server.run()?;

@@ -1,20 +1,20 @@
 //! `fbpack status` (jobs by state, running jobs) and `fbpack retry` (requeue failed jobs).
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Args;
 use fbpack_scheduler::Store;
 
+use crate::store_args::{DbArg, StudyArg};
 use crate::table::Columns;
 
 /// Flags of `fbpack status`.
 #[derive(Args, Debug)]
 pub struct StatusArgs {
-    /// Database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Also list every failed job with its message (default: the first 10).
     #[arg(long)]
     pub all_failures: bool,
@@ -22,23 +22,26 @@ pub struct StatusArgs {
 
 /// Flags of `fbpack retry`.
 #[derive(Args, Debug)]
+#[command(mut_arg("study", |a| a.help(
+    "Only the failed jobs of this study (default: of every study)"
+)))]
 pub struct RetryArgs {
-    /// Database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
-    /// Only the failed jobs of this study (default: of every study).
-    #[arg(long)]
-    pub study: Option<String>,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
     /// Only the failed jobs whose id starts with one of these (default: every failed job).
     pub ids: Vec<String>,
 }
 
 /// Runs `fbpack status`.
 pub fn run(a: StatusArgs) -> Result<ExitCode> {
-    let store = Store::open_existing(&a.db)?;
+    let store = Store::open_existing(&a.db.path)?;
     let studies = store.status()?;
     if studies.is_empty() {
-        println!("no studies in {}", a.db.display());
+        println!("no studies in {}", a.db.path.display());
         return Ok(ExitCode::SUCCESS);
     }
     let mut t = Columns::new([
@@ -119,14 +122,14 @@ pub fn run(a: StatusArgs) -> Result<ExitCode> {
             );
         }
     }
-    crate::submit::print_slurm(&a.db);
+    crate::submit::print_slurm(&a.db.path);
     Ok(ExitCode::SUCCESS)
 }
 
 /// Runs `fbpack retry`.
 pub fn retry(a: RetryArgs) -> Result<ExitCode> {
-    let mut store = Store::open_existing(&a.db)?;
-    let n = store.retry(a.study.as_deref(), &a.ids)?;
+    let mut store = Store::open_existing(&a.db.path)?;
+    let n = store.retry(a.study.name(), &a.ids)?;
     println!("requeued {n} failed jobs; `fbpack run <sweep file>` runs them");
     Ok(ExitCode::SUCCESS)
 }

@@ -16,15 +16,20 @@ use fbpack_scheduler::slurm::{self, SbatchOptions, SIGNAL_SECONDS};
 use fbpack_scheduler::submit::{self as plan, Request};
 use fbpack_scheduler::{Store, Study};
 
+use crate::store_args::DbArg;
+
 /// Flags of `fbpack submit`.
 #[derive(Args, Debug)]
+#[command(mut_arg("db", |a| a.help(
+    "Main database file; created if missing. Only this host (the one that submits and \
+     merges) writes it; the tasks write their own shards"
+)))]
 pub struct SubmitArgs {
     /// The study's sweep file (TOML; see sweeps/quick.toml).
     pub sweep: PathBuf,
-    /// Main database file; created if missing. Only this host (the one that submits and
-    /// merges) writes it; the tasks write their own shards.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Run the study on Slurm as a job array (required: Slurm is the only cluster
     /// scheduler fbpack submits to).
     #[arg(long)]
@@ -85,10 +90,11 @@ pub struct WorkerArgs {
 
 /// Flags of `fbpack merge`.
 #[derive(Args, Debug)]
+#[command(mut_arg("db", |a| a.help("Main database file")))]
 pub struct MergeArgs {
-    /// Main database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Merge only this submission directory (repeatable; default: every submission under
     /// --shards).
     #[arg(long, value_name = "DIR")]
@@ -115,8 +121,8 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
     let jobs = study.expand()?;
     let req = Request {
         tasks: a.tasks,
-        root: absolute(&plan::shard_root(&a.db, a.shards.as_deref()))?,
-        db: absolute(&a.db)?,
+        root: absolute(&plan::shard_root(&a.db.path, a.shards.as_deref()))?,
+        db: absolute(&a.db.path)?,
         fbpack: std::env::current_exe().context("finding the fbpack binary to run in the tasks")?,
         opts: SbatchOptions {
             partition: a.partition.clone(),
@@ -142,9 +148,9 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
 
     let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
     let store = if a.dry_run {
-        Store::open_read_only(&a.db)?
+        Store::open_read_only(&a.db.path)?
     } else {
-        let mut store = Store::open(&a.db)?;
+        let mut store = Store::open(&a.db.path)?;
         let dirs = plan::prepare(&mut store, &study, &jobs, &req.root)?;
         if dirs > 0 {
             eprintln!("merged the shards of {dirs} earlier submissions first");
@@ -204,7 +210,7 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
         ),
         None => println!(
             "when the tasks are done: fbpack merge --db {}",
-            slurm::shell_quote(&a.db.display().to_string())
+            slurm::shell_quote(&a.db.path.display().to_string())
         ),
     }
     Ok(ExitCode::SUCCESS)
@@ -212,8 +218,8 @@ pub fn submit(a: SubmitArgs) -> Result<ExitCode> {
 
 /// Runs `fbpack merge`.
 pub fn merge(a: MergeArgs) -> Result<ExitCode> {
-    let root = plan::shard_root(&a.db, a.shards.as_deref());
-    let mut store = Store::open_existing(&a.db)?;
+    let root = plan::shard_root(&a.db.path, a.shards.as_deref());
+    let mut store = Store::open_existing(&a.db.path)?;
     let (total, each) = plan::merge_all(&mut store, &root, &a.submission)?;
     if each.is_empty() {
         println!("no submissions under {}", root.display());
@@ -233,7 +239,7 @@ pub fn merge(a: MergeArgs) -> Result<ExitCode> {
     println!(
         "merged {} submissions into {}: {} new results, {} already merged, {} checkpoints carried, {} failures carried, {} unfinished{}",
         each.len(),
-        a.db.display(),
+        a.db.path.display(),
         total.results,
         total.already_done,
         total.checkpoints,

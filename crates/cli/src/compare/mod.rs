@@ -5,13 +5,14 @@
 
 mod render;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use fbpack_paper::claims;
 use fbpack_scheduler::Store;
+
+use crate::store_args::DbArg;
 
 pub use render::{render, Style};
 
@@ -43,10 +44,11 @@ fn after_help() -> String {
 /// Flags of `fbpack compare`.
 #[derive(Args, Debug)]
 #[command(after_help = after_help())]
+#[command(mut_arg("db", |a| a.help("Database file (opened read-only)")))]
 pub struct CompareArgs {
-    /// Database file (opened read-only).
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
     /// Output format: `table` (aligned columns) or `markdown` (a GitHub table).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -59,11 +61,11 @@ pub struct CompareArgs {
 /// Runs `fbpack compare`.
 pub fn run(a: CompareArgs) -> Result<ExitCode> {
     let paper = fbpack_paper::paper(&a.paper)?;
-    let path = a.db.display().to_string();
-    if !a.db.exists() {
+    let path = a.db.path.display().to_string();
+    if !a.db.path.exists() {
         bail!("{path}: no such database (`fbpack run SWEEP.toml` creates it)");
     }
-    let Some(store) = Store::open_read_only(&a.db)? else {
+    let Some(store) = Store::open_read_only(&a.db.path)? else {
         bail!("{path}: not an fbpack database (empty, or made by another version of fbpack)");
     };
     // the errors name the file already

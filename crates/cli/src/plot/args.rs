@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use fbpack_paper::figures::{Figure, PaperFigure};
 
+use crate::store_args::StudyArg;
+
 /// What `fbpack plot` draws.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum PlotWhat {
@@ -40,6 +42,11 @@ impl PlotWhat {
 
 /// Flags of `fbpack plot`.
 #[derive(Args, Debug)]
+#[command(mut_arg("study", |a| a.help(
+    "Study (sweep name) in the database; default: the figure's own (fig2 … fig5, accuracy \
+     for cost), or the database's only study when it has just one. A point the study \
+     holds at several n_tau or eta0 is drawn at the one with the most seeds"
+)))]
 pub struct PlotArgs {
     /// Which figure: one of the paper's, or `cost`.
     #[arg(value_enum)]
@@ -55,11 +62,9 @@ pub struct PlotArgs {
     /// Results database to read the rows from (instead of --rows).
     #[arg(long, conflicts_with = "rows")]
     pub db: Option<PathBuf>,
-    /// Study (sweep name) in the database; default: the figure's own (fig2 … fig5,
-    /// accuracy for cost), or the database's only study when it has just one. A point
-    /// the study holds at several n_tau or eta0 is drawn at the one with the most seeds.
-    #[arg(long)]
-    pub study: Option<String>,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
     /// Logarithmic gamma axis (points at gamma = 0 are then left out).
     #[arg(long)]
     pub log_x: bool,

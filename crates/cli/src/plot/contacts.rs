@@ -245,7 +245,7 @@ pub fn plot(a: &PlotArgs) -> Result<ExitCode> {
         bail!("plot contacts reads a database: --db FILE");
     };
     let store = Store::open_existing(db)?;
-    let study = resolve_study(&store, a.study.as_deref(), "fig3")?;
+    let study = resolve_study(&store, a.study.name(), "fig3")?;
     let pts = points(&store, &study)?;
     let gaps = if a.gaps.is_empty() {
         vec![1e-3, 1e-2, 3e-2, 1e-1]

@@ -60,12 +60,12 @@ pub fn run(a: PlotArgs) -> Result<ExitCode> {
         (Some(paper), Some(path), _) => paper.build(&input::read_rows(path)?)?,
         (Some(paper), None, Some(db)) => {
             let store = open(db)?;
-            let study = resolve_study(&store, a.study.as_deref(), paper.study())?;
+            let study = resolve_study(&store, a.study.name(), paper.study())?;
             paper.build(&rows_from_store(&store, &study)?)?
         }
         (None, None, Some(db)) => {
             let store = open(db)?;
-            let study = resolve_study(&store, a.study.as_deref(), crate::cost::DEFAULT_STUDY)?;
+            let study = resolve_study(&store, a.study.name(), crate::cost::DEFAULT_STUDY)?;
             let report = crate::cost::report(&store, &study, &[])?;
             let mut fig = cost::cost_figure(&report)?;
             fig.log_x = true;
