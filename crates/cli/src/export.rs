@@ -7,26 +7,26 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use fbpack_format::{write_atomic, PackingDoc};
 use fbpack_kernel::param::{Param, Value};
-use fbpack_scheduler::storage::store::ResultRow;
-use fbpack_scheduler::storage::store::Store;
+use fbpack_scheduler::storage::store::{ResultRow, Store};
 
-use crate::pack::{packing_json, write_atomic};
 use crate::query::Format;
+use crate::store_args::{DbArg, StudyArg, WhereArg};
 use crate::table::Columns;
 
 /// Flags of `fbpack export`.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
-    /// Database file.
-    #[arg(long, default_value = "fbpack.sqlite")]
-    pub db: PathBuf,
-    /// Only the jobs of this study.
-    #[arg(long)]
-    pub study: Option<String>,
-    /// Conditions on parameters, as for `fbpack query` (e.g. 'gamma1=0.4').
-    #[arg(long = "where", value_name = "COND")]
-    pub conditions: Vec<String>,
+    /// The results database (`--db`).
+    #[command(flatten)]
+    pub db: DbArg,
+    /// The study (`--study`).
+    #[command(flatten)]
+    pub study: StudyArg,
+    /// Conditions on parameters (`--where`).
+    #[command(flatten)]
+    pub filter: WhereArg,
     /// Format of the results (csv or json; one row per finished job).
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     pub format: Format,
@@ -44,13 +44,12 @@ pub struct ExportArgs {
 
 /// Runs `fbpack export`.
 pub fn run(a: ExportArgs) -> Result<ExitCode> {
-    let sel = crate::query::selection(&a.study, &a.conditions)?;
-    let store = Store::open_existing(&a.db)?;
+    let sel = crate::query::selection(&a.study.name, &a.filter.conditions)?;
+    let store = Store::open_existing(&a.db.path)?;
     if let Some(prefix) = &a.job {
         let id = store.find_job(prefix)?;
         let packing = store.packing(&id)?;
-        let bytes = packing_json(&packing)?;
-        emit(&a.out, &bytes)?;
+        emit(&a.out, &PackingDoc::from_packing(&packing).to_json())?;
         return Ok(ExitCode::SUCCESS);
     }
     let rows = store.results(&sel)?;
@@ -80,7 +79,7 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         for r in &rows {
             let path = dir.join(format!("{}.json", r.id));
             let packing = store.packing(&r.id)?;
-            write_atomic(&path, &packing_json(&packing)?)
+            write_atomic(&path, &PackingDoc::from_packing(&packing).to_json())
                 .with_context(|| format!("writing {}", path.display()))?;
         }
         eprintln!("wrote {} packings to {}", rows.len(), dir.display());
@@ -129,7 +128,7 @@ fn value_text(v: Option<Value>) -> String {
 }
 
 /// One row per finished job (written as CSV by the `csv` crate, which quotes a host
-/// name with a comma).
+/// name with a comma): the job, its parameters, its result, where and when it ran.
 fn columns(rows: &[ResultRow]) -> Columns {
     let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
     let header = std::iter::once("job")

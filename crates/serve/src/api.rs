@@ -162,18 +162,7 @@ pub fn packing(app: &App, store: &Store, prefix: &str, q: Option<&str>) -> Resul
         )));
     }
     let p = store.packing(&id)?;
-    let particles: Vec<Value> = p
-        .particles
-        .iter()
-        .map(|q| {
-            json!({"center": q.center, "axis": q.axis, "diameter": q.diameter, "length": q.length, "species": q.species})
-        })
-        .collect();
-    Ok(Json(json!({
-        "box": p.box_len,
-        "phi": p.phi,
-        "nematic_s": p.nematic_s,
-        "iterations": p.iterations,
-        "particles": particles,
-    })))
+    Ok(Json(
+        fbpack_format::PackingDoc::from_packing(&p).to_json_value(),
+    ))
 }

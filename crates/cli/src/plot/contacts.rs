@@ -32,7 +32,7 @@ pub fn plot(a: &PlotArgs) -> Result<ExitCode> {
         bail!("plot contacts reads a database: --db FILE");
     };
     let store = Store::open_existing(db)?;
-    let study = resolve_study(&store, a.study.as_deref(), "fig3")?;
+    let study = resolve_study(&store, a.study.name(), "fig3")?;
     let pts = contacts_from_store(&store, &study)?;
     let gaps = if a.gaps.is_empty() {
         DEFAULT_FIGURE_GAPS.to_vec()

@@ -33,7 +33,7 @@ pub fn run(a: PlotArgs) -> Result<ExitCode> {
         (_, None, Some(db)) => {
             let store = open(db)?;
             let kind = a.figure.kind();
-            let study = resolve_study(&store, a.study.as_deref(), default_study(kind))?;
+            let study = resolve_study(&store, a.study.name(), default_study(kind))?;
             study_figure(&store, &study, kind)?
         }
         (None, Some(_), _) => bail!("plot cost reads a database: --db FILE"),
