@@ -233,6 +233,12 @@ fn every_pack_flag_help_states_its_domain_and_the_docs_print_the_table() {
         );
     }
     let doc = std::fs::read_to_string(repo().join("docs/PARAMETERS.md")).unwrap();
+    // the table of every parameter is `fbpack params --format markdown`, verbatim
+    let table = stdout(&["params", "--format", "markdown"], Path::new("."));
+    assert!(
+        doc.contains(&table),
+        "docs/PARAMETERS.md lacks the table of `fbpack params --format markdown`:\n{table}"
+    );
     for d in SPECS.iter().chain([&replicas_row()]) {
         let row = format!("| `{}` | {} |", d.name, d.text);
         assert!(doc.contains(&row), "docs/PARAMETERS.md lacks the row {row}");

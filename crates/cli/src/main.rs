@@ -13,6 +13,7 @@ mod export;
 mod import;
 mod log;
 mod pack;
+mod params;
 mod plot;
 mod query;
 mod render;
@@ -46,6 +47,9 @@ struct Cli {
 enum Command {
     /// Make one packing from flags and print phi, S, iterations and CPU time.
     Pack(pack::PackArgs),
+    /// Every parameter of a packing: its sweep key (and database and export column), its
+    /// `pack` flag, its default and its domain, from the one table the code checks against.
+    Params(params::ParamsArgs),
     /// Run a study: expand its sweep file into jobs, store them, run those not done yet
     /// (running it again resumes), then print phi and S per grid point.
     Run(run::RunArgs),
@@ -102,6 +106,7 @@ fn main() -> ExitCode {
     log::init(cli.verbose);
     let result = match cli.command {
         Command::Pack(args) => pack::run(args),
+        Command::Params(args) => params::run(args),
         Command::Run(args) => run::run(args),
         Command::Status(args) => status::run(args),
         Command::Query(args) => query::run(args),

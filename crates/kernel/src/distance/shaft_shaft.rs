@@ -16,7 +16,7 @@
 //!   shafts are treated as parallel (eq. 10) and the contact is the midpoint of the
 //!   interval where their projections overlap; the distance is still the true minimum
 //!   (the smallest of the midpoint's, the four end–shaft distances and the exact closest
-//!   points'; tested against parry and a brute-force minimum in `tests/hard_cases.rs`).
+//!   points'; tested against parry and a brute-force minimum in `tests/hard_distance.rs`).
 //! - Between that tolerance and `sin θ = 10⁻⁴` the *contact points* (used for the force
 //!   direction and the torque arm) are blended smoothly from the exact closest points to
 //!   the parallel midpoint, so they are continuous as the angle passes through zero; the
