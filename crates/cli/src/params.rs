@@ -32,7 +32,10 @@ pub fn markdown() -> String {
     let mut s = String::from("| parameter | domain | `pack` flag | why |\n|---|---|---|---|\n");
     for d in SPECS {
         let flag = d.flag.map_or("–".to_string(), |f| format!("--{f}"));
-        s.push_str(&format!("| `{}` | {} | {flag} | {} |\n", d.name, d.text, d.why));
+        s.push_str(&format!(
+            "| `{}` | {} | {flag} | {} |\n",
+            d.name, d.text, d.why
+        ));
     }
     s
 }
@@ -55,7 +58,12 @@ pub fn run(a: ParamsArgs) -> Result<ExitCode> {
                 .collect();
             print!(
                 "{}",
-                plain_table(&["parameter", "flag", "default", "domain"], &[], &rows, true)
+                plain_table(
+                    &["parameter", "flag", "default", "domain"],
+                    &[],
+                    &rows,
+                    true
+                )
             );
         }
     }

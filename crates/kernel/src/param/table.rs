@@ -10,7 +10,7 @@
 //! readable: give its field `#[cfg_attr(feature = "serde", serde(default = "...",
 //! skip_serializing_if = "..."))]`, so that at its default it is left out of the canonical
 //! JSON (as `gamma2` and `x1` are when absent). The database gets its column when a writer
-//! next opens it (`NULL` for the jobs stored before).
+//! next opens it, filled with the default for the jobs stored before.
 
 use super::define::parameters;
 use super::value::{Default, FromValue, Spec, ToValue, Value};

@@ -83,8 +83,16 @@ impl Store {
             } else {
                 "REAL"
             };
-            tx.execute_batch(&format!("ALTER TABLE jobs ADD COLUMN {param} {kind}"))
-                .ctx(&p, &format!("adding the column of parameter {param}"))?;
+            // the jobs stored before the parameter existed ran at its default
+            let fill = match param.default_number() {
+                Some(x) if param.is_integer() => format!("UPDATE jobs SET {param} = {}", x as i64),
+                Some(x) => format!("UPDATE jobs SET {param} = {x:?}"),
+                None => String::new(),
+            };
+            tx.execute_batch(&format!(
+                "ALTER TABLE jobs ADD COLUMN {param} {kind}; {fill}"
+            ))
+            .ctx(&p, &format!("adding the column of parameter {param}"))?;
             applied += 1;
         }
         tx.pragma_update(None, "user_version", SCHEMA_VERSION)
@@ -116,8 +124,8 @@ impl Store {
 
 /// The settable parameters without a column in `jobs`: each parameter of the kernel's
 /// table is a column, named as the table names it (the migrations create today's; a
-/// parameter added to the table later gets its column, `NULL` for the jobs stored before
-/// it, when a writer opens the database).
+/// parameter added to the table later gets its column when a writer opens the database,
+/// filled with its default for the jobs stored before it, which ran at that default).
 fn missing_param_columns(conn: &Connection) -> rusqlite::Result<Vec<Param>> {
     let mut stmt = conn.prepare("SELECT name FROM pragma_table_info('jobs')")?;
     let have: Vec<String> = stmt

@@ -82,6 +82,42 @@ fn study(text: &str) -> (Study, Vec<JobSpec>) {
     (s, jobs)
 }
 
+/// Every settable parameter is a column named as the kernel's table names it; a column the
+/// database lacks (a parameter added after it was made) is added by the next writer and
+/// filled with the parameter's default for the jobs stored before.
+#[test]
+fn every_parameter_has_its_column_and_a_missing_one_is_added_with_its_default() {
+    let (_d, path) = tmp();
+    let mut s = Store::open(&path).unwrap();
+    assert!(s.missing_param_columns().unwrap().is_empty());
+    let (st, jobs) = study("name = \"c\"\nn = 300\nreplicas = 2\n");
+    s.sync_study(&st, &jobs).unwrap();
+    let stored: f64 = s
+        .conn
+        .query_row("SELECT eps_r FROM jobs LIMIT 1", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(stored, jobs[0].params.eps_r);
+    s.conn
+        .execute_batch("ALTER TABLE jobs DROP COLUMN growth_tol")
+        .unwrap();
+    assert_eq!(
+        s.missing_param_columns().unwrap(),
+        vec![fbpack_kernel::param::Param::GrowthTol]
+    );
+    drop(s);
+    let s = Store::open(&path).unwrap();
+    assert!(s.missing_param_columns().unwrap().is_empty());
+    let filled: Vec<f64> = s
+        .conn
+        .prepare("SELECT growth_tol FROM jobs")
+        .unwrap()
+        .query_map([], |r| r.get(0))
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert_eq!(filled, vec![1e-4, 1e-4]);
+}
+
 #[test]
 fn syncing_again_never_duplicates_and_widening_keeps_states() {
     let (_d, path) = tmp();
