@@ -8,7 +8,7 @@ use super::list::ListGeometry;
 use super::output;
 use super::pair::PairView;
 use super::reduce::{self, ThreadPool};
-use super::{
+use super::state::{
     Packer, GAP_THRESHOLDS, SKIN_ADAPT_MAX_GAMMA, SKIN_FACTOR_MAX, SKIN_LONG, SKIN_MAX_ENTRIES,
     SKIN_SHORT, SKIN_STEP,
 };

@@ -2,7 +2,8 @@
 //!
 //! | file | one idea |
 //! | --- | --- |
-//! | `mod.rs` | `Packer`: its state, construction, settings, dispatch to the loops |
+//! | `state.rs` | `Packer`'s state, `Packing`, progress and run states, the schedule's and skin's constants |
+//! | `mod.rs` | `Packer`: construction, settings, dispatch to the loops |
 //! | `machine.rs` | the state machine: one iteration, the contraction schedule, the growth phase |
 //! | `pair.rs` | pair physics: push, torques, contact scale of one pair |
 //! | `reduce.rs` | the force reduction: one loop over the list's chunks, one thread or many |
@@ -18,9 +19,9 @@ mod output;
 mod pair;
 mod reduce;
 mod root;
+mod state;
 
 use nalgebra::Vector3;
-use thiserror::Error;
 
 use crate::periodic::wrap_vec;
 use crate::rng::PortableRng;
@@ -32,258 +33,11 @@ pub use output::packing_fraction;
 
 use list::NeighbourList;
 use reduce::ThreadPool;
-use root::Candidate;
-
-/// The gap thresholds of the contraction schedule: the `k`-th halving of the step comes
-/// when `η_nom − η_act` first falls below `10^-(k+1)` (written out: `log10` is not
-/// bit-portable between platforms).
-const GAP_THRESHOLDS: [f64; 8] = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
-
-/// Verlet skin: this fraction of the largest (current) diameter, plus
-/// [`SKIN_PER_LENGTH`] times the largest shaft length.
-const SKIN: f64 = 0.3;
-
-/// The part of the Verlet skin that grows with the shaft length. A list expires when a
-/// shaft has moved by half the skin, and a turn by `Δu` moves a shaft's ends by
-/// `(l/2)|Δu|`: with the skin a fixed fraction of `d`, long rods rebuilt their list
-/// nearly every iteration. The list is exact whatever the skin (every pair within
-/// contact + skin is listed, in sorted order), so the skin changes the cost, never a
-/// result. 0.1 came from timing `fbpack pack --n 2000 --n-tau 1000 --seed 1` with skins
-/// from 0.3 d to 8 d at γ = 2, 5, 10, 20 (the best skins were 0.3–1 d, 0.6 d, 1.5–2 d and
-/// 2 d) and at γ = 20 with `--n-tau 10000`; docs/PERFORMANCE.md has the numbers.
-const SKIN_PER_LENGTH: f64 = 0.1;
-
-/// Adaptive growth of the diameter part of the skin, for spheres and short rods
-/// ([`SKIN_ADAPT_MAX_GAMMA`]). With large moves (ε = 0.4, or the first iterations of any
-/// packing, where overlaps are deep) particles outrun 0.3 d in one or two iterations and
-/// the list is rebuilt every iteration. So at each rebuild the factor on [`SKIN`] grows
-/// by [`SKIN_STEP`] when the list lasted fewer than
-/// [`SKIN_SHORT`] iterations (up to [`SKIN_FACTOR_MAX`]), and shrinks by it, down to 1,
-/// when it lasted [`SKIN_LONG`] or more; a list older than [`SKIN_LONG`] with a grown
-/// factor is rebuilt, to shrink it. The list is exact for any skin, so this changes the
-/// cost, never a result; the factor depends only on the run's own states, and a resumed
-/// run (which starts at 1) gives the same bits.
-const SKIN_STEP: f64 = 1.5;
-const SKIN_SHORT: u64 = 4;
-const SKIN_LONG: u64 = 32;
-const SKIN_FACTOR_MAX: f64 = 8.0;
-
-/// The adaptive skin is used for rods up to this aspect ratio (l_max ≤ this · d_max).
-/// A rod's listed pair costs a shaft distance, and longer rods turning at ε = 0.4 outrun
-/// any skin. Measured with the `skin_scan` example, N = 2000, n_tau 1e4, ε = 0.4, adaptive
-/// against fixed, CPU s: γ = 0.4: 2.1–2.3 against 4.1–4.2; γ = 1: 4.0–4.4 against
-/// 5.6–6.6; γ = 1.5: 7.0–8.1 against 8.5–9.1; γ = 2: 12.2–12.8 against 8.8–9.9.
-const SKIN_ADAPT_MAX_GAMMA: f64 = 1.5;
-
-/// The adaptive skin grows only while the list holds fewer than this many entries per
-/// particle (each pair is listed twice): a skin of about 0.7 d for dense spheres. It bounds
-/// the list's memory (4 bytes an entry) in the deep overlaps of the first iterations,
-/// where the factor would otherwise reach 8 and the list 200 entries a particle. Like
-/// the skin, it changes the cost and never a result.
-const SKIN_MAX_ENTRIES: usize = 24;
-
-/// Scenes up to this many particles, on one thread, keep the original storage order and
-/// a half pair list (each pair computed once, [`reduce::forces_half`]); larger ones, or
-/// any on several threads, the Morton order and the chunked full list. Both give the
-/// same bits; the crossover was measured with `scripts/bench-scale` (docs/PERFORMANCE.md,
-/// "Scale").
-pub const HALF_LIST_MAX_N: usize = 30_000;
-
-/// Default storage re-sort period in iterations (at the first list rebuild after it has
-/// passed); see [`Packer::set_sort_period`].
-pub const DEFAULT_SORT_PERIOD: u64 = 100;
-
-/// Where a packer stands.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum RunState {
-    /// Contracting (the main phase).
-    Contracting,
-    /// The growth phase after the contraction converged.
-    Growing,
-    /// Finished: an overlap-free packing is available.
-    Converged,
-    /// Stopped at the iteration limit before converging: no packing.
-    IterationLimit,
-}
-
-impl RunState {
-    /// Whether more steps would change anything.
-    pub fn is_finished(self) -> bool {
-        matches!(self, RunState::Converged | RunState::IterationLimit)
-    }
-}
-
-/// Progress of a packer.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Progress {
-    /// Iterations done.
-    pub iteration: u64,
-    /// Current nominal density.
-    pub eta_nom: f64,
-    /// Current actual (overlap-free) density.
-    pub eta_act: f64,
-    /// Phase.
-    pub state: RunState,
-}
-
-/// One particle of a finished packing, at the inner (overlap-free) scale.
-#[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Particle {
-    /// Centre, in `[0, L)³`.
-    pub center: [f64; 3],
-    /// Unit axis.
-    pub axis: [f64; 3],
-    /// Diameter.
-    pub diameter: f64,
-    /// Shaft length (0 for a sphere).
-    pub length: f64,
-    /// Index of its species.
-    pub species: usize,
-}
-
-/// A finished packing.
-#[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Packing {
-    /// Box edge `L`.
-    pub box_len: f64,
-    /// Packing fraction `φ = η_act`, recomputed from the particles.
-    pub phi: f64,
-    /// Nematic order parameter of the rods (`None` when there are none).
-    pub nematic_s: Option<f64>,
-    /// Iterations taken, growth phase included.
-    pub iterations: u64,
-    /// Iterations of the contraction phase alone.
-    pub contraction_iterations: u64,
-    /// Density at the end of the contraction, before the growth phase.
-    pub phi_contraction: f64,
-    /// The particles.
-    pub particles: Vec<Particle>,
-    /// Coarse history of `(iteration, η_nom, η_act)`.
-    pub history: Vec<HistoryPoint>,
-}
-
-/// A snapshot that does not fit the scene it is restored into.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum SnapshotError {
-    /// Written by another snapshot version.
-    #[error("snapshot version {found} is not {expected}")]
-    Version {
-        /// Found.
-        found: u32,
-        /// Expected.
-        expected: u32,
-    },
-    /// Particle count differs from the scene's.
-    #[error("snapshot holds {found} particles, the scene {expected}")]
-    Count {
-        /// Found.
-        found: usize,
-        /// Expected.
-        expected: usize,
-    },
-    /// A number in the snapshot is not finite or out of range.
-    #[error("snapshot field {0} holds a non-finite or out-of-range value")]
-    Corrupt(&'static str),
-}
-
-/// Why a start configuration is refused.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum ConfigError {
-    /// Wrong number of centres or axes.
-    #[error("{what}: {found} given, the scene has {expected} particles")]
-    Count {
-        /// Which array.
-        what: &'static str,
-        /// Found.
-        found: usize,
-        /// Expected.
-        expected: usize,
-    },
-    /// A coordinate is NaN or infinite.
-    #[error("particle {index}: {what} is not finite")]
-    NonFinite {
-        /// Particle index.
-        index: usize,
-        /// Which field.
-        what: &'static str,
-    },
-    /// An axis of zero length.
-    #[error("particle {index}: the axis has zero length")]
-    ZeroAxis {
-        /// Particle index.
-        index: usize,
-    },
-}
-
-/// The force-biased packer of one scene.
-///
-/// The per-particle arrays are kept in a *storage order* that follows the particles
-/// through space ([`Packer::set_sort_period`]); `orig[s]` is the original index of the
-/// particle stored at `s`. Nothing outside the packer sees that order.
-#[derive(Clone, Debug)]
-pub struct Packer {
-    scene: Scene,
-    seed: u64,
-    d_ref: Vec<f64>,
-    l_ref: Vec<f64>,
-    /// `d/l = 1/γ` per particle (0 for spheres): the torque arm `s/l` times `d`.
-    d_over_l: Vec<f64>,
-    species: Vec<u32>,
-    /// Original index of each stored particle.
-    orig: Vec<u32>,
-    vfrac: f64,
-    pos: Vec<Vector3<f64>>,
-    axis: Vec<Vector3<f64>>,
-    rho_out: f64,
-    rho_in: f64,
-    step: f64,
-    halvings: u32,
-    iteration: u64,
-    phase: Phase,
-    history: Vec<HistoryPoint>,
-    // Derived state, rebuilt at will: never changes a result.
-    size_scale: f64,
-    diam: Vec<f64>,
-    len: Vec<f64>,
-    list: NeighbourList,
-    /// The half list of small one-thread scenes (see [`HALF_LIST_MAX_N`]).
-    half: crate::cells::PairList,
-    dr: Vec<Vector3<f64>>,
-    du: Vec<Vector3<f64>>,
-    threads: usize,
-    pool: Option<ThreadPool>,
-    /// Overlapping rod pairs whose contact scale may set `ρ_in` (see `root.rs`).
-    cands: Vec<Candidate>,
-    /// The Verlet skin per diameter and per shaft length ([`SKIN`], [`SKIN_PER_LENGTH`]
-    /// unless [`Packer::set_skin`] changed them).
-    skin: (f64, f64),
-    /// The adaptive factor on `skin.0` ([`SKIN_STEP`]), and the iteration of the last
-    /// build; not part of the state.
-    skin_factor: f64,
-    built_at: Option<u64>,
-    /// Whether the factor adapts (else it stays 1); for benchmarks.
-    skin_adapts: bool,
-    /// Re-sort the storage every this many iterations (0: never); the iteration of the
-    /// last sort.
-    sort_period: u64,
-    sorted_at: Option<u64>,
-    /// [`HALF_LIST_MAX_N`] unless [`Packer::set_half_list_limit`] changed it.
-    half_max_n: usize,
-}
-
-/// Which effects a pair loop simulates (see [`Packer::loop_kind`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct LoopKind {
-    /// Shaft distances (some particle has `γ > 0`).
-    pub rods: bool,
-    /// Per-pair diameters, eq. (6) (the diameters differ).
-    pub polydisperse: bool,
-    /// Torques and rotations (rods and `ε_r > 0`).
-    pub rotation: bool,
-}
+pub use state::{
+    ConfigError, LoopKind, Packer, Packing, Particle, Progress, RunState, SnapshotError,
+    DEFAULT_SORT_PERIOD, HALF_LIST_MAX_N,
+};
+use state::{SKIN, SKIN_PER_LENGTH};
 
 impl Packer {
     /// A packer at iteration 0: centres uniform in the box, axes uniform on the sphere,

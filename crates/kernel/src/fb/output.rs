@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Packer, Packing, Particle, SnapshotError};
+use super::state::{Packer, Packing, Particle, SnapshotError};
 use crate::contraction::{check_contracted, NotPacked};
 use crate::order::nematic_order;
 use crate::periodic::wrap_vec;
