@@ -16,7 +16,7 @@ use fbpack_stats::select::Selection;
 use serde_json::Value;
 
 use crate::store_args::{DbArg, StudyArg};
-use crate::table::plain_table;
+use crate::text_table::plain_table;
 
 /// Output format of `fbpack analyze`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

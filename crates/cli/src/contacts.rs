@@ -12,7 +12,7 @@ use fbpack_stats::contacts::ContactGroup;
 use serde_json::{json, Value};
 
 use crate::analyze::gap_text;
-use crate::table::Columns;
+use crate::text_table::Columns;
 
 /// The δ of the `⟨z⟩` columns of a query table: the ones asked for (each must be a
 /// stored δ), or 10⁻².

@@ -16,7 +16,7 @@ use fbpack_stats::accuracy::{self, CostReport, Family, Targets};
 
 use crate::store_args::{DbArg, StudyArg, WhereArg};
 use crate::study::resolve_study;
-use crate::table::Columns;
+use crate::text_table::Columns;
 
 /// The study `fbpack cost` and `fbpack plot cost` read by default.
 pub const DEFAULT_STUDY: &str = COST_STUDY;

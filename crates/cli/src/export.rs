@@ -13,7 +13,7 @@ use fbpack_scheduler::storage::store::{ResultRow, Store};
 
 use crate::query::Format;
 use crate::store_args::{DbArg, StudyArg, WhereArg};
-use crate::table::Columns;
+use crate::text_table::Columns;
 
 /// Flags of `fbpack export`.
 #[derive(Args, Debug)]

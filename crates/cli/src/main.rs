@@ -23,7 +23,7 @@ mod status;
 mod store_args;
 mod study;
 mod submit;
-mod table;
+mod text_table;
 
 /// Dense random packings of spheres and spherocylinders (force-biased algorithm), and
 /// whole parameter studies of them.

@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::{Args, ValueEnum};
 use fbpack_kernel::param::SPECS;
 
-use crate::table::plain_table;
+use crate::text_table::plain_table;
 
 /// How `fbpack params` prints the table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -12,7 +12,7 @@ use fbpack_stats::contacts::ContactGroup;
 use fbpack_stats::select::{Filter, Selection};
 
 use crate::store_args::{DbArg, StudyArg, WhereArg};
-use crate::table::Columns;
+use crate::text_table::Columns;
 
 /// Output formats of `query` and `export`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -7,7 +7,7 @@ use clap::Args;
 use fbpack_scheduler::storage::store::Store;
 
 use crate::store_args::{DbArg, StudyArg};
-use crate::table::Columns;
+use crate::text_table::Columns;
 
 /// Flags of `fbpack status`.
 #[derive(Args, Debug)]

@@ -1,7 +1,7 @@
 //! The comparison as text: an aligned table for a terminal (comfy-table), or a GitHub
 //! table (docs/REPRODUCTION.md embeds it), each with the notes below it.
 
-use crate::table::plain_table;
+use crate::text_table::plain_table;
 use fbpack_paper::claims::{Report, Row};
 
 /// How [`render`] lays out the rows.

@@ -2,12 +2,15 @@
 //! domain, default, help, typed field), the values a user gives ([`settings::Settings`])
 //! and their one resolution into numbers ([`settings::Settings::resolve`] →
 //! [`table::Resolved`]), the refusals ([`error`]), and, behind the `clap` feature, the
-//! `fbpack pack` flags made from the table ([`flags`]).
+//! `fbpack pack` flags made from the table ([`flags`]); behind `serde`, [`Settings`] reads
+//! and writes as a map of parameter names to values.
 
 mod define;
 pub mod error;
 #[cfg(feature = "clap")]
 pub mod flags;
+#[cfg(feature = "serde")]
+mod map;
 pub mod settings;
 pub mod table;
 pub mod value;

@@ -36,6 +36,11 @@ impl Settings {
         self
     }
 
+    /// The values given, in the order they were set.
+    pub fn iter(&self) -> impl Iterator<Item = (Param, Value)> + '_ {
+        self.values.iter().copied()
+    }
+
     /// The value given for a parameter, if any (`Some(Value::Auto)` when "auto" was given).
     pub fn given(&self, p: Param) -> Option<Value> {
         self.values.iter().find(|(q, _)| *q == p).map(|(_, v)| *v)
