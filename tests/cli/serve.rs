@@ -418,3 +418,30 @@ fn a_database_held_by_a_writer_still_serves_pages() {
     assert!(api["age_seconds"].as_f64().unwrap() < 1e8, "{api}");
     conn.execute_batch("ROLLBACK").unwrap();
 }
+
+/// A database copied after `fbpack run` finished beside `fbpack serve` holds every result
+/// in the `.sqlite` file alone: the writer folds its log into the main file as it closes,
+/// although the server still has the database open (issue 29).
+#[test]
+fn a_copy_of_the_database_file_alone_has_every_result_of_a_run_beside_serve() {
+    let (dir, db, s) = serving();
+    assert_eq!(s.get("/api/study/watch").status, 200);
+    // four seeds a point instead of two: four more jobs, run while the server reads
+    write(dir.path(), "more.toml", &watch_sweep(4));
+    run_sweep(dir.path(), "more.toml", "fbpack.sqlite", &["--jobs", "2"]);
+    let live = s.get("/api/study/watch");
+    assert_eq!(live.status, 200, "{}", live.text());
+    let copy = dir.path().join("copy.sqlite");
+    std::fs::copy(&db, &copy).unwrap();
+    let c =
+        rusqlite::Connection::open_with_flags(&copy, rusqlite::OpenFlags::SQLITE_OPEN_READ_ONLY)
+            .unwrap();
+    let results: i64 = c
+        .query_row("SELECT COUNT(*) FROM results", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(
+        results, 8,
+        "the copied file lacks results that the -wal file held"
+    );
+    drop(s);
+}

@@ -18,6 +18,24 @@ impl std::fmt::Debug for Store {
     }
 }
 
+impl Drop for Store {
+    /// A writer folds the write-ahead log into the main file as it closes
+    /// (`wal_checkpoint(TRUNCATE)`), whoever else has the database open: SQLite does so
+    /// only when the last connection closes, and a read-only one (`fbpack serve`) cannot,
+    /// so a database copied after `run` (or `import`, `merge`, `analyze`) beside `serve`
+    /// would hold its results only in the `-wal` file. A reader mid-query makes the
+    /// checkpoint wait the busy timeout and then copy what it can; errors are ignored
+    /// (the WAL stays valid, and the next writer or the last close folds it in).
+    fn drop(&mut self) {
+        if self.conn.is_readonly(rusqlite::MAIN_DB).unwrap_or(true) {
+            return;
+        }
+        let _ = self
+            .conn
+            .query_row("PRAGMA wal_checkpoint(TRUNCATE)", [], |_| Ok(()));
+    }
+}
+
 /// The columns that name a job in `jobs j`: its id, then its canonical parameters.
 pub(crate) const JOB_COLUMNS: &str = "j.id, j.canonical";
 

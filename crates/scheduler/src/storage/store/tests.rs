@@ -118,6 +118,28 @@ fn every_parameter_has_its_column_and_a_missing_one_is_added_with_its_default() 
     assert_eq!(filled, vec![1e-4, 1e-4]);
 }
 
+/// A writer folds the WAL into the main file as it closes, even while a reader (as
+/// `fbpack serve` is) holds the database open: a copy of the `.sqlite` file alone then has
+/// every row.
+#[test]
+fn a_copy_of_the_main_file_alone_has_every_row_after_a_writer_closes_beside_a_reader() {
+    let (d, path) = tmp();
+    let mut s = Store::open(&path).unwrap();
+    let reader = Store::open_reader(&path).unwrap();
+    let (st, jobs) = study("name = \"w\"\nn = 300\nreplicas = 3\n");
+    s.sync_study(&st, &jobs).unwrap();
+    assert_eq!(reader.study_names().unwrap(), vec!["w".to_string()]);
+    drop(s);
+    let copy = d.path().join("copy.sqlite");
+    std::fs::copy(&path, &copy).unwrap();
+    let c = Connection::open(&copy).unwrap();
+    let n: i64 = c
+        .query_row("SELECT COUNT(*) FROM jobs", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(n, 3, "the copy lacks the jobs the writer stored");
+    drop(reader);
+}
+
 #[test]
 fn syncing_again_never_duplicates_and_widening_keeps_states() {
     let (_d, path) = tmp();
