@@ -55,3 +55,13 @@ fn a_closed_output_pipe_ends_quietly_with_141() {
     assert_eq!(out.status.code(), Some(141), "stderr: {err}");
     assert!(!err.contains("panicked"), "stderr: {err}");
 }
+
+/// A sweep file that is not there is named once, with the reason once (issue 29: "No such
+/// file or directory" was printed twice).
+#[test]
+fn a_missing_sweep_file_is_named_with_its_reason_once() {
+    let dir = tempdir();
+    let e = refused(&["run", "nope.toml", "--db", "x.sqlite"], dir.path());
+    assert!(e.contains("nope.toml: cannot read the sweep file"), "{e}");
+    assert_eq!(e.matches("No such file or directory").count(), 1, "{e}");
+}

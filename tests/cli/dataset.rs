@@ -117,6 +117,38 @@ fn the_shipped_dataset_imports_once_and_answers_queries() {
     }
     // and `compare` answers from it
     assert!(compare_markdown(&db).contains("φ_max"));
+    // an imported job counts the attempts its result took
+    let c = rusqlite::Connection::open(&db).unwrap();
+    let differ: i64 = c
+        .query_row(
+            "SELECT COUNT(*) FROM jobs j JOIN results r ON r.job_key = j.key \
+             WHERE j.attempts != r.attempts",
+            [],
+            |r| r.get(0),
+        )
+        .unwrap();
+    assert_eq!(
+        differ, 0,
+        "imported jobs whose attempts differ from their result's"
+    );
+}
+
+#[test]
+fn a_refused_import_into_a_new_path_leaves_no_database() {
+    let (dir, _) = scratch_db();
+    let rows = shipped("jobs.jsonl");
+    let bad = dataset(
+        dir.path(),
+        "bad",
+        &[rows[0].clone(), rows[0][..rows[0].len() / 2].to_string()],
+    );
+    let db = dir.path().join("new.sqlite");
+    let o = import(&bad, &db);
+    assert!(!o.status.success(), "a truncated dataset was imported");
+    for suffix in ["", "-wal", "-shm"] {
+        let p = dir.path().join(format!("new.sqlite{suffix}"));
+        assert!(!p.exists(), "{} was left behind", p.display());
+    }
 }
 
 fn edit(line: &str, from: &str, to: &str) -> String {
@@ -160,7 +192,7 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
                 edit(&rows[5], &format!("\"phi\":{phi}"), "\"phi\":1.5")
             }],
             2,
-            "result.phi = 1.5 is outside".to_string(),
+            "result.phi = 1.5 is outside (0, 1]".to_string(),
         ),
         // a field nobody knows (a typo)
         (

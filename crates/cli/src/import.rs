@@ -28,8 +28,23 @@ pub struct ImportArgs {
 
 /// Runs `fbpack import`.
 pub fn run(a: ImportArgs) -> Result<ExitCode> {
+    let fresh = !a.db.path.exists();
     let mut store = Store::open(&a.db.path)?;
-    let r = dataset::import(&mut store, &a.dataset)?;
+    let r = match dataset::import(&mut store, &a.dataset) {
+        Ok(r) => r,
+        Err(e) => {
+            // a refused import into a new path leaves no empty database behind
+            drop(store);
+            if fresh {
+                for suffix in ["", "-wal", "-shm"] {
+                    let mut p = a.db.path.clone().into_os_string();
+                    p.push(suffix);
+                    let _ = std::fs::remove_file(p);
+                }
+            }
+            return Err(e.into());
+        }
+    };
     println!(
         "{}: imported {} rows from {}: {} results new, {} already stored; {} analyses new; \
          studies: {} new, {} already stored; {} jobs of the studies have no result yet (pending)",

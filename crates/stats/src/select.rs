@@ -102,11 +102,18 @@ impl FromStr for Filter {
             }
             None
         } else {
-            Some(
-                value
-                    .parse::<f64>()
-                    .map_err(|_| err(format!("`{value}` is not a number")))?,
-            )
+            let x = value
+                .parse::<f64>()
+                .map_err(|_| err(format!("`{value}` is not a number")))?;
+            // NaN equals nothing and inf lies outside every domain: such a filter can only
+            // select nothing, silently
+            if !x.is_finite() {
+                return Err(err(format!(
+                    "`{value}` is not a finite number: `{key}` must be {}",
+                    param.spec().text
+                )));
+            }
+            Some(x)
         };
         Ok(Filter { param, op, value })
     }
@@ -133,6 +140,18 @@ pub struct Selection {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_filter_on_nan_or_infinity_is_refused_by_name() {
+        for text in ["gamma1=NaN", "gamma1=nan", "eps<inf", "n_tau>=-inf"] {
+            let e = text.parse::<Filter>().unwrap_err();
+            assert!(
+                e.why.contains("is not a finite number"),
+                "{text}: {}",
+                e.why
+            );
+        }
+    }
 
     #[test]
     fn filters_parse() {

@@ -241,10 +241,21 @@ fn unix_seconds(s: &str) -> Result<f64, String> {
 
 fn finite_in(what: &str, x: f64, lo: f64, hi: f64) -> Result<(), String> {
     if x.is_finite() && (lo..=hi).contains(&x) {
-        Ok(())
-    } else {
-        Err(format!("{what} = {x} is outside [{lo}, {hi}]"))
+        return Ok(());
     }
+    // the bounds as a person reads them: above 0 (the smallest positive number as the
+    // lower bound), no upper bound (the largest number)
+    let lo = if lo == f64::MIN_POSITIVE {
+        "(0".to_string()
+    } else {
+        format!("[{lo}")
+    };
+    let hi = if hi == f64::MAX {
+        "inf)".to_string()
+    } else {
+        format!("{hi}]")
+    };
+    Err(format!("{what} = {x} is outside {lo}, {hi}"))
 }
 
 /// A checked row, ready to store.
@@ -631,8 +642,8 @@ pub fn import(store: &mut Store, dataset: &Path) -> Result<ImportReport, ImportE
             write_history(&tx, &c.spec.id, &history).map_err(sql(&doing))?;
             tx.execute(
                 "UPDATE jobs SET status = 'done', runner_id = NULL, last_error = NULL, progress_iteration = ?2,
-                 progress_at = ?3 WHERE id = ?1",
-                params![c.spec.id, r.iterations as i64, c.finished_at],
+                 progress_at = ?3, attempts = MAX(attempts, ?4) WHERE id = ?1",
+                params![c.spec.id, r.iterations as i64, c.finished_at, r.attempts],
             )
             .map_err(sql(&doing))?;
             tx.execute(

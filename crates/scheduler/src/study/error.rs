@@ -10,12 +10,13 @@ use toml::de::{DeTable, DeValue};
 #[derive(Debug, Error)]
 pub enum SweepError {
     /// The file could not be read.
-    #[error("{origin}: cannot read the sweep file: {source}")]
+    #[error("{origin}: cannot read the sweep file: {cause}")]
     Io {
         /// The path.
         origin: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause, written into the message (not a chained source, which would
+        /// print it twice).
+        cause: std::io::Error,
     },
     /// The text is not TOML.
     #[error("{origin}: line {line}{}: not valid TOML: {message}", key.as_ref().map(|k| format!(", key `{k}`")).unwrap_or_default())]

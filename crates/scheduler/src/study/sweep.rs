@@ -428,9 +428,9 @@ impl Study {
     /// Reads and parses a sweep file.
     pub fn load(path: &Path) -> Result<Study, SweepError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| SweepError::Io {
             origin: origin.clone(),
-            source,
+            cause,
         })?;
         Study::parse(&text, &origin)
     }
