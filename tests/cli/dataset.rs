@@ -366,3 +366,54 @@ fn each_shipped_packing_is_its_jobs_final_packing() {
         "results/packings holds {seen} packings, the four headline points expected"
     );
 }
+
+/// The packings a dataset ships are imported with their jobs (issue 29: they could not be
+/// seen at all): `export --job` gives back the shipped file's bytes, a job without one
+/// is refused as such (not as corruption), and serve answers 200 and 404.
+#[test]
+fn shipped_packings_are_imported_and_a_missing_one_is_not_found() {
+    let (dir, db) = scratch_db();
+    let said = import_ok(&repo().join("results"), &db);
+    assert!(said.contains("4 shipped packings new"), "{said}");
+    let packings = repo().join("results/packings");
+    let mut prefixes = Vec::new();
+    for entry in std::fs::read_dir(&packings).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        let prefix = name
+            .strip_suffix(".json.gz")
+            .unwrap()
+            .rsplit('-')
+            .next()
+            .unwrap();
+        let mut shipped = Vec::new();
+        std::io::Read::read_to_end(
+            &mut flate2::read::GzDecoder::new(std::fs::File::open(&path).unwrap()),
+            &mut shipped,
+        )
+        .unwrap();
+        let out = ok(&["export", "--db", word(&db), "--job", prefix], dir.path());
+        assert!(
+            out.stdout == shipped,
+            "{name}: export --job differs from the shipped file"
+        );
+        prefixes.push(prefix.to_string());
+    }
+    let rows = shipped("jobs.jsonl");
+    let other = rows
+        .iter()
+        .map(|l| id_of(l))
+        .find(|id| !prefixes.iter().any(|p| id.starts_with(p.as_str())))
+        .unwrap();
+    let e = refused(&["export", "--db", word(&db), "--job", &other], dir.path());
+    assert!(e.contains("its final packing is not stored here"), "{e}");
+    let s = Serve::start(&db, &[]);
+    let r = s.get(&format!("/api/job/{}/packing", prefixes[0]));
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert!(r.json()["particles"]
+        .as_array()
+        .is_some_and(|p| !p.is_empty()));
+    let r = s.get(&format!("/api/job/{other}/packing"));
+    assert_eq!(r.status, 404, "{}", r.text());
+    assert!(r.text().contains("not stored here"), "{}", r.text());
+}

@@ -47,13 +47,15 @@ pub fn run(a: ImportArgs) -> Result<ExitCode> {
     };
     println!(
         "{}: imported {} rows from {}: {} results new, {} already stored; {} analyses new; \
-         studies: {} new, {} already stored; {} jobs of the studies have no result yet (pending)",
+         {} shipped packings new; studies: {} new, {} already stored; {} jobs of the studies \
+         have no result yet (pending)",
         a.db.path.display(),
         r.rows,
         a.dataset.display(),
         r.results_new,
         r.results_same,
         r.analyses_new,
+        r.packings_new,
         r.studies_new,
         r.studies_same,
         r.pending

@@ -23,6 +23,7 @@ impl From<StoreError> for Fail {
     fn from(e: StoreError) -> Fail {
         match &e {
             StoreError::NoStudy { .. } => Fail::NotFound(e.to_string()),
+            StoreError::NoPacking { .. } => Fail::NotFound(e.to_string()),
             StoreError::JobId { what: "no", .. } => Fail::NotFound(e.to_string()),
             StoreError::JobId { .. } => Fail::Bad(format!("{e}: give more of its digits")),
             _ => Fail::Internal(e.to_string()),

@@ -23,6 +23,7 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use crate::storage::analyses::{write_analysis, StoredAnalysis, StoredContacts};
+use crate::storage::shipped::{store_shipped, ShippedJob};
 use crate::storage::store::{insert_job, now, write_history, Store, StoreError};
 use crate::study::job::{JobParams, JobSpec, CANONICAL_FORMAT};
 use crate::study::sweep::Study;
@@ -45,6 +46,9 @@ pub enum ImportError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A shipped packing file (`packings/`) is refused: the file, and why.
+    #[error("{}: {}", .0.display(), .1)]
+    Packing(PathBuf, String),
     /// The path holds no dataset.
     #[error("{path}: no {JOBS_FILE} here (a dataset is a directory such as results/, or its {JOBS_FILE})")]
     NoDataset {
@@ -105,6 +109,8 @@ pub enum ImportError {
 pub struct ImportReport {
     /// Rows of `jobs.jsonl` read.
     pub rows: usize,
+    /// Shipped final packings (`packings/`) stored by this import.
+    pub packings_new: usize,
     /// Results stored by this import.
     pub results_new: usize,
     /// Results the database already held, identical.
@@ -243,18 +249,13 @@ fn finite_in(what: &str, x: f64, lo: f64, hi: f64) -> Result<(), String> {
     if x.is_finite() && (lo..=hi).contains(&x) {
         return Ok(());
     }
-    // the bounds as a person reads them: above 0 (the smallest positive number as the
-    // lower bound), no upper bound (the largest number)
-    let lo = if lo == f64::MIN_POSITIVE {
-        "(0".to_string()
-    } else {
-        format!("[{lo}")
-    };
-    let hi = if hi == f64::MAX {
-        "inf)".to_string()
-    } else {
-        format!("{hi}]")
-    };
+    // as a person reads them: the smallest positive number is "above 0", the largest none
+    let lo = (lo == f64::MIN_POSITIVE)
+        .then(|| "(0".into())
+        .unwrap_or(format!("[{lo}"));
+    let hi = (hi == f64::MAX)
+        .then(|| "inf)".into())
+        .unwrap_or(format!("{hi}]"));
     Err(format!("{what} = {x} is outside {lo}, {hi}"))
 }
 
@@ -677,6 +678,19 @@ pub fn import(store: &mut Store, dataset: &Path) -> Result<ImportReport, ImportE
         .iter()
         .filter(|j| !with_result.contains(*j))
         .count();
+    let of = |c: &Checked| {
+        (
+            c.row.result.contraction_iterations,
+            c.row.result.phi_contraction,
+        )
+    };
+    let shipped: Vec<ShippedJob> = (checked
+        .iter()
+        .map(|c| ShippedJob::new(&c.spec.id, c.row.result.phi, of(c))))
+    .collect();
+    let dir = jobs_path.parent().unwrap_or(Path::new("."));
+    report.packings_new =
+        store_shipped(&tx, dir, &shipped).map_err(|(path, why)| ImportError::Packing(path, why))?;
     tx.commit().map_err(sql(&doing))?;
     Ok(report)
 }

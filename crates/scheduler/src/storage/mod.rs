@@ -9,5 +9,6 @@ pub mod dataset;
 pub mod json;
 pub mod query;
 pub mod shard;
+pub(crate) mod shipped;
 pub mod store;
 pub mod watch;

@@ -72,6 +72,19 @@ pub enum StoreError {
         /// "no" or "more than one".
         what: &'static str,
     },
+    /// A finished job whose final packing is not in the database (a job imported from a
+    /// dataset, which carries results and only a few packings).
+    #[error(
+        "{path}: job {job} is finished but its final packing is not stored here (a job imported \
+         from a dataset keeps its result, and its packing only where the dataset ships it in \
+         packings/)"
+    )]
+    NoPacking {
+        /// The database.
+        path: String,
+        /// The job.
+        job: String,
+    },
     /// A stored value could not be decoded.
     #[error("{path}: job {job}: {what}")]
     Corrupt {

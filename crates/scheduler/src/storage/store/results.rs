@@ -136,10 +136,9 @@ impl Store {
             )
             .optional()
             .ctx(&self.path, &doing)?;
-        let blob = blob.ok_or_else(|| StoreError::Corrupt {
+        let blob = blob.ok_or_else(|| StoreError::NoPacking {
             path: self.path.clone(),
             job: job.into(),
-            what: "has no result (not finished)".into(),
         })?;
         let mut packing: Packing =
             postcard::from_bytes(&blob).map_err(|e| StoreError::Corrupt {
