@@ -13,6 +13,7 @@ mod export;
 mod import;
 mod log;
 mod pack;
+mod param_flags;
 mod params;
 mod plot;
 mod query;

@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use crate::param_flags::ParamFlags;
 use anyhow::{Context, Result};
 use clap::Args;
 use fbpack_format::{write_atomic, PackingDoc};
-use fbpack_kernel::param::{eps_warning, Settings};
+use fbpack_kernel::param::eps_warning;
 use fbpack_kernel::Packer;
 use fbpack_scheduler::exec::run::{drive, finish, prepare, Ended, Failure, Next};
 
@@ -16,7 +17,7 @@ use fbpack_scheduler::exec::run::{drive, finish, prepare, Ended, Failure, Next};
 pub struct PackArgs {
     /// The packing's parameters (one flag per row of the parameter table).
     #[command(flatten)]
-    pub params: Settings,
+    pub params: ParamFlags,
     /// Write the final packing as JSON: {"box", "phi", "nematic_s", "particles": [{"center", "axis", "diameter", "length"}]}.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -40,7 +41,8 @@ pub struct PackArgs {
 
 /// Runs `fbpack pack`.
 pub fn run(a: PackArgs) -> Result<ExitCode> {
-    let r = a.params.resolve().context("invalid parameters")?;
+    // the numbers; `prepare` validates them (once) and checks the machine's memory
+    let r = a.params.0.resolve_numbers().context("invalid parameters")?;
     let scene = prepare(&r)?;
     if let Some(w) = eps_warning(r.eps) {
         eprintln!("warning: {w}");

@@ -1,14 +1,12 @@
 //! The parameter model: one description of every parameter ([`table`]: name, flag,
 //! domain, default, help, typed field), the values a user gives ([`settings::Settings`])
 //! and their one resolution into numbers ([`settings::Settings::resolve`] →
-//! [`table::Resolved`]), the refusals ([`error`]), and, behind the `clap` feature, the
-//! `fbpack pack` flags made from the table ([`flags`]); behind `serde`, [`Settings`] reads
-//! and writes as a map of parameter names to values.
+//! [`table::Resolved`]) and the refusals ([`error`]); behind `serde`, [`Settings`] reads
+//! and writes as a map of parameter names to values. The `fbpack pack` flags are made
+//! from the table by the CLI (it knows the command line; the kernel does not).
 
 mod define;
 pub mod error;
-#[cfg(feature = "clap")]
-pub mod flags;
 #[cfg(feature = "serde")]
 mod map;
 pub mod settings;

@@ -22,9 +22,10 @@ pub const CHUNK_TARGET: Duration = Duration::from_millis(100);
 /// Why a run does not start.
 #[derive(Debug, Error)]
 pub enum Refused {
-    /// The parameters are refused by the kernel.
+    /// The parameters are refused by the kernel (the refusal is in the message, not a
+    /// chained source, which would print it twice).
     #[error("invalid parameters: {0}")]
-    Params(#[from] ParamError),
+    Params(ParamError),
     /// The scene would not fit this machine's memory.
     #[error(transparent)]
     Memory(#[from] MemoryError),
@@ -32,7 +33,7 @@ pub enum Refused {
 
 /// The validated scene of these parameters, if this machine's memory holds it.
 pub fn prepare(params: &Resolved) -> Result<Scene, Refused> {
-    let scene = params.scene()?;
+    let scene = params.scene().map_err(Refused::Params)?;
     check_machine(&scene)?;
     Ok(scene)
 }

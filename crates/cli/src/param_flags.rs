@@ -1,14 +1,17 @@
-//! The `fbpack pack` flags, made from the parameter table (behind the `clap` feature):
-//! one `--flag` per settable parameter, its `--help` the table's, parsed into
-//! [`Settings`] with `#[command(flatten)]`. A flag that is not given stays out of the
-//! settings, so that [`Settings::resolve`] applies the same defaults as a sweep file.
+//! The `fbpack pack` flags, made from the kernel's parameter table: one `--flag` per
+//! settable parameter, its `--help` the table's, parsed into the kernel's [`Settings`]
+//! with `#[command(flatten)]` of [`ParamFlags`]. A flag that is not given stays out of
+//! the settings, so that [`Settings::resolve`] applies the same defaults as a sweep file.
 
 use clap::builder::ValueParser;
 use clap::{Arg, ArgMatches, Args, Command, FromArgMatches};
 
-use super::settings::Settings;
-use super::table::Param;
-use super::value::Value;
+use fbpack_kernel::param::{Param, Settings, Value};
+
+/// The parameters of a packing as `fbpack pack` flags (clap cannot be taught the kernel's
+/// own type: the kernel knows no command line).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ParamFlags(pub Settings);
 
 /// Parses one flag's text as its parameter's kind (the domain is checked by
 /// [`Settings::resolve`], with the message a sweep file gets).
@@ -32,9 +35,9 @@ fn parse(p: Param, text: &str) -> Result<Value, String> {
     }
 }
 
-impl FromArgMatches for Settings {
-    fn from_arg_matches(m: &ArgMatches) -> Result<Settings, clap::Error> {
-        let mut s = Settings::new();
+impl FromArgMatches for ParamFlags {
+    fn from_arg_matches(m: &ArgMatches) -> Result<ParamFlags, clap::Error> {
+        let mut s = ParamFlags::default();
         s.update_from_arg_matches(m)?;
         Ok(s)
     }
@@ -42,14 +45,14 @@ impl FromArgMatches for Settings {
     fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
         for p in Param::SETTABLE {
             if let Some(v) = m.get_one::<Value>(p.name()) {
-                self.set(p, *v);
+                self.0.set(p, *v);
             }
         }
         Ok(())
     }
 }
 
-impl Args for Settings {
+impl Args for ParamFlags {
     fn augment_args(cmd: Command) -> Command {
         Param::SETTABLE.into_iter().fold(cmd, |cmd, p| {
             let spec = p.spec();
@@ -66,7 +69,7 @@ impl Args for Settings {
     }
 
     fn augment_args_for_update(cmd: Command) -> Command {
-        Settings::augment_args(cmd)
+        ParamFlags::augment_args(cmd)
     }
 }
 
@@ -77,12 +80,12 @@ mod tests {
     #[derive(clap::Parser, Debug)]
     struct Cli {
         #[command(flatten)]
-        params: Settings,
+        params: ParamFlags,
     }
 
     fn parse_args(args: &[&str]) -> Result<Settings, clap::Error> {
         use clap::Parser;
-        Cli::try_parse_from(std::iter::once("pack").chain(args.iter().copied())).map(|c| c.params)
+        Cli::try_parse_from(std::iter::once("pack").chain(args.iter().copied())).map(|c| c.params.0)
     }
 
     #[test]
