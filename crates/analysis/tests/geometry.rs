@@ -26,6 +26,8 @@ fn sphere(c: [f64; 3], d: f64) -> Particle {
         diameter: d,
         length: 0.0,
         species: 0,
+        semi_axes: None,
+        orientation: None,
     }
 }
 
@@ -36,6 +38,8 @@ fn rod(c: [f64; 3], axis: [f64; 3], l: f64) -> Particle {
         diameter: 1.0,
         length: l,
         species: 0,
+        semi_axes: None,
+        orientation: None,
     }
 }
 
@@ -299,6 +303,8 @@ fn the_neighbour_structure_finds_the_same_pairs_as_the_brute_force() {
                 diameter: 0.5 + next(),
                 length: 4.0 * next(),
                 species: 0,
+                semi_axes: None,
+                orientation: None,
             }
         })
         .collect();

@@ -34,6 +34,14 @@ pub struct ParticleDoc {
     pub diameter: f64,
     /// Shaft length (0 for a sphere).
     pub length: f64,
+    /// An ellipsoid's orientation, a unit quaternion `[w, x, y, z]` from its body frame
+    /// to the box frame (absent for spheres and rods).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation: Option<[f64; 4]>,
+    /// An ellipsoid's semi-axes `[a, b, c]` at the inner scale (absent for spheres and
+    /// rods; then `diameter` is `2c` and `axis` the `c` axis).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub semi_axes: Option<[f64; 3]>,
     /// Index of its species (0 where a file has none).
     pub species: usize,
 }
@@ -91,6 +99,8 @@ impl ParticleDoc {
             diameter: q.diameter,
             length: q.length,
             species: q.species,
+            semi_axes: q.semi_axes,
+            orientation: q.orientation,
         }
     }
 
@@ -102,6 +112,8 @@ impl ParticleDoc {
             diameter: self.diameter,
             length: self.length,
             species: self.species,
+            semi_axes: self.semi_axes,
+            orientation: self.orientation,
         }
     }
 }

@@ -67,16 +67,8 @@ fn main() {
     // Warm up (CPU clock, caches, allocator) so that the first row is not the slowest.
     once(&spheres, iters, None, 1);
     let mut poly = Params::with_species(vec![
-        Species {
-            count: n / 2,
-            gamma: 0.0,
-            diameter: 1.0,
-        },
-        Species {
-            count: n - n / 2,
-            gamma: 0.0,
-            diameter: 1.0 + 1e-9,
-        },
+        Species::rod(n / 2, 0.0, 1.0),
+        Species::rod(n - n / 2, 0.0, 1.0 + 1e-9),
     ]);
     poly.eta0 = 0.8;
     let poly = mid_run(&poly);

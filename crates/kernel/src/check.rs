@@ -37,6 +37,9 @@ impl std::fmt::Display for Overlap {
 fn pair_overlap(p: &Packing, i: usize, j: usize, rel_tol: f64) -> Option<Overlap> {
     let (a, b) = (&p.particles[i], &p.particles[j]);
     let r = minimum_image(Vector3::from(b.center) - Vector3::from(a.center), p.box_len);
+    if a.semi_axes.is_some() || b.semi_axes.is_some() {
+        return ellipsoid_overlap(a, b, r, i, j, rel_tol);
+    }
     let c = shaft_shaft(
         r,
         Vector3::from(a.axis),
@@ -51,6 +54,42 @@ fn pair_overlap(p: &Packing, i: usize, j: usize, rel_tol: f64) -> Option<Overlap
             i,
             j,
             distance,
+            contact,
+        })
+    } else {
+        None
+    }
+}
+
+/// The shape matrix of a particle of an ellipsoid packing (a sphere: `(d/2)² I`).
+fn shape_of(q: &crate::fb::Particle) -> nalgebra::Matrix3<f64> {
+    match (q.semi_axes, q.orientation) {
+        (Some(s), Some(o)) => crate::shape::ellipsoid::shape_matrix(o, s),
+        _ => nalgebra::Matrix3::identity() * (0.25 * q.diameter * q.diameter),
+    }
+}
+
+/// Ellipsoids (and spheres among them): overlapping when the independent contact scale
+/// ([`crate::shape::oracle::touch_scale`]) is below 1; reported as distance `scale · D`
+/// against contact `D`, `D` the mean bounding diameter.
+fn ellipsoid_overlap(
+    a: &crate::fb::Particle,
+    b: &crate::fb::Particle,
+    r: Vector3<f64>,
+    i: usize,
+    j: usize,
+    rel_tol: f64,
+) -> Option<Overlap> {
+    let contact = 0.5 * (a.diameter + b.diameter);
+    if r.norm_squared() >= contact * contact {
+        return None;
+    }
+    let s = crate::shape::oracle::touch_scale(r, &shape_of(a), &shape_of(b));
+    if s < 1.0 - rel_tol || !s.is_finite() {
+        Some(Overlap {
+            i,
+            j,
+            distance: s * contact,
             contact,
         })
     } else {
@@ -141,5 +180,8 @@ pub fn all_finite(p: &Packing) -> bool {
             q.center.iter().chain(q.axis.iter()).all(|x| x.is_finite())
                 && q.diameter.is_finite()
                 && q.length.is_finite()
+                && q.semi_axes.is_none_or(|s| s.iter().all(|x| x.is_finite()))
+                && q.orientation
+                    .is_none_or(|o| o.iter().all(|x| x.is_finite()))
         })
 }

@@ -59,7 +59,7 @@ pub fn random_contact_floor(gamma: f64) -> f64 {
 pub fn min_eta0(species: &[Species]) -> f64 {
     species
         .iter()
-        .map(|s| random_contact_floor(s.gamma) * s.volume() / excluded_volume(s, s))
+        .map(|s| random_contact_floor(s.elongation()) * s.volume() / excluded_volume(s, s))
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -149,11 +149,7 @@ mod tests {
 
     #[test]
     fn start_overlaps_and_min_eta0_of_spheres() {
-        let s = Species {
-            count: 1,
-            gamma: 0.0,
-            diameter: 1.0,
-        };
+        let s = Species::rod(1, 0.0, 1.0);
         assert!((start_overlaps(std::slice::from_ref(&s), 0.5) - 4.0).abs() < 1e-12);
         // spheres: 5 contacts at 8 overlaps per unit density
         assert!((min_eta0(&[s]) - 0.625).abs() < 1e-12);

@@ -36,6 +36,7 @@ pub mod param;
 pub mod periodic;
 pub mod rng;
 pub mod scene;
+pub mod shape;
 pub mod snapshot;
 pub mod species;
 

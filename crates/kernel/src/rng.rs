@@ -39,6 +39,24 @@ impl PortableRng {
             }
         }
     }
+
+    /// A uniformly random rotation as a unit quaternion `[w, x, y, z]`: a point of the
+    /// 4-ball by rejection, projected onto the sphere (only `+ − × ÷ √`, so bit-portable).
+    pub fn unit_quaternion(&mut self) -> [f64; 4] {
+        loop {
+            let q = [
+                2.0 * self.uniform() - 1.0,
+                2.0 * self.uniform() - 1.0,
+                2.0 * self.uniform() - 1.0,
+                2.0 * self.uniform() - 1.0,
+            ];
+            let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+            if n2 <= 1.0 && n2 > 1e-6 {
+                let inv = 1.0 / n2.sqrt();
+                return [q[0] * inv, q[1] * inv, q[2] * inv, q[3] * inv];
+            }
+        }
+    }
 }
 
 /// A deterministic unit vector for the pair `(i, j)`, used as the push direction when

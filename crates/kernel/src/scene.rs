@@ -101,11 +101,7 @@ impl Params {
 
     /// `n` equal particles of aspect ratio `gamma` and diameter 1.
     pub fn monodisperse(n: usize, gamma: f64) -> Params {
-        Params::with_species(vec![Species {
-            count: n,
-            gamma,
-            diameter: 1.0,
-        }])
+        Params::with_species(vec![Species::rod(n, gamma, 1.0)])
     }
 
     /// The parameters of a resolved parameter set: its species (one, or the equal-volume
@@ -118,6 +114,11 @@ impl Params {
             }
             None => Params::monodisperse(r.n as usize, r.gamma1),
         };
+        if let Some(alpha) = r.alpha {
+            let mix = r.gamma2.map(|g2| (g2, r.x1.unwrap_or(0.5)));
+            let beta = r.beta.unwrap_or(0.0);
+            p.species = ellipsoid_species(r.n as usize, alpha, beta, mix);
+        }
         p.eps = r.eps;
         p.eps_r = r.eps_r;
         p.n_tau = r.n_tau;
@@ -203,6 +204,28 @@ impl Params {
         for (k, s) in self.species.iter().enumerate() {
             let gamma = if k == 1 { Param::Gamma2 } else { Param::Gamma1 };
             check(gamma, Some(k), s.gamma)?;
+            if let Some(sa) = s.semi_axes {
+                let sorted = sa[0] <= sa[1] && sa[1] <= sa[2] && sa[2] == 1.0;
+                let bad = sa
+                    .iter()
+                    .find(|x| !(x.is_finite() && **x >= 0.1 * (1.0 - 1e-12)));
+                if let Some(&value) = bad.or((!sorted).then_some(&sa[0])) {
+                    return Err(ParamError::Species {
+                        species: Some(k),
+                        field: "semi_axes",
+                        value,
+                        expected: "ratios a <= b <= c = 1 with a >= 0.1 (alpha <= 10)",
+                    });
+                }
+                if s.gamma != 0.0 {
+                    return Err(ParamError::Species {
+                        species: Some(k),
+                        field: "gamma",
+                        value: s.gamma,
+                        expected: "0 for an ellipsoid",
+                    });
+                }
+            }
             if !(s.diameter.is_finite() && s.diameter > 0.0 && s.diameter <= MAX_DIAMETER) {
                 return Err(ParamError::Species {
                     species: Some(k),
@@ -219,6 +242,20 @@ impl Params {
                     expected: ">= 1",
                 });
             }
+        }
+        let ellipsoids = self.species.iter().any(|s| s.semi_axes.is_some());
+        if let Some((k, s)) = self
+            .species
+            .iter()
+            .enumerate()
+            .find(|(_, s)| ellipsoids && s.gamma > 0.0)
+        {
+            return Err(ParamError::Species {
+                species: Some(k),
+                field: "gamma",
+                value: s.gamma,
+                expected: "0 in a scene with ellipsoids (they mix with spheres, not rods)",
+            });
         }
         let n = self.n();
         check(Param::N, None, n as f64)?;
@@ -279,12 +316,34 @@ impl Params {
             box_len,
             n,
             has_rods: self.species.iter().any(|s| s.gamma > 0.0),
+            has_ellipsoids: self.species.iter().any(|s| s.semi_axes.is_some()),
             polydisperse: d_min != d_max,
             d_min,
             d_max,
             l_max,
         })
     }
+}
+
+/// The species of an ellipsoid scene: species 1 an ellipsoid `1 : α^β : α` of bounding
+/// diameter 1; with `gamma2`, a number fraction `x1` of it (rounded as for rods) and
+/// the rest spherocylinders of aspect ratio `gamma2` and the same particle volume.
+fn ellipsoid_species(n: usize, alpha: f64, beta: f64, mix: Option<(f64, f64)>) -> Vec<Species> {
+    let ratios = [1.0, alpha.powf(beta), alpha];
+    let n1 = match mix {
+        None => n,
+        Some((_, x1)) => ((x1 * n as f64).round().max(0.0) as usize).min(n),
+    };
+    let mut out = Vec::new();
+    if n1 > 0 {
+        out.push(Species::ellipsoid(n1, ratios, 1.0));
+    }
+    if let Some((gamma2, _)) = mix.filter(|_| n1 < n) {
+        let v1 = Species::ellipsoid(1, ratios, 1.0).volume();
+        let unit = Species::rod(1, gamma2, 1.0).volume();
+        out.push(Species::rod(n - n1, gamma2, (v1 / unit).cbrt()));
+    }
+    out
 }
 
 /// The default iteration limit for a contraction parameter: `64 N_τ + 10⁴`.
@@ -344,6 +403,7 @@ pub struct Scene {
     pub(crate) box_len: f64,
     pub(crate) n: usize,
     pub(crate) has_rods: bool,
+    pub(crate) has_ellipsoids: bool,
     pub(crate) polydisperse: bool,
     pub(crate) d_min: f64,
     pub(crate) d_max: f64,
@@ -368,17 +428,25 @@ impl Scene {
     pub fn has_rods(&self) -> bool {
         self.has_rods
     }
+    /// Whether any species is an ellipsoid.
+    pub fn has_ellipsoids(&self) -> bool {
+        self.has_ellipsoids
+    }
     /// Whether the diameters differ (eq. 6 instead of eq. 4).
     pub fn polydisperse(&self) -> bool {
         self.polydisperse
     }
-    /// Whether rotations run (`ε_r > 0` and some rods).
-    pub fn rotates(&self) -> bool {
-        self.has_rods && self.params.eps_r > 0.0
+    /// Whether some particle has an orientation that matters (a rod or an ellipsoid).
+    pub fn oriented(&self) -> bool {
+        self.has_rods || self.has_ellipsoids
     }
-    /// Whether the growth phase runs (rods and `g_0 > 0`).
+    /// Whether rotations run (`ε_r > 0` and some rods or ellipsoids).
+    pub fn rotates(&self) -> bool {
+        self.oriented() && self.params.eps_r > 0.0
+    }
+    /// Whether the growth phase runs (rods or ellipsoids, and `g_0 > 0`).
     pub fn grows(&self) -> bool {
-        self.has_rods && self.params.growth.g0 > 0.0
+        self.oriented() && self.params.growth.g0 > 0.0
     }
 }
 
@@ -391,14 +459,7 @@ mod tests {
     #[test]
     fn eq17_matches_the_paper_formula() {
         for &(gamma, eta0) in &[(0.0, 0.8), (0.4, 0.8), (20.0, 0.4), (80.0, 0.2)] {
-            let (_, min_n) = min_n_eq17(
-                &[Species {
-                    count: 1,
-                    gamma,
-                    diameter: 1.0,
-                }],
-                eta0,
-            );
+            let (_, min_n) = min_n_eq17(&[Species::rod(1, gamma, 1.0)], eta0);
             let formula = 48.0 * (gamma + 1.0_f64).powi(3) * eta0 / (PI * (1.5 * gamma + 1.0));
             assert_eq!(
                 min_n,

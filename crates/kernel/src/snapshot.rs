@@ -43,6 +43,12 @@ pub enum Phase {
         saved_pos: Vec<[f64; 3]>,
         /// Axes of the last accepted state.
         saved_axis: Vec<[f64; 3]>,
+        /// Ellipsoids' orientations of the last accepted state (empty otherwise).
+        #[cfg_attr(
+            feature = "serde",
+            serde(default, skip_serializing_if = "Vec::is_empty")
+        )]
+        saved_quat: Vec<[f64; 4]>,
     },
     /// Finished.
     Done {
@@ -81,6 +87,12 @@ pub struct Snapshot {
     pub positions: Vec<[f64; 3]>,
     /// Axes.
     pub axes: Vec<[f64; 3]>,
+    /// Ellipsoids' orientations, unit quaternions `[w, x, y, z]` (empty otherwise).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    pub orientations: Vec<[f64; 4]>,
     /// History so far.
     pub history: Vec<HistoryPoint>,
 }
@@ -104,6 +116,12 @@ impl Snapshot {
             && format!("{:?}", self.phase) == format!("{:?}", other.phase)
             && bits(&self.positions) == bits(&other.positions)
             && bits(&self.axes) == bits(&other.axes)
+            && self.orientations.len() == other.orientations.len()
+            && self
+                .orientations
+                .iter()
+                .zip(&other.orientations)
+                .all(|(a, b)| a.map(f64::to_bits) == b.map(f64::to_bits))
             && self.history.len() == other.history.len()
             && self.history.iter().zip(&other.history).all(|(a, b)| {
                 a.iteration == b.iteration

@@ -1,5 +1,8 @@
-//! One species of particles ([`Species`]: count, aspect ratio, diameter), its volume and
+//! One species of particles ([`Species`]: count, shape, diameter), its volume and
 //! length, the excluded volume of two species, and the equal-volume mixture rule.
+//!
+//! A species is a spherocylinder (a sphere when `γ = 0`) or, with `semi_axes`, an
+//! ellipsoid.
 
 use std::f64::consts::PI;
 
@@ -11,18 +14,84 @@ pub struct Species {
     pub count: usize,
     /// Aspect ratio `γ = l / d` (0 for spheres).
     pub gamma: f64,
-    /// Reference diameter at the nominal scale `ρ_out = 1`.
+    /// Reference diameter at the nominal scale `ρ_out = 1` (an ellipsoid's: twice its
+    /// largest semi-axis, the diameter of its bounding sphere).
     pub diameter: f64,
+    /// An ellipsoid's semi-axes as fractions of its largest (`[a, b, c]` with
+    /// `a ≤ b ≤ c = 1`); `None` for a spherocylinder or sphere. An ellipsoid has `γ = 0`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub semi_axes: Option<[f64; 3]>,
 }
 
 impl Species {
-    /// Volume of one particle at the reference scale (eq. 14): `π d³/6 · (1 + 1.5 γ)`.
-    pub fn volume(&self) -> f64 {
-        PI * self.diameter.powi(3) / 6.0 * (1.0 + 1.5 * self.gamma)
+    /// A spherocylinder species (a sphere when `gamma = 0`).
+    pub fn rod(count: usize, gamma: f64, diameter: f64) -> Species {
+        Species {
+            count,
+            gamma,
+            diameter,
+            semi_axes: None,
+        }
     }
-    /// Full length `d (1 + γ)` of one particle at the reference scale.
+
+    /// An ellipsoid species with semi-axes in the ratios `ratios` (any order, any scale:
+    /// they are sorted and divided by the largest) and bounding diameter `diameter`.
+    pub fn ellipsoid(count: usize, ratios: [f64; 3], diameter: f64) -> Species {
+        let mut r = ratios;
+        r.sort_by(f64::total_cmp);
+        let c = r[2];
+        Species {
+            count,
+            gamma: 0.0,
+            diameter,
+            semi_axes: Some([r[0] / c, r[1] / c, 1.0]),
+        }
+    }
+
+    /// The semi-axes of an ellipsoid at the reference scale.
+    pub fn semi_axes_ref(&self) -> Option<[f64; 3]> {
+        let h = 0.5 * self.diameter;
+        self.semi_axes.map(|s| [h * s[0], h * s[1], h * s[2]])
+    }
+
+    /// Volume of one particle at the reference scale: `π d³/6 · (1 + 1.5 γ)` (eq. 14),
+    /// or `4/3 π abc`.
+    pub fn volume(&self) -> f64 {
+        match self.semi_axes_ref() {
+            Some(s) => crate::shape::ellipsoid::volume(s),
+            None => PI * self.diameter.powi(3) / 6.0 * (1.0 + 1.5 * self.gamma),
+        }
+    }
+    /// Full length `d (1 + γ)` of one particle at the reference scale (an ellipsoid's
+    /// longest axis, `d`).
     pub fn extent(&self) -> f64 {
         self.diameter * (1.0 + self.gamma)
+    }
+
+    /// The elongation that sets the contraction rule's contact floor: `γ`, or an
+    /// ellipsoid's `c/a − 1`.
+    pub fn elongation(&self) -> f64 {
+        match self.semi_axes {
+            Some(s) => 1.0 / s[0] - 1.0,
+            None => self.gamma,
+        }
+    }
+
+    /// Volume, surface area and integrated mean curvature (the Minkowski measures).
+    fn minkowski(&self) -> (f64, f64, f64) {
+        if let Some(s) = self.semi_axes_ref() {
+            return crate::shape::ellipsoid::minkowski(s);
+        }
+        let r = 0.5 * self.diameter;
+        let l = self.gamma * self.diameter;
+        (
+            PI * r * r * l + 4.0 / 3.0 * PI * r.powi(3),
+            2.0 * PI * r * l + 4.0 * PI * r * r,
+            PI * l + 4.0 * PI * r,
+        )
     }
 }
 
@@ -32,18 +101,10 @@ impl Species {
 /// `S` the surface area and `M` the integrated mean curvature. For a spherocylinder of
 /// radius `r` and shaft `l`: `V = π r² l + 4/3 π r³`, `S = 2π r l + 4π r²`,
 /// `M = π l + 4π r`. Two equal ones give Onsager's `4/3 π d³ + 2π d² l + π/2 d l²`.
+/// Ellipsoids' measures are integrated ([`crate::shape::ellipsoid::minkowski`]).
 pub fn excluded_volume(a: &Species, b: &Species) -> f64 {
-    let vsm = |s: &Species| {
-        let r = 0.5 * s.diameter;
-        let l = s.gamma * s.diameter;
-        (
-            PI * r * r * l + 4.0 / 3.0 * PI * r.powi(3),
-            2.0 * PI * r * l + 4.0 * PI * r * r,
-            PI * l + 4.0 * PI * r,
-        )
-    };
-    let (va, sa, ma) = vsm(a);
-    let (vb, sb, mb) = vsm(b);
+    let (va, sa, ma) = a.minkowski();
+    let (vb, sb, mb) = b.minkowski();
     va + vb + (ma * sb + mb * sa) / (4.0 * PI)
 }
 
@@ -56,18 +117,10 @@ pub fn equal_volume_species(n: usize, gamma1: f64, gamma2: f64, x1: f64) -> Vec<
     let d2 = ((1.0 + 1.5 * gamma1) / (1.0 + 1.5 * gamma2)).cbrt();
     let mut out = Vec::new();
     if n1 > 0 {
-        out.push(Species {
-            count: n1,
-            gamma: gamma1,
-            diameter: 1.0,
-        });
+        out.push(Species::rod(n1, gamma1, 1.0));
     }
     if n - n1 > 0 {
-        out.push(Species {
-            count: n - n1,
-            gamma: gamma2,
-            diameter: d2,
-        });
+        out.push(Species::rod(n - n1, gamma2, d2));
     }
     out
 }
@@ -77,11 +130,7 @@ mod tests {
     use super::*;
 
     fn sp(count: usize, gamma: f64, diameter: f64) -> Species {
-        Species {
-            count,
-            gamma,
-            diameter,
-        }
+        Species::rod(count, gamma, diameter)
     }
 
     #[test]

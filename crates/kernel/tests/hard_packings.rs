@@ -25,11 +25,7 @@ type V = Vector3<f64>;
 fn coincident_centres_and_identical_particles_get_a_finite_deterministic_push() {
     /// One species of `count` particles at `eta0`, N_τ = 100.
     fn one_species(count: usize, gamma: f64, eta0: f64) -> fbpack_kernel::Scene {
-        let species = Species {
-            count,
-            gamma,
-            diameter: 1.0,
-        };
+        let species = Species::rod(count, gamma, 1.0);
         params(vec![species], eta0, 100.0)
             .validate_for_configuration()
             .unwrap()
@@ -149,11 +145,7 @@ fn sphere_rod_mixture_spheres_never_rotate() {
 /// the ignored test below.)
 #[test]
 fn long_rods_gamma80_small_n_pack_without_overlap() {
-    let species = vec![Species {
-        count: 4300,
-        gamma: 80.0,
-        diameter: 1.0,
-    }];
+    let species = vec![Species::rod(4300, 80.0, 1.0)];
     let eta0 = fbpack_kernel::auto_eta0(&species);
     let mut p = params(species, eta0, 200.0);
     p.eps_r = 0.02;
@@ -173,11 +165,7 @@ fn long_rods_gamma80_small_n_pack_without_overlap() {
 #[test]
 #[ignore = "long: run by scripts/long-tests"]
 fn long_rods_gamma80_n15000_pack_to_completion() {
-    let species = vec![Species {
-        count: 15_000,
-        gamma: 80.0,
-        diameter: 1.0,
-    }];
+    let species = vec![Species::rod(15_000, 80.0, 1.0)];
     let eta0 = fbpack_kernel::auto_eta0(&species);
     let n_tau: f64 = std::env::var("FBPACK_LONG_NTAU")
         .ok()
@@ -217,18 +205,7 @@ fn long_rods_gamma80_n15000_pack_to_completion() {
 /// sphere meets many small ones, and the cell size follows the largest).
 #[test]
 fn polydisperse_spheres_size_ratio_1_to_10() {
-    let species = vec![
-        Species {
-            count: 10,
-            gamma: 0.0,
-            diameter: 10.0,
-        },
-        Species {
-            count: 1500,
-            gamma: 0.0,
-            diameter: 1.0,
-        },
-    ];
+    let species = vec![Species::rod(10, 0.0, 10.0), Species::rod(1500, 0.0, 1.0)];
     let p = params(species, 0.7, 200.0);
     let scene = p.validate().unwrap();
     assert!(scene.polydisperse());
@@ -247,17 +224,9 @@ fn polydisperse_spheres_size_ratio_1_to_10() {
 /// displacement itself up to k L · 2⁻⁵² (one rounding of the fold).
 #[test]
 fn centres_displaced_by_many_box_lengths() {
-    let scene = params(
-        vec![Species {
-            count: 300,
-            gamma: 0.5,
-            diameter: 1.0,
-        }],
-        0.7,
-        200.0,
-    )
-    .validate_for_configuration()
-    .unwrap();
+    let scene = params(vec![Species::rod(300, 0.5, 1.0)], 0.7, 200.0)
+        .validate_for_configuration()
+        .unwrap();
     let l = scene.box_len();
     let mut rng = PortableRng::new(8);
     let shifts = [1.0, -1.0, 17.0, -17.0, 1e4, -1e4];
@@ -291,15 +260,7 @@ fn centres_displaced_by_many_box_lengths() {
 /// iteration.
 #[test]
 fn rotation_updates_keep_unit_axes_1e6() {
-    let mut p = params(
-        vec![Species {
-            count: 1000,
-            gamma: 1.0,
-            diameter: 1.0,
-        }],
-        0.8,
-        1e4,
-    );
+    let mut p = params(vec![Species::rod(1000, 1.0, 1.0)], 0.8, 1e4);
     p.eps_r = 0.05;
     p.max_iter = 1_000_000;
     let scene = p.validate().unwrap();
@@ -340,17 +301,9 @@ fn schedule_gap_zero_or_negative_is_finite() {
     let n = k * k * k;
     let eta0 = std::f64::consts::PI / 6.0; // spacing == diameter
     for &(eta0, label) in &[(eta0, "touching"), (0.3, "apart")] {
-        let scene = params(
-            vec![Species {
-                count: n,
-                gamma: 0.0,
-                diameter: 1.0,
-            }],
-            eta0,
-            100.0,
-        )
-        .validate_for_configuration()
-        .unwrap();
+        let scene = params(vec![Species::rod(n, 0.0, 1.0)], eta0, 100.0)
+            .validate_for_configuration()
+            .unwrap();
         let l = scene.box_len();
         let a = l / k as f64;
         let mut centres = Vec::new();
@@ -393,15 +346,7 @@ fn schedule_gap_zero_or_negative_is_finite() {
 /// exactly at the limit, reports `IterationLimit`, and has no packing to store.
 #[test]
 fn non_converging_job_stops_at_iteration_limit_without_result() {
-    let mut p = params(
-        vec![Species {
-            count: 500,
-            gamma: 0.4,
-            diameter: 1.0,
-        }],
-        0.8,
-        1e5,
-    );
+    let mut p = params(vec![Species::rod(500, 0.4, 1.0)], 0.8, 1e5);
     p.max_iter = 25;
     let mut packer = Packer::new(p.validate().unwrap(), 1);
     let pr = packer.run_to_end();

@@ -10,17 +10,7 @@ use common::{all_finite_config, params};
 /// Non-finite or absurd input is refused up front, each with a message naming the value.
 #[test]
 fn absurd_input_is_refused_with_a_message() {
-    let base = || {
-        params(
-            vec![Species {
-                count: 100,
-                gamma: 0.4,
-                diameter: 1.0,
-            }],
-            0.5,
-            100.0,
-        )
-    };
+    let base = || params(vec![Species::rod(100, 0.4, 1.0)], 0.5, 100.0);
     type Edit = Box<dyn Fn(&mut Params)>;
     let cases: Vec<(Edit, &str)> = vec![
         (

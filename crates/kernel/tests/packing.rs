@@ -55,11 +55,7 @@ fn with_growth(mut p: Params, max_iter: u64) -> Params {
 
 /// Spheres of two diameters, 1 and `big`, `count` of each; N_τ = 1000.
 fn two_sizes(count: usize, big: f64) -> Params {
-    let species = |diameter| fbpack_kernel::Species {
-        count,
-        gamma: 0.0,
-        diameter,
-    };
+    let species = |diameter| fbpack_kernel::Species::rod(count, 0.0, diameter);
     let mut p = Params::with_species(vec![species(1.0), species(big)]);
     p.n_tau = 1000.0;
     p

@@ -1,8 +1,9 @@
 //! The state machine: one overlap-elimination iteration, the contraction schedule
 //! (Bargieł's ratchet), the growth phase and the stop.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
+use super::family::Family;
 use super::layout;
 use super::list::ListGeometry;
 use super::output;
@@ -13,10 +14,11 @@ use super::state::{
     SKIN_SHORT, SKIN_STEP,
 };
 use crate::periodic::wrap_vec;
+use crate::shape::ellipsoid;
 use crate::snapshot::{HistoryPoint, Phase};
 
 impl Packer {
-    pub(super) fn run<const RODS: bool, const POLY: bool, const ROT: bool>(&mut self, budget: u64) {
+    pub(super) fn run<F: Family, const POLY: bool, const ROT: bool>(&mut self, budget: u64) {
         let p = &self.scene.params;
         let (max_iter, stride) = (p.max_iter, p.history_stride);
         let growth = p.growth.clone();
@@ -37,7 +39,7 @@ impl Packer {
                 Phase::Grow { g, rho_acc, .. } => *rho_acc * (1.0 + 0.5 * *g),
                 _ => self.rho_out,
             };
-            let free = self.iterate::<RODS, POLY, ROT>(accept_at);
+            let free = self.iterate::<F, POLY, ROT>(accept_at);
             if !free && self.iteration.is_multiple_of(stride) {
                 self.push_history();
             }
@@ -56,6 +58,7 @@ impl Packer {
                                 rho_contraction: rho,
                                 saved_pos: output::to_arrays(&self.pos, &self.orig),
                                 saved_axis: output::to_arrays(&self.axis, &self.orig),
+                                saved_quat: output::to_quat_arrays(&self.quat, &self.orig),
                             };
                             self.rho_out = rho * (1.0 + growth.g0);
                         } else {
@@ -76,6 +79,7 @@ impl Packer {
                     rho_acc,
                     saved_pos,
                     saved_axis,
+                    saved_quat,
                     ..
                 } => {
                     if free {
@@ -83,12 +87,22 @@ impl Packer {
                         *k = 0;
                         *saved_pos = output::to_arrays(&self.pos, &self.orig);
                         *saved_axis = output::to_arrays(&self.axis, &self.orig);
+                        *saved_quat = output::to_quat_arrays(&self.quat, &self.orig);
                         self.rho_out = *rho_acc * (1.0 + *g);
                     } else {
                         *k += 1;
                         if *k >= growth.max_iter {
                             self.pos = output::from_arrays(saved_pos, &self.orig);
                             self.axis = output::from_arrays(saved_axis, &self.orig);
+                            if !saved_quat.is_empty() {
+                                self.quat = output::quats_from_arrays(saved_quat, &self.orig);
+                                ellipsoid::orient(
+                                    &self.quat,
+                                    &self.semi_ref,
+                                    &mut self.axis,
+                                    &mut self.shape_m,
+                                );
+                            }
                             *g *= 0.5;
                             *k = 0;
                             if *g < growth.tol {
@@ -111,11 +125,16 @@ impl Packer {
             rho_contraction,
             saved_pos,
             saved_axis,
+            saved_quat,
             ..
         } = std::mem::replace(&mut self.phase, Phase::Contract)
         {
             self.pos = output::from_arrays(&saved_pos, &self.orig);
             self.axis = output::from_arrays(&saved_axis, &self.orig);
+            if !saved_quat.is_empty() {
+                self.quat = output::quats_from_arrays(&saved_quat, &self.orig);
+                self.orient();
+            }
             self.rho_out = rho_acc;
             self.rho_in = rho_acc;
             self.push_history();
@@ -215,6 +234,10 @@ impl Packer {
         layout::permute(&mut self.orig, &perm);
         layout::permute(&mut self.diam, &perm);
         layout::permute(&mut self.len, &perm);
+        layout::permute(&mut self.quat, &perm);
+        layout::permute(&mut self.semi_ref, &perm);
+        layout::permute(&mut self.d_eq, &perm);
+        layout::permute(&mut self.shape_m, &perm);
         self.list.invalidate();
         self.sorted_at = Some(self.iteration);
     }
@@ -222,8 +245,8 @@ impl Packer {
     /// Rebuilds the neighbour list when it has expired (or a grown skin has aged), first
     /// re-sorting the storage when the sort period has passed.
     /// With `half`, the one-thread half list of the original order
-    /// ([`reduce::forces_half`]) instead of the chunked full list.
-    fn refresh_list<const RODS: bool>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
+    /// ([`Family::half`]) instead of the chunked full list.
+    fn refresh_list<F: Family>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
         let rho = self.rho_out;
         let parallel = pool.is_some();
         let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
@@ -235,18 +258,18 @@ impl Packer {
         let mut valid = false;
         if !stale && half {
             let g = self.half_geometry();
-            valid = self.half.is_valid(&g, rho, RODS);
+            valid = self.half.is_valid(&g, rho, F::SHAFTS);
         } else if !stale {
             let g = self.geometry();
             let list = &self.list;
-            in_pool(&mut || valid = list.is_valid(&g, rho, RODS, parallel));
+            in_pool(&mut || valid = list.is_valid(&g, rho, F::SHAFTS, parallel));
         }
         if valid {
             return;
         }
         // Spheres and short rods only ([`SKIN_ADAPT_MAX_GAMMA`]).
         let adapts = self.skin_adapts
-            && (!RODS || self.scene.l_max <= SKIN_ADAPT_MAX_GAMMA * self.scene.d_max);
+            && (!F::SHAFTS || self.scene.l_max <= SKIN_ADAPT_MAX_GAMMA * self.scene.d_max);
         if let Some(age) = age.filter(|_| adapts) {
             let entries = if half {
                 2 * self.half.pairs.len()
@@ -283,13 +306,13 @@ impl Packer {
         // allocation), and put back.
         if half {
             let mut list = std::mem::take(&mut self.half);
-            list.build(&self.half_geometry(), rho, skin, RODS);
+            list.build(&self.half_geometry(), rho, skin, F::SHAFTS);
             self.half = list;
             return;
         }
         let mut list = std::mem::take(&mut self.list);
         let g = self.geometry();
-        in_pool(&mut || list.build(&g, rho, skin, RODS, parallel));
+        in_pool(&mut || list.build(&g, rho, skin, F::SHAFTS, parallel));
         self.list = list;
     }
 
@@ -319,18 +342,18 @@ impl Packer {
 
     /// One overlap-elimination iteration at `ρ_out`. Updates `ρ_in` of the current
     /// configuration; returns whether `ρ_in ≥ accept_at` (then nothing moves).
-    pub(super) fn iterate<const RODS: bool, const POLY: bool, const ROT: bool>(
+    pub(super) fn iterate<F: Family, const POLY: bool, const ROT: bool>(
         &mut self,
         accept_at: f64,
     ) -> bool {
         let n = self.pos.len();
         // Small scenes on one thread, still in the original order: the half list.
         let half = self.threads <= 1 && n <= self.half_max_n && self.sorted_at.is_none();
-        self.update_sizes(RODS || half, POLY || half);
+        self.update_sizes(F::SHAFTS || half, POLY || half || F::QUATERNIONS);
         let pool = self.pool();
         let pool = pool.as_deref();
         let parallel = pool.is_some();
-        self.refresh_list::<RODS>(pool, half);
+        self.refresh_list::<F>(pool, half);
         let l = self.scene.box_len;
         let rho = self.rho_out;
         if ROT {
@@ -345,6 +368,9 @@ impl Packer {
             l_ref: &self.l_ref,
             d_over_l: &self.d_over_l,
             orig: &self.orig,
+            shape_m: &self.shape_m,
+            d_eq: &self.d_eq,
+            d_ref: &self.d_ref,
             rho,
             box_len: l,
             eps: self.scene.params.eps,
@@ -364,25 +390,20 @@ impl Packer {
             }
             let mut cands = std::mem::take(&mut self.cands);
             cands.clear();
-            let (m, any) = reduce::forces_half::<RODS, POLY, ROT>(
+            let (rho_min, any) = F::half::<POLY, ROT>(
                 &view,
                 &self.half.pairs,
                 &mut self.dr,
                 &mut self.du,
                 &mut cands,
             );
-            let rho_min = if RODS {
-                view.rho_in_of(&mut cands, m)
-            } else {
-                m
-            };
             self.cands = cands;
-            return self.finish_iteration::<ROT>(rho_min, any, accept_at, false);
+            return self.finish_iteration::<F, ROT>(rho_min, any, accept_at, false);
         }
         let chunk = self.list.chunk;
         let chunks = &mut self.list.chunks;
         let (dr, du) = (&mut self.dr, &mut self.du);
-        let mut run = || reduce::forces::<RODS, POLY, ROT>(&view, chunks, chunk, dr, du, parallel);
+        let mut run = || reduce::forces::<F, POLY, ROT>(&view, chunks, chunk, dr, du, parallel);
         match pool {
             Some(p) => p.install(run),
             None => run(),
@@ -394,12 +415,12 @@ impl Packer {
             rho_min = rho_min.min(ch.rho_min);
             any |= ch.any;
         }
-        self.finish_iteration::<ROT>(rho_min, any, accept_at, parallel)
+        self.finish_iteration::<F, ROT>(rho_min, any, accept_at, parallel)
     }
 
     /// The end of an iteration: `ρ_in` is `rho_min`; unless the configuration is
     /// accepted, every particle moves by its push (and turns).
-    fn finish_iteration<const ROT: bool>(
+    fn finish_iteration<F: Family, const ROT: bool>(
         &mut self,
         rho_min: f64,
         any: bool,
@@ -428,12 +449,12 @@ impl Packer {
             };
             if parallel {
                 pos.par_iter_mut().zip(dr.par_iter()).for_each(step);
-                if ROT {
+                if ROT && !F::QUATERNIONS {
                     axis.par_iter_mut().zip(du.par_iter()).for_each(turn);
                 }
             } else {
                 pos.iter_mut().zip(dr.iter()).for_each(step);
-                if ROT {
+                if ROT && !F::QUATERNIONS {
                     axis.iter_mut().zip(du.iter()).for_each(turn);
                 }
             }
@@ -441,6 +462,43 @@ impl Packer {
         match pool {
             Some(p) => p.install(moves),
             None => moves(),
+        }
+        let mut quats = || {
+            let (quat, axis, shape_m, semi) = (
+                &mut self.quat,
+                &mut self.axis,
+                &mut self.shape_m,
+                &self.semi_ref,
+            );
+            let turn = |(((q, u), m), (d, s)): (
+                ((&mut [f64; 4], &mut Vector3<f64>), &mut Matrix3<f64>),
+                (&Vector3<f64>, &[f64; 3]),
+            )| {
+                if *d != Vector3::zeros() {
+                    *q = ellipsoid::turn(*q, *d);
+                    *u = ellipsoid::body_axis(*q, 2);
+                    *m = ellipsoid::shape_matrix(*q, *s);
+                }
+            };
+            if parallel {
+                quat.par_iter_mut()
+                    .zip(axis.par_iter_mut())
+                    .zip(shape_m.par_iter_mut())
+                    .zip(du.par_iter().zip(semi.par_iter()))
+                    .for_each(turn);
+            } else {
+                quat.iter_mut()
+                    .zip(axis.iter_mut())
+                    .zip(shape_m.iter_mut())
+                    .zip(du.iter().zip(semi.iter()))
+                    .for_each(turn);
+            }
+        };
+        if F::QUATERNIONS && ROT {
+            match pool {
+                Some(p) => p.install(quats),
+                None => quats(),
+            }
         }
         self.iteration += 1;
         false

@@ -12,6 +12,8 @@
 //! | `layout.rs` | storage order: the Morton sort and the permutations |
 //! | `output.rs` | `Packing`, snapshots and restoring from them |
 
+mod ellipsoid;
+mod family;
 mod layout;
 mod list;
 mod machine;
@@ -31,6 +33,7 @@ use crate::snapshot::Phase;
 pub use crate::snapshot::HistoryPoint;
 pub use output::packing_fraction;
 
+use family::{Ellipsoids, Rods, Spheres};
 use list::NeighbourList;
 use reduce::ThreadPool;
 pub use state::{
@@ -50,8 +53,32 @@ impl Packer {
             .map(|_| Vector3::new(rng.uniform() * l, rng.uniform() * l, rng.uniform() * l))
             .map(|p| wrap_vec(p, l))
             .collect();
+        if scene.has_ellipsoids {
+            // ellipsoids: uniform random orientations (Shoemake) after the centres
+            let quat: Vec<[f64; 4]> = (0..n).map(|_| rng.unit_quaternion()).collect();
+            let mut p = Packer::assemble(scene, seed, pos, vec![Vector3::z(); n]);
+            p.set_orientations(quat);
+            return p;
+        }
         let axis: Vec<_> = (0..n).map(|_| rng.unit_vector()).collect();
         Packer::assemble(scene, seed, pos, axis)
+    }
+
+    /// Sets the ellipsoids' orientations (original order: the packer is still in it) and
+    /// what follows from them: long axes and shape matrices.
+    pub(super) fn set_orientations(&mut self, quat: Vec<[f64; 4]>) {
+        self.quat = quat;
+        self.orient();
+    }
+
+    /// Long axes and shape matrices from the quaternions (storage order).
+    pub(super) fn orient(&mut self) {
+        crate::shape::ellipsoid::orient(
+            &self.quat,
+            &self.semi_ref,
+            &mut self.axis,
+            &mut self.shape_m,
+        );
     }
 
     /// A packer that starts from a given configuration (centres anywhere: they are folded
@@ -121,19 +148,45 @@ impl Packer {
         let mut d_over_l = Vec::with_capacity(n);
         let mut species = Vec::with_capacity(n);
         let mut volume = 0.0;
+        let ellipsoids = scene.has_ellipsoids;
+        let (mut semi_ref, mut d_eq) = (Vec::new(), Vec::new());
         for (k, s) in scene.params.species.iter().enumerate() {
+            let semi = s.semi_axes_ref().unwrap_or([0.5 * s.diameter; 3]);
+            let eq = (semi[0] * semi[1] * semi[2]).cbrt() * 2.0;
             for _ in 0..s.count {
                 d_ref.push(s.diameter);
                 l_ref.push(s.gamma * s.diameter);
                 d_over_l.push(if s.gamma > 0.0 { 1.0 / s.gamma } else { 0.0 });
                 species.push(k as u32);
+                if ellipsoids {
+                    semi_ref.push(semi);
+                    d_eq.push(eq);
+                }
             }
             volume += s.count as f64 * s.volume();
         }
+        // A given configuration's ellipsoids: the c axis along the given axis.
+        let quat: Vec<[f64; 4]> = if ellipsoids {
+            axis.iter()
+                .map(|a| {
+                    let q = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), a)
+                        .unwrap_or_else(|| {
+                            nalgebra::UnitQuaternion::from_axis_angle(
+                                &Vector3::x_axis(),
+                                std::f64::consts::PI,
+                            )
+                        })
+                        .into_inner();
+                    [q.w, q.i, q.j, q.k]
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let l = scene.box_len;
         let vfrac = volume / (l * l * l);
         let step = 1.0 / (2.0 * scene.params.n_tau);
-        Packer {
+        let mut p = Packer {
             scene,
             seed,
             d_ref,
@@ -144,6 +197,10 @@ impl Packer {
             vfrac,
             pos,
             axis,
+            quat,
+            semi_ref,
+            d_eq,
+            shape_m: Vec::new(),
             rho_out: 1.0,
             rho_in: 0.0,
             step,
@@ -168,7 +225,11 @@ impl Packer {
             sort_period: DEFAULT_SORT_PERIOD,
             sorted_at: None,
             half_max_n: HALF_LIST_MAX_N,
+        };
+        if ellipsoids {
+            p.orient();
         }
+        p
     }
 
     /// Threads used inside one iteration (default 1). Results are bit-identical for any
@@ -252,6 +313,13 @@ impl Packer {
                     + bytes(&self.diam)
                     + bytes(&self.len),
             ),
+            (
+                "ellipsoids (orientations, semi-axes, shape matrices)",
+                bytes(&self.quat)
+                    + bytes(&self.semi_ref)
+                    + bytes(&self.d_eq)
+                    + bytes(&self.shape_m),
+            ),
             ("moves (pushes, turns)", bytes(&self.dr) + bytes(&self.du)),
             ("history", bytes(&self.history)),
             ("half list pairs", half_pairs),
@@ -320,17 +388,8 @@ impl Packer {
     /// Runs at most `max_iterations` iterations (fewer when it finishes) and returns the
     /// progress. The kernel decides nothing about time: the caller chooses the budget.
     pub fn step(&mut self, max_iterations: u64) -> Progress {
-        let rods = self.scene.has_rods;
-        let poly = self.scene.polydisperse;
-        let rot = self.scene.rotates();
-        match (rods, poly, rot) {
-            (false, false, _) => self.run::<false, false, false>(max_iterations),
-            (false, true, _) => self.run::<false, true, false>(max_iterations),
-            (true, false, false) => self.run::<true, false, false>(max_iterations),
-            (true, true, false) => self.run::<true, true, false>(max_iterations),
-            (true, false, true) => self.run::<true, false, true>(max_iterations),
-            (true, true, true) => self.run::<true, true, true>(max_iterations),
-        }
+        let kind = self.loop_kind();
+        self.run_loop(max_iterations, kind);
         self.progress()
     }
 
@@ -339,8 +398,25 @@ impl Packer {
     pub fn loop_kind(&self) -> LoopKind {
         LoopKind {
             rods: self.scene.has_rods,
+            ellipsoids: self.scene.has_ellipsoids,
             polydisperse: self.scene.polydisperse,
             rotation: self.scene.rotates(),
+        }
+    }
+
+    /// The one dispatch from a scene's effects to its monomorphised loop: the shape
+    /// family, then one or many diameters, then rotation (spheres never rotate; an
+    /// ellipsoid scene's sizes always come per particle).
+    fn run_loop(&mut self, budget: u64, kind: LoopKind) {
+        match (kind.ellipsoids, kind.rods, kind.polydisperse, kind.rotation) {
+            (true, _, _, false) => self.run::<Ellipsoids, true, false>(budget),
+            (true, _, _, true) => self.run::<Ellipsoids, true, true>(budget),
+            (false, false, false, _) => self.run::<Spheres, false, false>(budget),
+            (false, false, true, _) => self.run::<Spheres, true, false>(budget),
+            (false, true, false, false) => self.run::<Rods, false, false>(budget),
+            (false, true, true, false) => self.run::<Rods, true, false>(budget),
+            (false, true, false, true) => self.run::<Rods, false, true>(budget),
+            (false, true, true, true) => self.run::<Rods, true, true>(budget),
         }
     }
 
@@ -357,15 +433,13 @@ impl Packer {
         {
             return None;
         }
-        match (kind.rods, kind.polydisperse, kind.rotation) {
-            (false, false, false) => self.run::<false, false, false>(max_iterations),
-            (false, true, false) => self.run::<false, true, false>(max_iterations),
-            (false, _, true) => return None,
-            (true, false, false) => self.run::<true, false, false>(max_iterations),
-            (true, true, false) => self.run::<true, true, false>(max_iterations),
-            (true, false, true) => self.run::<true, false, true>(max_iterations),
-            (true, true, true) => self.run::<true, true, true>(max_iterations),
+        if (kind.rotation && !(kind.rods || kind.ellipsoids))
+            || kind.ellipsoids != need.ellipsoids
+            || (kind.ellipsoids && kind.rods)
+        {
+            return None;
         }
+        self.run_loop(max_iterations, kind);
         Some(self.progress())
     }
 

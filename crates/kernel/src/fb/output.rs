@@ -44,19 +44,22 @@ impl Packer {
             .map(|i| {
                 let i = i as usize;
                 let p = wrap_vec(self.pos[i], l);
+                let ellipsoid = !self.quat.is_empty();
                 Particle {
                     center: [p.x, p.y, p.z],
                     axis: [self.axis[i].x, self.axis[i].y, self.axis[i].z],
                     diameter: rho * self.d_ref[i],
                     length: rho * self.l_ref[i],
                     species: self.species[i] as usize,
+                    semi_axes: ellipsoid.then(|| self.semi_ref[i].map(|s| rho * s)),
+                    orientation: ellipsoid.then(|| self.quat[i]),
                 }
             })
             .collect();
         let phi = packing_fraction(&particles, l);
         let rods: Vec<[f64; 3]> = particles
             .iter()
-            .filter(|p| p.length > 0.0)
+            .filter(|p| p.length > 0.0 || p.semi_axes.is_some_and(|s| s[0] < s[2]))
             .map(|p| p.axis)
             .collect();
         Some(Packing {
@@ -92,6 +95,7 @@ impl Packer {
             phase: self.phase.clone(),
             positions: to_arrays(&self.pos, &self.orig),
             axes: to_arrays(&self.axis, &self.orig),
+            orientations: to_quat_arrays(&self.quat, &self.orig),
             history: self.history.clone(),
         }
     }
@@ -122,13 +126,22 @@ impl Packer {
         {
             return Err(SnapshotError::Corrupt("rho_out/rho_in/step"));
         }
+        let quats = if scene.has_ellipsoids { n } else { 0 };
+        let unit = |q: &[f64; 4]| {
+            let n2: f64 = q.iter().map(|x| x * x).sum();
+            n2.is_finite() && (n2 - 1.0).abs() < 1e-6
+        };
+        if snap.orientations.len() != quats || !snap.orientations.iter().all(unit) {
+            return Err(SnapshotError::Corrupt("orientations"));
+        }
         if let Phase::Grow {
             saved_pos,
             saved_axis,
+            saved_quat,
             ..
         } = &snap.phase
         {
-            if saved_pos.len() != n || saved_axis.len() != n {
+            if saved_pos.len() != n || saved_axis.len() != n || saved_quat.len() != quats {
                 return Err(SnapshotError::Corrupt("phase.saved"));
             }
         }
@@ -140,6 +153,9 @@ impl Packer {
             snap.positions.iter().map(|p| Vector3::from(*p)).collect(),
             snap.axes.iter().map(|p| Vector3::from(*p)).collect(),
         );
+        if quats > 0 {
+            p.set_orientations(snap.orientations.clone());
+        }
         p.iteration = snap.iteration;
         p.rho_out = snap.rho_out;
         p.rho_in = snap.rho_in;
@@ -151,12 +167,16 @@ impl Packer {
     }
 }
 
-/// `φ = Σ (π D³/6 + π D² L/4) / L_box³` over the particles.
+/// `φ = Σ (π D³/6 + π D² L/4) / L_box³` over the particles (an ellipsoid's volume is
+/// `4/3 π abc`).
 pub fn packing_fraction(particles: &[Particle], box_len: f64) -> f64 {
     let v: f64 = particles
         .iter()
-        .map(|p| {
-            std::f64::consts::PI * p.diameter * p.diameter * (p.diameter / 6.0 + p.length / 4.0)
+        .map(|p| match p.semi_axes {
+            Some(s) => crate::shape::ellipsoid::volume(s),
+            None => {
+                std::f64::consts::PI * p.diameter * p.diameter * (p.diameter / 6.0 + p.length / 4.0)
+            }
         })
         .sum();
     v / (box_len * box_len * box_len)
@@ -180,6 +200,22 @@ pub(super) fn to_arrays(v: &[Vector3<f64>], orig: &[u32]) -> Vec<[f64; 3]> {
             [p.x, p.y, p.z]
         })
         .collect()
+}
+
+/// Quaternions in storage order in the original order.
+pub(super) fn to_quat_arrays(v: &[[f64; 4]], orig: &[u32]) -> Vec<[f64; 4]> {
+    if v.is_empty() {
+        return Vec::new();
+    }
+    storage_slots(orig).iter().map(|&s| v[s as usize]).collect()
+}
+
+/// Quaternions in the original order in storage order.
+pub(super) fn quats_from_arrays(v: &[[f64; 4]], orig: &[u32]) -> Vec<[f64; 4]> {
+    if v.is_empty() {
+        return Vec::new();
+    }
+    orig.iter().map(|&o| v[o as usize]).collect()
 }
 
 /// Arrays in the original order as vectors in storage order.

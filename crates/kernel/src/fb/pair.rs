@@ -5,7 +5,7 @@
 //! `orig[a] < orig[b]` (original particle indices), whatever the storage order, so that
 //! its floating-point values never depend on where the particles are stored.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::distance::{shaft_shaft, Contact};
 use crate::periodic::minimum_image_inside;
@@ -26,6 +26,12 @@ pub(super) struct PairView<'a> {
     pub d_over_l: &'a [f64],
     /// Original index of each stored particle.
     pub orig: &'a [u32],
+    /// Ellipsoids: shape matrices at the reference scale (empty otherwise).
+    pub shape_m: &'a [Matrix3<f64>],
+    /// Ellipsoids: volume-equivalent diameters at the reference scale (empty otherwise).
+    pub d_eq: &'a [f64],
+    /// Reference diameters (an ellipsoid's: its bounding sphere's).
+    pub d_ref: &'a [f64],
     pub rho: f64,
     pub box_len: f64,
     pub eps: f64,

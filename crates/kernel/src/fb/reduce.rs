@@ -6,6 +6,7 @@
 
 use nalgebra::Vector3;
 
+use super::family::{Family, Rods, Spheres};
 use super::list::Chunk;
 use super::pair::{PairOut, PairView};
 use super::root::Candidate;
@@ -37,11 +38,11 @@ impl std::fmt::Debug for ThreadPool {
     }
 }
 
-/// Fills `dr` (and `du` when `ROT`) with every particle's summed push (and axis change)
-/// and each chunk's `rho_min` (rods: the chunk's `ρ_in`, see [`rod_chunk`]) and `any`.
+/// Fills `dr` (and `du` when `ROT`) with every particle's summed push (and turn) and
+/// each chunk's `rho_min` and `any`, through the family's [`Family::chunk`].
 /// `parallel`: on the current rayon pool. `chunk` is the list's chunk length (`dr`, `du`
 /// are cut the same way).
-pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
+pub(super) fn forces<F: Family, const POLY: bool, const ROT: bool>(
     v: &PairView,
     chunks: &mut [Chunk],
     chunk: usize,
@@ -51,11 +52,7 @@ pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
 ) {
     use rayon::prelude::*;
     let work = |ch: &mut Chunk, dr: &mut [Vector3<f64>], du: &mut [Vector3<f64>]| {
-        if RODS {
-            ROD_PAIRS.with_borrow_mut(|cands| rod_chunk::<POLY, ROT>(v, ch, dr, du, cands));
-        } else {
-            sphere_chunk::<POLY>(v, ch, dr);
-        }
+        F::chunk::<POLY, ROT>(v, ch, dr, du)
     };
     match (ROT, parallel) {
         (true, true) => chunks
@@ -76,6 +73,82 @@ pub(super) fn forces<const RODS: bool, const POLY: bool, const ROT: bool>(
             .iter_mut()
             .zip(dr.chunks_mut(chunk))
             .for_each(|(ch, dr)| work(ch, dr, &mut [])),
+    }
+}
+
+impl Family for Spheres {
+    const SHAFTS: bool = false;
+    const QUATERNIONS: bool = false;
+
+    fn chunk<const POLY: bool, const ROT: bool>(
+        v: &PairView,
+        ch: &mut Chunk,
+        dr: &mut [Vector3<f64>],
+        _du: &mut [Vector3<f64>],
+    ) {
+        sphere_chunk::<POLY>(v, ch, dr);
+    }
+
+    fn half<const POLY: bool, const ROT: bool>(
+        v: &PairView,
+        pairs: &[(u32, u32)],
+        dr: &mut [Vector3<f64>],
+        _du: &mut [Vector3<f64>],
+        _cands: &mut Vec<Candidate>,
+    ) -> (f64, bool) {
+        let mut m = v.rho;
+        let mut any = false;
+        for &(i, j) in pairs {
+            let (i, j) = (i as usize, j as usize);
+            if let Some(o) = v.sphere_pair::<POLY>(i, j) {
+                any = true;
+                m = m.min(o.scale);
+                dr[i] += o.fi;
+                dr[j] += o.fj;
+            }
+        }
+        (m, any)
+    }
+}
+
+impl Family for Rods {
+    const SHAFTS: bool = true;
+    const QUATERNIONS: bool = false;
+
+    fn chunk<const POLY: bool, const ROT: bool>(
+        v: &PairView,
+        ch: &mut Chunk,
+        dr: &mut [Vector3<f64>],
+        du: &mut [Vector3<f64>],
+    ) {
+        ROD_PAIRS.with_borrow_mut(|cands| rod_chunk::<POLY, ROT>(v, ch, dr, du, cands));
+    }
+
+    /// One pass over a half list of pairs `(i, j)`, `i < j`, sorted, each pair computed
+    /// once and its contributions added to both particles as it comes; then the exact
+    /// `ρ_in` over the overlapping pairs ([`PairView::rho_in_of`]).
+    fn half<const POLY: bool, const ROT: bool>(
+        v: &PairView,
+        pairs: &[(u32, u32)],
+        dr: &mut [Vector3<f64>],
+        du: &mut [Vector3<f64>],
+        cands: &mut Vec<Candidate>,
+    ) -> (f64, bool) {
+        let it = pairs.iter().map(|&(i, j)| (i as usize, j as usize, ()));
+        let any = rod_batches::<POLY, ROT, ()>(v, it, |i, j, (), o| {
+            cands.extend(o.candidate(i, j));
+            dr[i] += o.fi;
+            dr[j] += o.fj;
+            if ROT {
+                if let Some(t) = o.ti {
+                    du[i] += t;
+                }
+                if let Some(t) = o.tj {
+                    du[j] += t;
+                }
+            }
+        });
+        (v.rho_in_of(cands, v.rho), any)
     }
 }
 
@@ -221,49 +294,4 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
     });
     ch.rho_min = v.rho_in_of(cands, v.rho);
     ch.any = any;
-}
-
-/// The one-thread path of small scenes stored in the original order: one pass over a
-/// half list of pairs `(i, j)`, `i < j`, sorted, each pair computed once and its
-/// contributions added to both particles as it comes. Each particle's sum then has the
-/// order of the gather (partners by increasing index), at half the pair work; the
-/// gather wins once the scene outgrows the caches ([`super::HALF_LIST_MAX_N`]). `dr`
-/// (and `du`) must be zero. Returns (the smallest sphere contact scale or `ρ_out`,
-/// whether any pair overlaps) and fills `cands` (rods).
-pub(super) fn forces_half<const RODS: bool, const POLY: bool, const ROT: bool>(
-    v: &PairView,
-    pairs: &[(u32, u32)],
-    dr: &mut [Vector3<f64>],
-    du: &mut [Vector3<f64>],
-    cands: &mut Vec<Candidate>,
-) -> (f64, bool) {
-    if RODS {
-        let it = pairs.iter().map(|&(i, j)| (i as usize, j as usize, ()));
-        let any = rod_batches::<POLY, ROT, ()>(v, it, |i, j, (), o| {
-            cands.extend(o.candidate(i, j));
-            dr[i] += o.fi;
-            dr[j] += o.fj;
-            if ROT {
-                if let Some(t) = o.ti {
-                    du[i] += t;
-                }
-                if let Some(t) = o.tj {
-                    du[j] += t;
-                }
-            }
-        });
-        return (v.rho, any);
-    }
-    let mut m = v.rho;
-    let mut any = false;
-    for &(i, j) in pairs {
-        let (i, j) = (i as usize, j as usize);
-        if let Some(o) = v.sphere_pair::<POLY>(i, j) {
-            any = true;
-            m = m.min(o.scale);
-            dr[i] += o.fi;
-            dr[j] += o.fj;
-        }
-    }
-    (m, any)
 }

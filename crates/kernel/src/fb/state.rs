@@ -2,7 +2,7 @@
 //! in storage order, the schedule, the derived lists), its progress and run states, the
 //! finished `Packing`, and the constants of the schedule and the neighbour-list skin.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
 use super::list::NeighbourList;
@@ -60,7 +60,7 @@ pub(super) const SKIN_ADAPT_MAX_GAMMA: f64 = 1.5;
 pub(super) const SKIN_MAX_ENTRIES: usize = 24;
 
 /// Scenes up to this many particles, on one thread, keep the original storage order and
-/// a half pair list (each pair computed once, [`reduce::forces_half`]); larger ones, or
+/// a half pair list (each pair computed once, `Family::half`); larger ones, or
 /// any on several threads, the Morton order and the chunked full list. Both give the
 /// same bits; the crossover was measured with `scripts/bench-scale` (docs/PERFORMANCE.md,
 /// "Scale").
@@ -118,6 +118,20 @@ pub struct Particle {
     pub length: f64,
     /// Index of its species.
     pub species: usize,
+    /// An ellipsoid's semi-axes `[a, b, c]` (body frame, `a ≤ b ≤ c`); then `diameter`
+    /// is `2c`, its bounding sphere's, `length` is 0 and `axis` is the `c` axis.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub semi_axes: Option<[f64; 3]>,
+    /// An ellipsoid's orientation: the unit quaternion `[w, x, y, z]` from its body
+    /// frame to the box frame.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub orientation: Option<[f64; 4]>,
 }
 
 /// A finished packing.
@@ -213,7 +227,17 @@ pub struct Packer {
     pub(super) orig: Vec<u32>,
     pub(super) vfrac: f64,
     pub(super) pos: Vec<Vector3<f64>>,
+    /// Unit axes (rods); an ellipsoid's long body axis, kept from its quaternion.
     pub(super) axis: Vec<Vector3<f64>>,
+    /// Ellipsoid scenes: orientations, unit quaternions `[w, x, y, z]` from the body
+    /// frame to the box frame (empty otherwise).
+    pub(super) quat: Vec<[f64; 4]>,
+    /// Ellipsoid scenes: semi-axes at the reference scale (spheres: three equal ones).
+    pub(super) semi_ref: Vec<[f64; 3]>,
+    /// Ellipsoid scenes: volume-equivalent diameters at the reference scale.
+    pub(super) d_eq: Vec<f64>,
+    /// Ellipsoid scenes: shape matrices at the reference scale, kept from `quat`.
+    pub(super) shape_m: Vec<Matrix3<f64>>,
     pub(super) rho_out: f64,
     pub(super) rho_in: f64,
     pub(super) step: f64,
@@ -256,6 +280,8 @@ pub struct Packer {
 pub struct LoopKind {
     /// Shaft distances (some particle has `γ > 0`).
     pub rods: bool,
+    /// Perram–Wertheim contacts and quaternions (some particle is an ellipsoid).
+    pub ellipsoids: bool,
     /// Per-pair diameters, eq. (6) (the diameters differ).
     pub polydisperse: bool,
     /// Torques and rotations (rods and `ε_r > 0`).

@@ -14,7 +14,7 @@ pub mod table;
 pub mod value;
 
 pub use error::{check, check_seed, eps_warning, ParamError, EPS_STEADY_MAX};
-pub use settings::Settings;
+pub use settings::{alpha_beta, Settings};
 pub use table::{Param, Resolved, AUTO_N_MIN, DEFAULT_ETA0, MAX_PARTICLES, SPECS};
 pub use value::{Spec, Value};
 

@@ -1,10 +1,10 @@
 //! [`Settings`]: a packing's parameters as a user gives them (a flag or a sweep key
 //! each, any of them left out), and [`Settings::resolve`], the one place that turns them
 //! into numbers ([`Resolved`]): defaults, "auto" (eq. 17 for `n`, the scene's `eta0`,
-//! the iteration budget), the rule that `x1` goes with `gamma2`, and validation. `fbpack
-//! pack` and every grid point of a study call it.
+//! the iteration budget), the rules that `x1` goes with `gamma2` and `beta` with
+//! `alpha`, and validation. `fbpack pack` and every grid point of a study call it.
 
-use super::error::{check_seed, ParamError};
+use super::error::{check, check_seed, ParamError};
 use super::table::{Param, Resolved, AUTO_N_MIN, DEFAULT_ETA0};
 use super::value::Value;
 use crate::scene::{auto_eta0, default_max_iter, min_n_eq17, Params, Scene};
@@ -83,9 +83,28 @@ impl Settings {
                 why: "x1 (the number fraction of species 1) is meaningful only with gamma2",
             });
         }
+        let alpha = self.given(Param::Alpha).and_then(Value::number);
+        if alpha.is_none() && self.given(Param::Beta).is_some() {
+            return Err(ParamError::Conflict {
+                param: Param::Beta,
+                needs: Param::Alpha,
+                why: "beta (the middle semi-axis alpha^beta of an ellipsoid) is meaningful \
+                      only with alpha",
+            });
+        }
+        let gamma1 = self.given(Param::Gamma1).and_then(Value::number);
+        if alpha.is_some() && gamma1.is_some_and(|g| g != 0.0) {
+            return Err(ParamError::Conflict {
+                param: Param::Gamma1,
+                needs: Param::Alpha,
+                why: "species 1 is an ellipsoid when alpha is given: its gamma must be 0",
+            });
+        }
         let mut r = Resolved::from_fn(|p| self.number(p).map(|x| exact(p, x, self.given(p))));
         r.gamma2 = gamma2;
         r.x1 = gamma2.and(self.number(Param::X1));
+        r.alpha = alpha;
+        r.beta = alpha.and(self.number(Param::Beta));
         let eta0_given = self.given(Param::Eta0).and_then(Value::number);
         let n_auto = self.given(Param::N).and_then(Value::number).is_none();
         if n_auto {
@@ -115,6 +134,30 @@ impl Settings {
     }
 }
 
+/// CGW'15's `(α, β)` of an ellipsoid with semi-axes in the ratios `s` (any order, any
+/// scale): sorted and divided by the smallest they are `1 : b : c`, so `α = c` and
+/// `β = ln b / ln c` (0 when `c = 1`). [`Params::from_resolved`] turns them back into
+/// `1 : α^β : α`. Refuses a non-positive or non-finite ratio, naming `semi_axes`.
+pub fn alpha_beta(s: [f64; 3]) -> Result<(f64, f64), ParamError> {
+    let mut r = s;
+    if let Some(&bad) = r.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+        return Err(ParamError::Species {
+            species: None,
+            field: "semi_axes",
+            value: bad,
+            expected: "three finite ratios > 0",
+        });
+    }
+    r.sort_by(f64::total_cmp);
+    let (b, c) = (r[1] / r[0], r[2] / r[0]);
+    let beta = if c > 1.0 {
+        (b.ln() / c.ln()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    Ok((c, beta))
+}
+
 /// A number as the parameter's kind: integers exactly (a seed near 2⁶³ does not survive
 /// `f64`, so the given integer is kept).
 fn exact(p: Param, x: f64, given: Option<Value>) -> Value {
@@ -139,6 +182,12 @@ impl Resolved {
     /// The validated scene, the seed checked too.
     pub fn scene(&self) -> Result<Scene, ParamError> {
         check_seed(self.seed)?;
+        if let Some(a) = self.alpha {
+            check(Param::Alpha, None, a)?;
+        }
+        if let Some(b) = self.beta {
+            check(Param::Beta, None, b)?;
+        }
         self.params().validate()
     }
 }

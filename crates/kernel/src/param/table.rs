@@ -94,6 +94,45 @@ parameters! {
                species 2 only, 1: species 1 only); strictly between, round(x1 * n) must \
                leave both species a particle.",
     },
+    /// Ellipsoids: the long semi-axis `α` of CGW'15's `1 : α^β : α`; `None`: not an
+    /// ellipsoid.
+    Alpha alpha: Option<f64> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "alpha",
+        flag: Some("alpha"),
+        integer: false,
+        default: Default::Absent("not an ellipsoid"),
+        lo: 1.0,
+        lo_open: false,
+        hi: 10.0,
+        hi_open: false,
+        text: "in [1, 10]",
+        why: "1 is a sphere; 10 gives needles 1 : 1 : 10 and plates 1 : 10 : 10, the hard \
+              cases the contact function is tested on",
+        help: "Ellipsoids of semi-axes 1 : alpha^beta : alpha (Bargiel et al., CGW'15), \
+               alpha in [1, 10]; species 1 becomes an ellipsoid (gamma must be 0). \
+               --shape ellipsoid --semi-axes a,b,c sets alpha and beta from any triple.",
+    },
+    /// Ellipsoids: the exponent `β` of `1 : α^β : α` (0 prolate, 1 oblate); `None`: not
+    /// an ellipsoid.
+    Beta beta: Option<f64> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "beta",
+        flag: Some("beta"),
+        integer: false,
+        default: Default::Is(Value::Float(0.0)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 1.0,
+        hi_open: false,
+        text: "in [0, 1] (0: prolate, 1: oblate)",
+        why: "the middle semi-axis alpha^beta lies between the short one (1) and the long \
+              one (alpha)",
+        help: "Ellipsoids (only with alpha): the exponent beta of 1 : alpha^beta : alpha, \
+               in [0, 1] (0: prolate spheroids, 1: oblate).",
+    },
     /// Translation factor `ε`.
     Eps eps: f64 [] Spec {
         name: "eps",

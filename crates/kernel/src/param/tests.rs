@@ -65,11 +65,7 @@ fn nothing_given_resolves_to_the_table_defaults() {
     assert_eq!(r.max_iter, default_max_iter(1e4));
     assert_eq!((r.growth_g0, r.growth_iter, r.growth_tol), (0.0, 200, 1e-4));
     assert_eq!(r.history_stride, 50);
-    let one = [Species {
-        count: 2000,
-        gamma: 0.0,
-        diameter: 1.0,
-    }];
+    let one = [Species::rod(2000, 0.0, 1.0)];
     assert_eq!(r.eta0, auto_eta0(&one));
 }
 
@@ -85,11 +81,7 @@ fn auto_n_follows_eq17_and_an_explicit_eta0() {
         .with(Param::Eta0, Value::Float(0.4))
         .resolve()
         .unwrap();
-    let rod = [Species {
-        count: 1,
-        gamma: 20.0,
-        diameter: 1.0,
-    }];
+    let rod = [Species::rod(1, 20.0, 1.0)];
     assert_eq!(r.eta0, 0.4);
     assert_eq!(r.n, 2000.max(min_n_eq17(&rod, 0.4).1 as u64));
     // an explicit n is kept and refused by eq. (17), naming the smallest valid n

@@ -1,0 +1,270 @@
+//! Ellipsoids: the geometry the force-biased loop needs of them.
+//!
+//! An ellipsoid with semi-axes `s = (a, b, c)` (body frame) and orientation `q` (a unit
+//! quaternion from the body frame to the box frame) is `{x : (x − x₀)ᵀ M⁻¹ (x − x₀) ≤ 1}`
+//! with the shape matrix `M = R diag(a², b², c²) Rᵀ`.
+//!
+//! The pair quantity is Perram and Wertheim's contact function (J. Comput. Phys. 58, 409
+//! (1985)): for centres `r = x_B − x_A` apart,
+//! `F(λ) = λ (1 − λ) rᵀ C(λ)⁻¹ r`, `C(λ) = (1 − λ) M_A + λ M_B`, maximised over
+//! `λ ∈ [0, 1]`. `√max F` is the factor by which both ellipsoids must be scaled about
+//! their centres to touch (for two spheres, `dist / σ`): the pair overlaps when it is
+//! below 1. `F` is concave on `[0, 1]` with `F(0) = F(1) = 0`, so its derivative has one
+//! sign change; [`contact`] finds it by Newton's method kept inside a bracket that
+//! shrinks at every step, in a bounded number of steps, and never divides by zero.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Newton steps [`contact`] takes at most (it usually needs 4–8).
+pub const MAX_STEPS: u32 = 60;
+
+/// Volume `4/3 π a b c`.
+pub fn volume(s: [f64; 3]) -> f64 {
+    4.0 / 3.0 * PI * s[0] * s[1] * s[2]
+}
+
+/// The rotation of a unit quaternion `[w, x, y, z]`.
+pub fn rotation(q: [f64; 4]) -> Matrix3<f64> {
+    let [w, x, y, z] = q;
+    Matrix3::new(
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - w * z),
+        2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y),
+        2.0 * (y * z + w * x),
+        1.0 - 2.0 * (x * x + y * y),
+    )
+}
+
+/// The shape matrix `M = R diag(s²) Rᵀ` of semi-axes `s` turned by `q`.
+pub fn shape_matrix(q: [f64; 4], s: [f64; 3]) -> Matrix3<f64> {
+    let r = rotation(q);
+    let d = Matrix3::from_diagonal(&Vector3::new(s[0] * s[0], s[1] * s[1], s[2] * s[2]));
+    r * d * r.transpose()
+}
+
+/// The body frame's `k`-th axis (`k = 2`: the semi-axis `c`) in the box frame.
+pub fn body_axis(q: [f64; 4], k: usize) -> Vector3<f64> {
+    rotation(q).column(k).into_owned()
+}
+
+/// `q` turned by the small rotation vector `theta` (angle `|θ|` about `θ/|θ|`, box
+/// frame): the first-order step `q + ½ (0, θ) q`, normalised (only `+ − × ÷ √`, so
+/// bit-portable; the turns of one iteration are at most `ε_r` radians).
+pub fn turn(q: [f64; 4], theta: Vector3<f64>) -> [f64; 4] {
+    let [w, x, y, z] = q;
+    let (a, b, c) = (0.5 * theta.x, 0.5 * theta.y, 0.5 * theta.z);
+    let t = [
+        w - (a * x + b * y + c * z),
+        x + (a * w + b * z - c * y),
+        y + (b * w + c * x - a * z),
+        z + (c * w + a * y - b * x),
+    ];
+    let n = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2] + t[3] * t[3]).sqrt();
+    if !(n > 0.0 && n.is_finite()) {
+        return q;
+    }
+    [t[0] / n, t[1] / n, t[2] / n, t[3] / n]
+}
+
+/// The long axes and shape matrices of ellipsoids of orientations `quat` and reference
+/// semi-axes `semi`.
+pub fn orient(
+    quat: &[[f64; 4]],
+    semi: &[[f64; 3]],
+    axis: &mut Vec<Vector3<f64>>,
+    shape_m: &mut Vec<nalgebra::Matrix3<f64>>,
+) {
+    *axis = quat.iter().map(|&q| body_axis(q, 2)).collect();
+    *shape_m = quat
+        .iter()
+        .zip(semi)
+        .map(|(&q, &s)| shape_matrix(q, s))
+        .collect();
+}
+
+/// The maximum of the contact function and where it is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// `max F`: the squared scale at which the pair touches (below 1: they overlap).
+    pub f: f64,
+    /// The `λ` of the maximum.
+    pub lambda: f64,
+    /// `n = C(λ)⁻¹ r`: the normal of both surfaces at the contact point, from A to B.
+    pub n: Vector3<f64>,
+    /// Newton steps taken.
+    pub steps: u32,
+}
+
+impl Contact {
+    /// The contact point relative to A's centre, `(1 − λ) M_A n` (at the scale where the
+    /// pair touches, shrunk or grown about the centres by `√f`).
+    pub fn arm_a(&self, ma: &Matrix3<f64>) -> Vector3<f64> {
+        ma * self.n * (1.0 - self.lambda)
+    }
+
+    /// The contact point relative to B's centre, `−λ M_B n`.
+    pub fn arm_b(&self, mb: &Matrix3<f64>) -> Vector3<f64> {
+        -(mb * self.n * self.lambda)
+    }
+}
+
+/// `C⁻¹ r` for a symmetric positive definite `C` by its adjugate, with `rᵀ C⁻¹ r`.
+#[inline(always)]
+fn solve(c: &Matrix3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
+    let (a, b, cc) = (c[(0, 0)], c[(0, 1)], c[(0, 2)]);
+    let (d, e, f) = (c[(1, 1)], c[(1, 2)], c[(2, 2)]);
+    let c00 = d * f - e * e;
+    let c01 = cc * e - b * f;
+    let c02 = b * e - cc * d;
+    let c11 = a * f - cc * cc;
+    let c12 = b * cc - a * e;
+    let c22 = a * d - b * b;
+    let det = a * c00 + b * c01 + cc * c02;
+    let inv = 1.0 / det;
+    Vector3::new(
+        (c00 * r.x + c01 * r.y + c02 * r.z) * inv,
+        (c01 * r.x + c11 * r.y + c12 * r.z) * inv,
+        (c02 * r.x + c12 * r.y + c22 * r.z) * inv,
+    )
+}
+
+/// The maximum over `λ ∈ [0, 1]` of Perram and Wertheim's `F(λ)` for centres `r` apart
+/// and shape matrices `ma`, `mb` (symmetric positive definite).
+///
+/// `g(λ) = F'(λ) = (1 − 2λ) rᵀx − λ(1 − λ) xᵀ D x` (`x = C⁻¹ r`, `D = M_B − M_A`)
+/// decreases from `g(0) = rᵀ M_A⁻¹ r > 0` to `g(1) = −rᵀ M_B⁻¹ r < 0`. Newton steps on
+/// `g` start where two spheres of the ellipsoids' extents along `r` would touch; a step
+/// that leaves the current bracket (or a non-finite one) is replaced by bisection, and the
+/// bracket shrinks at each step by the sign of `g`. It stops when the step or the bracket
+/// is below 10⁻¹³, or after [`MAX_STEPS`]. The error in `λ` enters `max F` only to second
+/// order. Coincident centres (`r = 0`) give `F = 0` at once.
+pub fn contact(r: Vector3<f64>, ma: &Matrix3<f64>, mb: &Matrix3<f64>) -> Contact {
+    let r2 = r.norm_squared();
+    let scale2 = ma.trace() + mb.trace();
+    if !(r2 > 1e-300 * scale2) {
+        return Contact {
+            f: 0.0,
+            lambda: 0.5,
+            n: Vector3::zeros(),
+            steps: 0,
+        };
+    }
+    let d = mb - ma;
+    // extents along r: a sphere-pair guess, λ = e_A / (e_A + e_B)
+    let ea = (r.dot(&(ma * r)) / r2).sqrt();
+    let eb = (r.dot(&(mb * r)) / r2).sqrt();
+    let mut lam = ea / (ea + eb);
+    if !(lam > 0.0 && lam < 1.0) {
+        lam = 0.5;
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let mut steps = 0;
+    let mut x;
+    loop {
+        let c = ma + d * lam;
+        x = solve(&c, &r);
+        let rx = r.dot(&x);
+        let dx = d * x;
+        let xdx = x.dot(&dx);
+        let g = (1.0 - 2.0 * lam) * rx - lam * (1.0 - lam) * xdx;
+        if g > 0.0 {
+            lo = lam;
+        } else {
+            hi = lam;
+        }
+        if steps >= MAX_STEPS || hi - lo <= 1e-13 || g == 0.0 {
+            break;
+        }
+        steps += 1;
+        let y = solve(&c, &dx);
+        let g1 = -2.0 * rx - 2.0 * (1.0 - 2.0 * lam) * xdx + 2.0 * lam * (1.0 - lam) * dx.dot(&y);
+        let mut next = lam - g / g1;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        let step = (next - lam).abs();
+        lam = next;
+        if step <= 1e-13 {
+            let c = ma + d * lam;
+            x = solve(&c, &r);
+            break;
+        }
+    }
+    let f = lam * (1.0 - lam) * r.dot(&x);
+    Contact {
+        f: if f.is_finite() { f.max(0.0) } else { f },
+        lambda: lam,
+        n: x,
+        steps,
+    }
+}
+
+/// Volume, surface area and integrated mean curvature `M = 2π w̄` (`w̄` the mean width)
+/// of an ellipsoid, for the Minkowski formula of the excluded volume. `S` by Cauchy's
+/// formula (`S = (1/π) ∮ A_⊥(u) dΩ`, with the projected area `A_⊥(u) = π abc |diag(1/s) u|`)
+/// and `w̄ = (1/2π) ∮ h(u) dΩ` with the support function `h(u) = |diag(s) u|`, both by a
+/// Gauss–Legendre rule in `cos θ` (32 nodes, mapped to each half) and 64 equal steps in
+/// `φ` (the integrands are smooth: the error is far below what the excluded volume is
+/// used for).
+pub fn minkowski(s: [f64; 3]) -> (f64, f64, f64) {
+    let (nodes, weights) = gauss_legendre_16();
+    let nphi = 64;
+    let (mut area, mut width) = (0.0, 0.0);
+    for half in [-1.0, 1.0] {
+        for (x, w) in nodes.iter().zip(weights.iter()) {
+            // map [-1, 1] to [0, 1] or [-1, 0]
+            let ct = half * 0.5 * (1.0 + x);
+            let wt = 0.5 * w;
+            let st = (1.0 - ct * ct).max(0.0).sqrt();
+            for k in 0..nphi {
+                let phi = 2.0 * PI * (k as f64 + 0.5) / nphi as f64;
+                let u = [st * phi.cos(), st * phi.sin(), ct];
+                let inv = (0..3).map(|i| (u[i] / s[i]).powi(2)).sum::<f64>().sqrt();
+                let sup = (0..3).map(|i| (u[i] * s[i]).powi(2)).sum::<f64>().sqrt();
+                let dw = wt * 2.0 * PI / nphi as f64;
+                area += dw * s[0] * s[1] * s[2] * inv;
+                width += dw * sup;
+            }
+        }
+    }
+    (volume(s), area, width)
+}
+
+/// The 16-point Gauss–Legendre rule on `[-1, 1]` (nodes and weights).
+fn gauss_legendre_16() -> ([f64; 16], [f64; 16]) {
+    const X: [f64; 8] = [
+        0.095_012_509_837_637_44,
+        0.281_603_550_779_258_9,
+        0.458_016_777_657_227_4,
+        0.617_876_244_402_643_8,
+        0.755_404_408_355_003,
+        0.865_631_202_387_831_8,
+        0.944_575_023_073_232_6,
+        0.989_400_934_991_649_9,
+    ];
+    const W: [f64; 8] = [
+        0.189_450_610_455_068_5,
+        0.182_603_415_044_923_6,
+        0.169_156_519_395_002_5,
+        0.149_595_988_816_576_7,
+        0.124_628_971_255_533_9,
+        0.095_158_511_682_492_78,
+        0.062_253_523_938_647_89,
+        0.027_152_459_411_754_1,
+    ];
+    let mut x = [0.0; 16];
+    let mut w = [0.0; 16];
+    for i in 0..8 {
+        x[i] = -X[7 - i];
+        w[i] = W[7 - i];
+        x[8 + i] = X[i];
+        w[8 + i] = W[i];
+    }
+    (x, w)
+}
