@@ -3,7 +3,9 @@
 //!
 //! **Contact rule.** Particles `i` and `j` are in contact when `dist / σ ≤ 1 + δ`, with
 //! `dist` the distance of their centres (spheres) or shafts (spherocylinders; the kernel's
-//! [`shaft_shaft`]) under the minimum image, and `σ = (d_i + d_j)/2`.
+//! [`shaft_shaft`]) under the minimum image, and `σ = (d_i + d_j)/2`. For ellipsoids the
+//! ratio is the contact scale `√max F` (Perram–Wertheim): the factor by which both must
+//! be scaled about their centres to touch.
 //!
 //! **Where the pairs come from.** [`near_pairs`] builds the kernel's overlap-check
 //! neighbour structure ([`PairList`], the cell list of points sampled along the shafts)
@@ -27,6 +29,7 @@
 use fbpack_kernel::cells::{Geometry, PairList};
 use fbpack_kernel::distance::shaft_shaft;
 use fbpack_kernel::periodic::minimum_image;
+use fbpack_kernel::shape::ellipsoid::contact;
 use fbpack_kernel::Packing;
 
 use crate::geom::Geom;
@@ -57,9 +60,20 @@ pub struct NearPair {
     pub kind: ContactKind,
 }
 
-/// `dist/σ` and the contact type of particles `i` and `j`.
+/// `dist/σ` and the contact type of particles `i` and `j` (ellipsoids: the contact
+/// scale `√max F` of Perram and Wertheim, the factor by which both must be scaled to
+/// touch, and the kind `CapCap`, as for spheres).
 fn evaluate(g: &Geom, i: usize, j: usize) -> NearPair {
     let r = minimum_image(g.pos[j] - g.pos[i], g.l);
+    if !g.shape.is_empty() {
+        let c = contact(r, &g.shape[i], &g.shape[j]);
+        return NearPair {
+            i: i as u32,
+            j: j as u32,
+            ratio: c.f.sqrt(),
+            kind: ContactKind::CapCap,
+        };
+    }
     let (a, b) = (0.5 * g.len[i], 0.5 * g.len[j]);
     let c = shaft_shaft(r, g.axis[i], a, g.axis[j], b);
     let sigma = 0.5 * (g.diam[i] + g.diam[j]);
@@ -190,12 +204,15 @@ pub struct ContactStats {
     pub kinds: Option<KindCounts>,
 }
 
-/// Degrees of freedom of a particle: 3 for a sphere, 5 for a spherocylinder.
-pub(crate) fn dof(len: f64) -> usize {
-    if len > 0.0 {
-        5
-    } else {
-        3
+/// Degrees of freedom of a particle: 3 for a sphere, 5 for a spherocylinder or a
+/// spheroid (an ellipsoid with two equal semi-axes), 6 for a triaxial ellipsoid.
+pub(crate) fn dof(q: &fbpack_kernel::Particle) -> usize {
+    match q.semi_axes {
+        Some([a, _, c]) if a == c => 3,
+        Some([a, b, c]) if a == b || b == c => 5,
+        Some(_) => 6,
+        None if q.length > 0.0 => 5,
+        None => 3,
     }
 }
 

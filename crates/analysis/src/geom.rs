@@ -1,8 +1,9 @@
 //! The packing as plain arrays, and a visitor of centre pairs within a cutoff.
 
 use fbpack_kernel::periodic::{minimum_image_inside, wrap_vec};
+use fbpack_kernel::shape::ellipsoid::shape_matrix;
 use fbpack_kernel::Packing;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// A packing's particles as arrays: centres folded into `[0, L)³`, unit axes, sizes.
 pub(crate) struct Geom {
@@ -18,6 +19,9 @@ pub(crate) struct Geom {
     pub len: Vec<f64>,
     /// Whether any particle has a shaft.
     pub rods: bool,
+    /// Ellipsoid packings: every particle's shape matrix (a sphere's `(d/2)² I`); empty
+    /// otherwise.
+    pub shape: Vec<Matrix3<f64>>,
 }
 
 impl Geom {
@@ -32,6 +36,18 @@ impl Geom {
         let diam: Vec<f64> = p.particles.iter().map(|q| q.diameter).collect();
         let len: Vec<f64> = p.particles.iter().map(|q| q.length).collect();
         let rods = len.iter().any(|&x| x > 0.0);
+        let ellipsoids = p.particles.iter().any(|q| q.semi_axes.is_some());
+        let shape = if ellipsoids {
+            p.particles
+                .iter()
+                .map(|q| match (q.semi_axes, q.orientation) {
+                    (Some(s), Some(o)) => shape_matrix(o, s),
+                    _ => Matrix3::identity() * (0.25 * q.diameter * q.diameter),
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Geom {
             l,
             pos,
@@ -39,6 +55,7 @@ impl Geom {
             diam,
             len,
             rods,
+            shape,
         }
     }
 

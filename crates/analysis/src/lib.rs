@@ -180,10 +180,7 @@ fn sorted_gaps(gaps: &[f64]) -> Vec<f64> {
 }
 
 fn dofs(p: &Packing) -> Vec<usize> {
-    p.particles
-        .iter()
-        .map(|q| contacts::dof(q.length))
-        .collect()
+    p.particles.iter().map(contacts::dof).collect()
 }
 
 /// The full analysis of a packing.
@@ -228,7 +225,10 @@ pub fn phi_of(p: &Packing) -> f64 {
     let l3 = p.box_len * p.box_len * p.box_len;
     p.particles
         .iter()
-        .map(|q| rce::particle_volume(q.diameter, q.length))
+        .map(|q| match q.semi_axes {
+            Some(s) => fbpack_kernel::shape::ellipsoid::volume(s),
+            None => rce::particle_volume(q.diameter, q.length),
+        })
         .sum::<f64>()
         / l3
 }

@@ -48,12 +48,96 @@ impl FromArgMatches for ParamFlags {
                 self.0.set(p, *v);
             }
         }
-        Ok(())
+        let shape = m.get_one::<String>(SHAPE).map(String::as_str);
+        let semi = m.get_one::<[f64; 3]>(SEMI_AXES).copied();
+        shape_flags(&mut self.0, shape, semi).map_err(|e| {
+            clap::Error::raw(clap::error::ErrorKind::ArgumentConflict, format!("{e}\n"))
+        })
+    }
+}
+
+/// The flag `--shape`.
+const SHAPE: &str = "shape";
+/// The flag `--semi-axes`.
+const SEMI_AXES: &str = "semi-axes";
+
+/// `--semi-axes a,b,c` sets `alpha` and `beta` (and conflicts with them); `--shape
+/// ellipsoid` needs one of them, and `--shape sphere` or `spherocylinder` refuses them.
+fn shape_flags(
+    s: &mut Settings,
+    shape: Option<&str>,
+    semi: Option<[f64; 3]>,
+) -> Result<(), String> {
+    let ellipsoid_given = s.given(Param::Alpha).is_some() || s.given(Param::Beta).is_some();
+    if let Some(t) = semi {
+        if ellipsoid_given {
+            return Err("--semi-axes sets alpha and beta: give it or --alpha/--beta".into());
+        }
+        let (alpha, beta) = fbpack_kernel::param::alpha_beta(t).map_err(|e| e.to_string())?;
+        s.set(Param::Alpha, Value::Float(alpha));
+        s.set(Param::Beta, Value::Float(beta));
+    }
+    let ellipsoid = s.given(Param::Alpha).is_some();
+    match shape {
+        Some("ellipsoid") if !ellipsoid => {
+            Err("--shape ellipsoid needs --semi-axes a,b,c (or --alpha and --beta)".into())
+        }
+        Some(k @ ("sphere" | "spherocylinder")) if ellipsoid || semi.is_some() => Err(format!(
+            "--shape {k} does not take --semi-axes, --alpha or --beta (they make ellipsoids)"
+        )),
+        Some("sphere")
+            if s.given(Param::Gamma1)
+                .and_then(Value::number)
+                .unwrap_or(0.0)
+                != 0.0 =>
+        {
+            Err("--shape sphere needs gamma 0 (leave --gamma out)".into())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Parses `a,b,c`: three positive ratios.
+fn parse_triple(text: &str) -> Result<[f64; 3], String> {
+    let nums: Vec<f64> = text
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("semi-axes must be three numbers a,b,c, not {text:?}"))?;
+    match nums[..] {
+        [a, b, c] if nums.iter().all(|x| x.is_finite() && *x > 0.0) => Ok([a, b, c]),
+        _ => Err(format!(
+            "semi-axes must be three finite numbers > 0, a,b,c, not {text:?}"
+        )),
     }
 }
 
 impl Args for ParamFlags {
     fn augment_args(cmd: Command) -> Command {
+        let cmd = cmd
+            .arg(
+                Arg::new(SHAPE)
+                    .long(SHAPE)
+                    .value_name("SHAPE")
+                    .value_parser(["sphere", "spherocylinder", "ellipsoid"])
+                    .help(
+                        "Particle shape: sphere or spherocylinder (set by --gamma: 0 is a \
+                         sphere), or ellipsoid (needs --semi-axes, or --alpha and --beta) \
+                         [default: spherocylinder, a sphere at gamma 0]",
+                    ),
+            )
+            .arg(
+                Arg::new(SEMI_AXES)
+                    .long(SEMI_AXES)
+                    .value_name("A,B,C")
+                    .value_parser(ValueParser::new(parse_triple))
+                    .help(
+                        "Ellipsoids: the ratios of the semi-axes, e.g. 1,1.3,1.69 (any order \
+                         and scale; the contraction sets the size). Sets alpha and beta of \
+                         1 : alpha^beta : alpha. Example: --shape ellipsoid --semi-axes \
+                         1,1.3,1.69",
+                    ),
+            );
         Param::SETTABLE.into_iter().fold(cmd, |cmd, p| {
             let spec = p.spec();
             let flag = spec.flag.expect("a settable parameter has a flag");
@@ -113,5 +197,34 @@ mod tests {
         let e = parse_args(&["--eps", "x"]).unwrap_err().to_string();
         assert!(e.contains("eps must be a number"), "{e}");
         assert!(parse_args(&["--seed", "auto"]).is_err());
+    }
+
+    #[test]
+    fn shape_and_semi_axes_set_alpha_and_beta() {
+        let s = parse_args(&["--shape", "ellipsoid", "--semi-axes", "1,1.3,1.69"]).unwrap();
+        let Some(Value::Float(a)) = s.given(Param::Alpha) else {
+            panic!("{s:?}")
+        };
+        let Some(Value::Float(b)) = s.given(Param::Beta) else {
+            panic!("{s:?}")
+        };
+        assert!(
+            (a - 1.69).abs() < 1e-15 && (b - 0.5).abs() < 1e-12,
+            "{a} {b}"
+        );
+        for (args, want) in [
+            (&["--shape", "ellipsoid"][..], "needs --semi-axes"),
+            (&["--semi-axes", "1,2"][..], "three numbers"),
+            (&["--semi-axes", "1,0,2"][..], "> 0"),
+            (
+                &["--semi-axes", "1,1,2", "--alpha", "2"][..],
+                "give it or --alpha",
+            ),
+            (&["--shape", "sphere", "--alpha", "2"][..], "does not take"),
+            (&["--shape", "cube"][..], "cube"),
+        ] {
+            let e = parse_args(args).unwrap_err().to_string();
+            assert!(e.contains(want), "{args:?}: {e}");
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! `fbpack render`: a packing as a POV-Ray scene (and a PNG where `povray` is installed).
 //!
-//! Spherocylinders are a cylinder and two end spheres in a union, spheres are spheres.
+//! Spherocylinders are a cylinder and two end spheres in a union, spheres are spheres,
+//! ellipsoids are spheres scaled by their semi-axes and turned by their orientation.
 //! A particle that crosses a face of the periodic box is drawn together with its images
 //! on the other side, intersected with the box (`cutaway_textures`, so the cut faces keep
 //! the particles' colours): the picture is one periodic cell. Each such particle gets its
@@ -115,7 +116,10 @@ pub fn render_pov(doc: &PackingDoc, opts: &RenderOpts) -> String {
     let l = doc.box_len;
     let species: std::collections::BTreeSet<usize> =
         doc.particles.iter().map(|p| p.species).collect();
-    let any_rod = doc.particles.iter().any(|p| p.length > 0.0);
+    let any_rod = doc
+        .particles
+        .iter()
+        .any(|p| p.length > 0.0 || p.semi_axes.is_some());
     let color = match opts.color {
         ColorBy::Auto if species.len() > 1 => ColorBy::Species,
         ColorBy::Auto if any_rod => ColorBy::Orientation,
@@ -184,7 +188,7 @@ pub fn render_pov(doc: &PackingDoc, opts: &RenderOpts) -> String {
     for p in &doc.particles {
         let r = 0.5 * p.diameter;
         let rgb = match color {
-            ColorBy::Orientation if p.length > 0.0 => {
+            ColorBy::Orientation if p.length > 0.0 || p.semi_axes.is_some() => {
                 let n = norm(p.axis);
                 [
                     0.15 + 0.85 * (p.axis[0] / n).abs(),
@@ -203,6 +207,19 @@ pub fn render_pov(doc: &PackingDoc, opts: &RenderOpts) -> String {
             0.0
         };
         let u = p.axis.map(|a| a * half);
+        // an ellipsoid: a unit sphere scaled by its semi-axes, turned into the box frame
+        // (POV-Ray's matrix maps row vectors: its rows are the body axes)
+        let ellipsoid = match (p.semi_axes, p.orientation) {
+            (Some([a, b, c]), Some(o)) => {
+                let m = fbpack_kernel::shape::ellipsoid::rotation(o);
+                Some(format!(
+                    "scale <{a:.6}, {b:.6}, {c:.6}> matrix <{:.9}, {:.9}, {:.9}, {:.9}, {:.9}, {:.9}, {:.9}, {:.9}, {:.9}, 0, 0, 0>",
+                    m[(0, 0)], m[(1, 0)], m[(2, 0)], m[(0, 1)], m[(1, 1)], m[(2, 1)],
+                    m[(0, 2)], m[(1, 2)], m[(2, 2)]
+                ))
+            }
+            _ => None,
+        };
         let shifts = image_shifts(center, r + 0.5 * p.length, l);
         let crossing = shifts.len() > 1;
         let indent = if crossing { "    " } else { "" };
@@ -215,7 +232,13 @@ pub fn render_pov(doc: &PackingDoc, opts: &RenderOpts) -> String {
                 center[1] + sh[1] as f64 * l,
                 center[2] + sh[2] as f64 * l,
             ];
-            if p.length > 0.0 {
+            if let Some(t) = &ellipsoid {
+                let _ = writeln!(
+                    s,
+                    "{indent}sphere {{ <0, 0, 0>, 1 {t} translate {} texture {{ pigment {{ color rgb {rgb} }} finish {{ Fin }} }} }}",
+                    vec3(q)
+                );
+            } else if p.length > 0.0 {
                 let a = [q[0] - u[0], q[1] - u[1], q[2] - u[2]];
                 let b = [q[0] + u[0], q[1] + u[1], q[2] + u[2]];
                 let _ = writeln!(s, "{indent}SC({}, {}, {:.6}, {rgb})", vec3(a), vec3(b), r);
@@ -396,6 +419,8 @@ mod tests {
             diameter: 1.0,
             length,
             species,
+            semi_axes: None,
+            orientation: None,
         }
     }
 
@@ -431,6 +456,8 @@ mod tests {
                     diameter: 1.0,
                     length: 0.0,
                     species: 1,
+                    semi_axes: None,
+                    orientation: None,
                 },
             ],
         };

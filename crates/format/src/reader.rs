@@ -121,6 +121,29 @@ fn check_particle(i: usize, p: &ParticleDoc, box_len: f64) -> Result<(), DocErro
             p.axis
         )));
     }
+    if let Some(s) = p.semi_axes {
+        if s.iter().any(|&x| !(x > 0.0)) || !(s[0] <= s[1] && s[1] <= s[2]) {
+            return Err(fail(format!(
+                "{} = {s:?} is not three positive semi-axes a <= b <= c",
+                field("semi_axes")
+            )));
+        }
+        if p.orientation.is_none() {
+            return Err(fail(format!(
+                "{} is missing for an ellipsoid (it has semi_axes)",
+                field("orientation")
+            )));
+        }
+    }
+    if let Some(q) = p.orientation {
+        let n2: f64 = q.iter().map(|x| x * x).sum();
+        if (n2 - 1.0).abs() > 1e-9 {
+            return Err(fail(format!(
+                "{} = {q:?} is not a unit quaternion (|q|² = {n2})",
+                field("orientation")
+            )));
+        }
+    }
     Ok(())
 }
 
@@ -239,5 +262,30 @@ fn particle(i: usize, p: &Value) -> Result<ParticleDoc, DocError> {
             None | Some(Value::Null) => 0,
             Some(v) => whole(v, &field("species"))? as usize,
         },
+        semi_axes: match o.get("semi_axes") {
+            None | Some(Value::Null) => None,
+            v => Some(vec3(v, &field("semi_axes"))?),
+        },
+        orientation: match o.get("orientation") {
+            None | Some(Value::Null) => None,
+            v => Some(vec4(v, &field("orientation"))?),
+        },
     })
+}
+
+fn vec4(v: Option<&Value>, what: &str) -> Result<[f64; 4], DocError> {
+    let arr = match v {
+        Some(Value::Array(a)) if a.len() == 4 => a,
+        other => {
+            return Err(fail(format!(
+                "{what} = {} is not an array of four numbers (a unit quaternion w, x, y, z)",
+                other.map(|v| v.to_string()).unwrap_or_default()
+            )))
+        }
+    };
+    let mut out = [0.0; 4];
+    for (k, x) in arr.iter().enumerate() {
+        out[k] = number(Some(x), &format!("{what}[{k}]"))?;
+    }
+    Ok(out)
 }

@@ -6,8 +6,10 @@ use crate::doc::PackingDoc;
 
 impl PackingDoc {
     /// Extended XYZ: per particle species, position, axis, diameter, length, and an OVITO
-    /// orientation quaternion that turns the z axis onto the particle axis; the comment
-    /// line holds the periodic box and φ (left out where the document has none).
+    /// orientation quaternion that turns the z axis onto the particle axis (an
+    /// ellipsoid's: its own orientation), and for ellipsoid packings OVITO's aspherical
+    /// shape (the semi-axes); the comment line holds the periodic box and φ (left out
+    /// where the document has none).
     pub fn to_xyz(&self) -> String {
         let l = self.box_len;
         let mut s = String::new();
@@ -17,6 +19,11 @@ impl PackingDoc {
             "Lattice=\"{l} 0 0 0 {l} 0 0 0 {l}\" Origin=\"0 0 0\" pbc=\"T T T\" \
              Properties=species:S:1:pos:R:3:axis:R:3:diameter:R:1:length:R:1:orientation:R:4"
         );
+        let ellipsoids = self.particles.iter().any(|q| q.semi_axes.is_some());
+        if ellipsoids {
+            // OVITO's Aspherical Shape: the semi-axes (a sphere among ellipsoids: d/2 each)
+            s.push_str(":aspherical_shape:R:3");
+        }
         match self.phi {
             Some(phi) => {
                 let _ = writeln!(s, " phi={phi}");
@@ -25,13 +32,23 @@ impl PackingDoc {
         }
         for q in &self.particles {
             let [x, y, z] = q.axis;
-            let [qx, qy, qz, qw] = quaternion_from_z(q.axis);
+            // OVITO's Orientation is (x, y, z, w); an ellipsoid's is its own quaternion
+            let [qx, qy, qz, qw] = match q.orientation {
+                Some([w, x, y, z]) => [x, y, z, w],
+                None => quaternion_from_z(q.axis),
+            };
             let [cx, cy, cz] = q.center;
-            let _ = writeln!(
+            let _ = write!(
                 s,
                 "S{} {cx} {cy} {cz} {x} {y} {z} {} {} {qx} {qy} {qz} {qw}",
                 q.species, q.diameter, q.length
             );
+            if ellipsoids {
+                let h = 0.5 * q.diameter;
+                let [a, b, c] = q.semi_axes.unwrap_or([h, h, h]);
+                let _ = write!(s, " {a} {b} {c}");
+            }
+            s.push('\n');
         }
         s
     }

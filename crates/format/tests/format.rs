@@ -207,6 +207,8 @@ fn documents_built_in_code_are_checked_too() {
             diameter: 1.0,
             length: 0.4,
             species: 0,
+            semi_axes: None,
+            orientation: None,
         }],
         phi: Some(0.5),
     };

@@ -87,6 +87,7 @@ fn effects(c: &mut Criterion) {
     g.throughput(Throughput::Elements((10 * n) as u64));
     let spheres = mid_run(0.0, n);
     let sphere = LoopKind {
+        ellipsoids: false,
         rods: false,
         polydisperse: false,
         rotation: false,
@@ -97,6 +98,7 @@ fn effects(c: &mut Criterion) {
         (
             "spheres/rod_loop",
             Some(LoopKind {
+                ellipsoids: false,
                 rods: true,
                 ..sphere
             }),
@@ -104,6 +106,7 @@ fn effects(c: &mut Criterion) {
         (
             "spheres/rod_rotation_loop",
             Some(LoopKind {
+                ellipsoids: false,
                 rods: true,
                 rotation: true,
                 ..sphere

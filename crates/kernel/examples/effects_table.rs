@@ -6,6 +6,7 @@
 use fbpack_kernel::{LoopKind, Packer, Params, Species};
 
 const SPHERE: LoopKind = LoopKind {
+    ellipsoids: false,
     rods: false,
     polydisperse: false,
     rotation: false,
@@ -79,10 +80,12 @@ fn main() {
     let mixture = mid_run(&Params::bidisperse_equal_volume(n, 0.0, 0.4, 0.5));
 
     let rods_loop = LoopKind {
+        ellipsoids: false,
         rods: true,
         ..SPHERE
     };
     let rot_loop = LoopKind {
+        ellipsoids: false,
         rods: true,
         rotation: true,
         ..SPHERE

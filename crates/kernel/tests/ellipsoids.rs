@@ -7,7 +7,7 @@ use fbpack_kernel::rng::PortableRng;
 use fbpack_kernel::shape::ellipsoid::{contact, shape_matrix, volume, MAX_STEPS};
 use fbpack_kernel::shape::oracle::touch_scale;
 use fbpack_kernel::Packer;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 fn quat(rng: &mut PortableRng) -> [f64; 4] {
     rng.unit_quaternion()

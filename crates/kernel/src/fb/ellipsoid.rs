@@ -14,7 +14,7 @@ use super::pair::{PairOut, PairView};
 use super::root::Candidate;
 use crate::periodic::minimum_image_inside;
 use crate::rng::pair_direction;
-use crate::shape::ellipsoid::contact;
+use crate::shape::ellipsoid::contact_below;
 
 impl PairView<'_> {
     /// The ellipsoid pair `(a, b)` (canonical): push, turns and contact scale, `None`
@@ -39,11 +39,8 @@ impl PairView<'_> {
         }
         let (ma, mb) = (&self.shape_m[a], &self.shape_m[b]);
         let inv = 1.0 / rho;
-        let c = contact(r * inv, ma, mb);
+        let c = contact_below(r * inv, ma, mb, 1.0)?;
         let f = c.f;
-        if f >= 1.0 {
-            return None;
-        }
         let scale = rho * f.sqrt();
         let overlap = 1.0 - f;
         let n2 = c.n.norm_squared();

@@ -137,25 +137,41 @@ fn solve(c: &Matrix3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
 /// The maximum over `λ ∈ [0, 1]` of Perram and Wertheim's `F(λ)` for centres `r` apart
 /// and shape matrices `ma`, `mb` (symmetric positive definite).
 ///
-/// `g(λ) = F'(λ) = (1 − 2λ) rᵀx − λ(1 − λ) xᵀ D x` (`x = C⁻¹ r`, `D = M_B − M_A`)
-/// decreases from `g(0) = rᵀ M_A⁻¹ r > 0` to `g(1) = −rᵀ M_B⁻¹ r < 0`. Newton steps on
-/// `g` start where two spheres of the ellipsoids' extents along `r` would touch; a step
-/// that leaves the current bracket (or a non-finite one) is replaced by bisection, and the
-/// bracket shrinks at each step by the sign of `g`. It stops when the step or the bracket
-/// is below 10⁻¹³, or after [`MAX_STEPS`]. The error in `λ` enters `max F` only to second
-/// order. Coincident centres (`r = 0`) give `F = 0` at once.
+/// `F(λ) = λ(1 − λ) q(λ) / p(λ)`, with `q = rᵀ adj(C) r` quadratic and `p = det C`
+/// cubic in `λ` (`C = M_A + λ D`, `D = M_B − M_A`), so `F'` has the sign of the
+/// polynomial `N(λ) = (1 − 2λ) q p + λ(1 − λ)(q' p − q p')`, which goes from `N(0) > 0`
+/// to `N(1) < 0` with one sign change (F is concave). Newton steps on `N` start where
+/// two spheres of the ellipsoids' extents along `r` would touch; a step that leaves the
+/// current bracket (or a non-finite one) is replaced by bisection, and the bracket
+/// shrinks at each step by the sign of `N`. It stops after a Newton step below 10⁻⁸ (relative; the error after it is of its square)
+/// or the bracket below 10⁻¹³, or after [`MAX_STEPS`]. `F` and `n` are then computed
+/// from `C(λ)` itself; the error in `λ` enters `max F` only to second order, and `F` at
+/// any `λ` is a lower bound of `max F`. Coincident centres (`r = 0`) give `F = 0` at once.
 pub fn contact(r: Vector3<f64>, ma: &Matrix3<f64>, mb: &Matrix3<f64>) -> Contact {
+    contact_below(r, ma, mb, f64::INFINITY).unwrap_or_else(|| unreachable!("no cut-off"))
+}
+
+/// [`contact`] for the loop: `None` as soon as `F` at some `λ` reaches `cut` (then
+/// `max F ≥ cut`: for `cut = 1`, the pair does not overlap). `F` at any `λ` is a lower
+/// bound of `max F`, so the first evaluation, at the spheres' guess, usually settles a
+/// pair that does not overlap at the price of one 3 × 3 solve.
+#[inline]
+pub fn contact_below(
+    r: Vector3<f64>,
+    ma: &Matrix3<f64>,
+    mb: &Matrix3<f64>,
+    cut: f64,
+) -> Option<Contact> {
     let r2 = r.norm_squared();
     let scale2 = ma.trace() + mb.trace();
     if !(r2 > 1e-300 * scale2) {
-        return Contact {
+        return Some(Contact {
             f: 0.0,
             lambda: 0.5,
             n: Vector3::zeros(),
             steps: 0,
-        };
+        });
     }
-    let d = mb - ma;
     // extents along r: a sphere-pair guess, λ = e_A / (e_A + e_B)
     let ea = (r.dot(&(ma * r)) / r2).sqrt();
     let eb = (r.dot(&(mb * r)) / r2).sqrt();
@@ -163,46 +179,99 @@ pub fn contact(r: Vector3<f64>, ma: &Matrix3<f64>, mb: &Matrix3<f64>) -> Contact
     if !(lam > 0.0 && lam < 1.0) {
         lam = 0.5;
     }
+    let d = mb - ma;
+    // F at the guess: one solve settles most pairs that do not overlap
+    let x0 = solve(&(ma + d * lam), &r);
+    if lam * (1.0 - lam) * r.dot(&x0) >= cut {
+        return None;
+    }
+    // F(λ) = λ(1−λ) q(λ) / p(λ) with q = rᵀ adj(C) r (quadratic) and p = det C (cubic):
+    // adj(A + λD) = adj A + λ (adj B − adj A − adj D) + λ² adj D, and
+    // det(A + λD) = p0 + p1 λ + p2 λ² + p3 λ³ with p0 = det A, p3 = det D and p1, p2
+    // from det B = Σ p_k and det(A − D) = p0 − p1 + p2 − p3.
+    let (adj_a, det_a) = adjugate(ma);
+    let (adj_b, det_b) = adjugate(mb);
+    let (adj_d, det_d) = adjugate(&d);
+    let (_, det_amd) = adjugate(&(ma - d));
+    let form = |m: &[f64; 6]| {
+        m[0] * r.x * r.x
+            + m[3] * r.y * r.y
+            + m[5] * r.z * r.z
+            + 2.0 * (m[1] * r.x * r.y + m[2] * r.x * r.z + m[4] * r.y * r.z)
+    };
+    let (q0, q2) = (form(&adj_a), form(&adj_d));
+    let q1 = form(&adj_b) - q0 - q2;
+    let (p0, p3) = (det_a, det_d);
+    let sum = det_b - p0 - p3; // p1 + p2
+    let alt = det_amd - p0 + p3; // p2 − p1
+    let (p1, p2) = (0.5 * (sum - alt), 0.5 * (sum + alt));
+    // N(λ) = (1 − 2λ) q p + λ(1 − λ)(q' p − q p') has the sign of F'(λ): N(0) > 0 > N(1)
+    let n_of = |l: f64| {
+        let q = q0 + l * (q1 + l * q2);
+        let dq = q1 + 2.0 * l * q2;
+        let ddq = 2.0 * q2;
+        let p = p0 + l * (p1 + l * (p2 + l * p3));
+        let dp = p1 + l * (2.0 * p2 + 3.0 * l * p3);
+        let ddp = 2.0 * p2 + 6.0 * l * p3;
+        let w = l * (1.0 - l);
+        let n = (1.0 - 2.0 * l) * q * p + w * (dq * p - q * dp);
+        let dn = -2.0 * q * p + 2.0 * (1.0 - 2.0 * l) * dq * p + w * (ddq * p - q * ddp);
+        (n, dn)
+    };
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
     let mut steps = 0;
-    let mut x;
     loop {
-        let c = ma + d * lam;
-        x = solve(&c, &r);
-        let rx = r.dot(&x);
-        let dx = d * x;
-        let xdx = x.dot(&dx);
-        let g = (1.0 - 2.0 * lam) * rx - lam * (1.0 - lam) * xdx;
-        if g > 0.0 {
+        let (n, dn) = n_of(lam);
+        if n > 0.0 {
             lo = lam;
         } else {
             hi = lam;
         }
-        if steps >= MAX_STEPS || hi - lo <= 1e-13 || g == 0.0 {
+        if steps >= MAX_STEPS || hi - lo <= 1e-13 || n == 0.0 {
             break;
         }
         steps += 1;
-        let y = solve(&c, &dx);
-        let g1 = -2.0 * rx - 2.0 * (1.0 - 2.0 * lam) * xdx + 2.0 * lam * (1.0 - lam) * dx.dot(&y);
-        let mut next = lam - g / g1;
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        let step = (next - lam).abs();
-        lam = next;
-        if step <= 1e-13 {
-            let c = ma + d * lam;
-            x = solve(&c, &r);
+        let delta = n / dn;
+        let next = lam - delta;
+        // converged: the Newton step is below the tolerance (it may land on the bracket's
+        // end, whose sign was decided by rounding: keep it inside)
+        if delta.abs() <= 1e-8 * lam.max(1e-3) {
+            lam = next.clamp(lo, hi);
             break;
         }
+        lam = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
     }
+    let x = solve(&(ma + d * lam), &r);
     let f = lam * (1.0 - lam) * r.dot(&x);
-    Contact {
+    if f >= cut {
+        return None;
+    }
+    Some(Contact {
         f: if f.is_finite() { f.max(0.0) } else { f },
         lambda: lam,
         n: x,
         steps,
-    }
+    })
+}
+
+/// The adjugate of a symmetric 3 × 3 matrix (upper triangle `[00, 01, 02, 11, 12, 22]`)
+/// and its determinant.
+#[inline(always)]
+fn adjugate(c: &Matrix3<f64>) -> ([f64; 6], f64) {
+    let (a, b, cc) = (c[(0, 0)], c[(0, 1)], c[(0, 2)]);
+    let (d, e, f) = (c[(1, 1)], c[(1, 2)], c[(2, 2)]);
+    let c00 = d * f - e * e;
+    let c01 = cc * e - b * f;
+    let c02 = b * e - cc * d;
+    let c11 = a * f - cc * cc;
+    let c12 = b * cc - a * e;
+    let c22 = a * d - b * b;
+    let det = a * c00 + b * c01 + cc * c02;
+    ([c00, c01, c02, c11, c12, c22], det)
 }
 
 /// Volume, surface area and integrated mean curvature `M = 2π w̄` (`w̄` the mean width)

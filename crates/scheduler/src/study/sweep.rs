@@ -15,6 +15,9 @@
 //! table overrides the top-level scalar of the same name; a scalar under a grid table is
 //! a list of one.
 //!
+//! Ellipsoids: `shape = "ellipsoid"` with `alpha` and `beta` (CGW'15's `1 : α^β : α`,
+//! either may be a grid axis), or `semi_axes = [a, b, c]` for one triple of any ratios.
+//!
 //! [`Study::parse`] is pure (no I/O); [`Study::load`] reads a file; [`Study::expand`]
 //! (in `grid.rs`) turns a study into jobs.
 
@@ -247,6 +250,92 @@ fn grid_table(origin: &str, prefix: &str, t: &toml::Table) -> Result<Grid, Sweep
     })
 }
 
+/// The values of the key `shape`.
+const SHAPES: [&str; 3] = ["sphere", "spherocylinder", "ellipsoid"];
+const SHAPES_TEXT: &str = "\"sphere\", \"spherocylinder\" or \"ellipsoid\"";
+
+/// Three positive numbers (`semi_axes = [a, b, c]`).
+fn triple(origin: &str, key: &str, v: &toml::Value) -> Result<[f64; 3], SweepError> {
+    let bad = || SweepError::WrongType {
+        origin: origin.into(),
+        key: key.into(),
+        value: show(v),
+        expected: "a list of three positive numbers, the semi-axes' ratios".into(),
+    };
+    let toml::Value::Array(items) = v else {
+        return Err(bad());
+    };
+    let nums: Vec<f64> = items
+        .iter()
+        .filter_map(|x| match x {
+            toml::Value::Float(f) => Some(*f),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        })
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .collect();
+    match nums[..] {
+        [a, b, c] if items.len() == 3 => Ok([a, b, c]),
+        _ => Err(bad()),
+    }
+}
+
+/// The shape keys: `semi_axes` sets `alpha` and `beta` (CGW'15's `1 : α^β : α`) and
+/// conflicts with them; `shape = "ellipsoid"` needs `alpha` somewhere (or `semi_axes`),
+/// and the other shapes refuse it.
+fn shape_rules(
+    origin: &str,
+    shape: Option<&str>,
+    semi_axes: Option<[f64; 3]>,
+    fixed: &mut BTreeMap<Param, Value>,
+    grids: &[Grid],
+) -> Result<(), SweepError> {
+    let anywhere = |fixed: &BTreeMap<Param, Value>, p: Param| {
+        fixed.contains_key(&p) || grids.iter().any(|g| g.axes.iter().any(|(q, _)| *q == p))
+    };
+    if let Some(s) = semi_axes {
+        for p in [Param::Alpha, Param::Beta] {
+            if anywhere(fixed, p) {
+                return Err(SweepError::Conflict {
+                    origin: origin.into(),
+                    key: "semi_axes".into(),
+                    other: p.name().into(),
+                    why: "semi_axes sets alpha and beta: give one or the other",
+                });
+            }
+        }
+        let (alpha, beta) =
+            fbpack_kernel::param::alpha_beta(s).map_err(|e| SweepError::OutOfRange {
+                origin: origin.into(),
+                key: "semi_axes".into(),
+                value: format!("{s:?}"),
+                expected: e.to_string(),
+            })?;
+        fixed.insert(Param::Alpha, Value::Float(alpha));
+        fixed.insert(Param::Beta, Value::Float(beta));
+    }
+    match shape {
+        Some("ellipsoid") if !anywhere(fixed, Param::Alpha) => Err(SweepError::Missing {
+            origin: origin.into(),
+            key: "alpha".into(),
+            what: "the ellipsoids' semi-axes (alpha, with beta, or semi_axes = [a, b, c])",
+        }),
+        Some(s @ ("sphere" | "spherocylinder")) if anywhere(fixed, Param::Alpha) => {
+            Err(SweepError::Conflict {
+                origin: origin.into(),
+                key: "alpha".into(),
+                other: "shape".into(),
+                why: if s == "sphere" {
+                    "alpha makes ellipsoids, and shape says spheres"
+                } else {
+                    "alpha makes ellipsoids, and shape says spherocylinders"
+                },
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
 impl Study {
     /// Parses and checks the text of a sweep file. `origin` names it in errors. Pure: no
     /// I/O. Does not resolve grid points: [`Study::expand`] does, and reports the points
@@ -260,6 +349,8 @@ impl Study {
         let mut seeds: Option<Vec<u64>> = None;
         let mut fixed = BTreeMap::new();
         let mut grids = Vec::new();
+        let mut shape: Option<String> = None;
+        let mut semi_axes: Option<[f64; 3]> = None;
         for (k, v) in &table {
             match k.as_str() {
                 "name" => {
@@ -355,12 +446,26 @@ impl Study {
                         })
                     }
                 },
+                "shape" => {
+                    let s = string(origin, k, v)?;
+                    if !SHAPES.contains(&s.as_str()) {
+                        return Err(SweepError::OutOfRange {
+                            origin: origin.into(),
+                            key: k.clone(),
+                            value: show(v),
+                            expected: SHAPES_TEXT.into(),
+                        });
+                    }
+                    shape = Some(s);
+                }
+                "semi_axes" => semi_axes = Some(triple(origin, k, v)?),
                 _ => {
                     let p = Param::from_name(k).ok_or_else(|| unknown(origin, k, ""))?;
                     fixed.insert(p, scalar(origin, k, p, v)?);
                 }
             }
         }
+        shape_rules(origin, shape.as_deref(), semi_axes, &mut fixed, &grids)?;
         let name = name.ok_or_else(|| SweepError::Missing {
             origin: origin.into(),
             key: "name".into(),
