@@ -244,6 +244,14 @@ impl Params {
             }
         }
         let ellipsoids = self.species.iter().any(|s| s.semi_axes.is_some());
+        if self.eps_r > 1.0 && self.species.iter().any(|s| s.gamma > 0.0) {
+            return Err(ParamError::OutOfRange {
+                param: Param::EpsR,
+                species: None,
+                value: self.eps_r,
+                expected: "in [0, 1] in a scene with rods (eq. 11 overshoots above it)",
+            });
+        }
         if let Some((k, s)) = self
             .species
             .iter()

@@ -24,10 +24,12 @@ impl PairView<'_> {
     /// spheres `1 − dist²/σ²`, eq. 4) and each side is pushed by `ε σ* (1 − f) w`
     /// along the unit normal, with `σ* = |r| / √f` the centre distance at which the pair
     /// would touch along `r` (σ for spheres) and `w` the ratio of the other's
-    /// volume-equivalent diameter to its own (1 for equal particles). A turn is the
-    /// rotation vector `ε_r (1 − f) (arm × push direction) / R`, `arm` from the centre
-    /// to the contact point and `R` the particle's bounding radius, so that no turn
-    /// exceeds `ε_r (1 − f)` radians.
+    /// volume-equivalent diameter to its own (1 for equal particles). A pair turns each
+    /// side by the vector `ε_r (1 − f) (arm × n̂) / R`: the torque of its push about its
+    /// centre (`arm` from the centre to the contact point, `n̂` the push direction) per
+    /// unit push, over the bounding radius `R`, so at most `ε_r (1 − f)`, and none when
+    /// the push points through the centre (a sphere). The summed vector `θ` of a particle
+    /// turns it by `atan |θ|` ([`crate::shape::ellipsoid::turn`]).
     #[inline(always)]
     pub fn ellipsoid_pair<const ROT: bool>(&self, a: usize, b: usize) -> Option<PairOut> {
         let rho = self.rho;
@@ -66,10 +68,8 @@ impl PairView<'_> {
         };
         if ROT && f > 1e-24 {
             let m = self.eps_r * overlap;
-            let ta = c.arm_a(ma).cross(&(-dir)) * (m / (0.5 * self.d_ref[a]));
-            let tb = c.arm_b(mb).cross(&dir) * (m / (0.5 * self.d_ref[b]));
-            out.ti = Some(ta);
-            out.tj = Some(tb);
+            out.ti = Some(c.arm_a(ma).cross(&(-dir)) * (m / (0.5 * self.d_ref[a])));
+            out.tj = Some(c.arm_b(mb).cross(&dir) * (m / (0.5 * self.d_ref[b])));
         }
         Some(out)
     }

@@ -158,11 +158,16 @@ parameters! {
         default: Default::Is(Value::Float(0.02)),
         lo: 0.0,
         lo_open: false,
-        hi: 1.0,
+        hi: 100.0,
         hi_open: false,
-        text: "in [0, 1] (0: no rotation)",
-        why: "as eps, for the turns of rods",
-        help: "Rotation factor epsilon_r (eq. 11), in [0, 1] (0: no rotation).",
+        text: "in [0, 100] (0: no rotation); at most 1 for rods",
+        why: "a rod's turn is eps_r times its push (eq. 11), and above 1 it overshoots as eps \
+              does above 0.5; an ellipsoid turns by atan(eps_r * overlap) about its torque \
+              axis, which saturates (Bargiel's ellipsoid code uses 50/alpha^3: 38 at alpha = \
+              1.1)",
+        help: "Rotation factor epsilon_r, in [0, 100] (0: no rotation): rods turn by eq. \
+               (11) and take at most 1; ellipsoids turn by atan(eps_r * overlap) per \
+               iteration (docs/ALGORITHM.md).",
     },
     /// Contraction parameter `N_τ`.
     NTau n_tau: f64 [] Spec {

@@ -53,17 +53,32 @@ pub fn body_axis(q: [f64; 4], k: usize) -> Vector3<f64> {
     rotation(q).column(k).into_owned()
 }
 
-/// `q` turned by the small rotation vector `theta` (angle `|θ|` about `θ/|θ|`, box
-/// frame): the first-order step `q + ½ (0, θ) q`, normalised (only `+ − × ÷ √`, so
-/// bit-portable; the turns of one iteration are at most `ε_r` radians).
+/// `q` turned about the axis of `theta` (box frame) by the angle `atan |θ|`: the rule of
+/// Bargieł's ellipsoid code, whose turn saturates at a right angle however large the
+/// summed torque, and which needs only `+ − × ÷ √` (bit-portable): with `c = cos φ =
+/// 1/√(1 + |θ|²)`, the half-angle quaternion is `(√((1 + c)/2), θ̂ sin φ / (2 cos(φ/2)))`.
+/// The product is normalised.
 pub fn turn(q: [f64; 4], theta: Vector3<f64>) -> [f64; 4] {
+    let len = theta.norm();
+    if !(len > 0.0 && len.is_finite()) {
+        return q;
+    }
+    let cp = 1.0 / (1.0 + len * len).sqrt();
+    let sp = len * cp;
+    let cp2 = (0.5 * (1.0 + cp)).sqrt();
+    let sp2 = 0.5 * sp / cp2;
+    let (a, b, c) = (
+        sp2 * theta.x / len,
+        sp2 * theta.y / len,
+        sp2 * theta.z / len,
+    );
     let [w, x, y, z] = q;
-    let (a, b, c) = (0.5 * theta.x, 0.5 * theta.y, 0.5 * theta.z);
+    // (cp2, a, b, c) ⊗ (w, x, y, z)
     let t = [
-        w - (a * x + b * y + c * z),
-        x + (a * w + b * z - c * y),
-        y + (b * w + c * x - a * z),
-        z + (c * w + a * y - b * x),
+        cp2 * w - (a * x + b * y + c * z),
+        cp2 * x + a * w + b * z - c * y,
+        cp2 * y + b * w + c * x - a * z,
+        cp2 * z + c * w + a * y - b * x,
     ];
     let n = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2] + t[3] * t[3]).sqrt();
     if !(n > 0.0 && n.is_finite()) {
