@@ -79,7 +79,10 @@ pub fn run(a: StatusArgs) -> Result<ExitCode> {
         ]);
         for r in &running {
             let p = &r.params;
-            let mut params = format!("n={} gamma1={}", p.n, p.gamma1);
+            let mut params = match p.alpha {
+                Some(a) => format!("n={} alpha={a} beta={}", p.n, p.beta.unwrap_or(0.0)),
+                None => format!("n={} gamma1={}", p.n, p.gamma1),
+            };
             if let Some(g2) = p.gamma2 {
                 params.push_str(&format!(" gamma2={g2}"));
             }

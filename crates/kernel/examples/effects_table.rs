@@ -2,7 +2,9 @@
 //! ratios: `cargo run --release -p fbpack-kernel --example effects_table -- [N] [ITER]`.
 //!
 //! Every row starts from the same late-contraction snapshot of its scene and runs the
-//! same number of iterations; rows of one scene differ only in the loop used.
+//! same number of iterations; rows of one scene differ only in the loop used. The
+//! ellipsoid rows: spheres as ellipsoids 1 : 1 : 1 (what the contact function costs
+//! against the sphere loop), and 1 : 1.3 : 1.69 without and with turns.
 use fbpack_kernel::{LoopKind, Packer, Params, Species};
 
 const SPHERE: LoopKind = LoopKind {
@@ -78,6 +80,16 @@ fn main() {
     let rods_norot = mid_run(&rods_norot);
     let rods = mid_run(&Params::monodisperse(n, 0.4));
     let mixture = mid_run(&Params::bidisperse_equal_volume(n, 0.0, 0.4, 0.5));
+    // ellipsoids: 1 : 1 : 1 (spheres as ellipsoids, the price of the contact function),
+    // 1 : 1.3 : 1.69 without and with turns
+    let ellipsoid = |ratios: [f64; 3], eps_r: f64| {
+        let mut p = Params::with_species(vec![Species::ellipsoid(n, ratios, 1.0)]);
+        p.eps_r = eps_r;
+        mid_run(&p)
+    };
+    let ell_spheres = ellipsoid([1.0, 1.0, 1.0], 0.0);
+    let ell_norot = ellipsoid([1.0, 1.3, 1.69], 0.0);
+    let ell = ellipsoid([1.0, 1.3, 1.69], 0.6);
 
     let rods_loop = LoopKind {
         ellipsoids: false,
@@ -134,6 +146,9 @@ fn main() {
             None,
             1,
         ),
+        ("spheres as ellipsoids 1:1:1, eps_r = 0", &ell_spheres, None, 1),
+        ("ellipsoids 1:1.3:1.69, eps_r = 0", &ell_norot, None, 1),
+        ("ellipsoids 1:1.3:1.69, eps_r = 0.6", &ell, None, 1),
     ];
     let times = best_of(&cases, iters);
     let base = times[0];

@@ -1,6 +1,6 @@
 //! # fbpack-kernel
 //!
-//! Dense random packings of hard spheres and spherocylinders with the force-biased
+//! Dense random packings of hard spheres, spherocylinders and ellipsoids with the force-biased
 //! algorithm (Mościński & Bargieł; Bargiel, ICCS 2008), as specified in
 //! docs/ALGORITHM.md (in the repository).
 //!

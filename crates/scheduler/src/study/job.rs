@@ -146,7 +146,10 @@ impl JobSpec {
     /// progress lines and errors show a job.
     pub fn describe(&self) -> String {
         let p = &self.params;
-        let mut s = format!("n={} gamma1={}", p.n, p.gamma1);
+        let mut s = match p.alpha {
+            Some(a) => format!("n={} alpha={a} beta={}", p.n, p.beta.unwrap_or(0.0)),
+            None => format!("n={} gamma1={}", p.n, p.gamma1),
+        };
         if let Some(g2) = p.gamma2 {
             s.push_str(&format!(" gamma2={g2} x1={}", p.x1.unwrap_or(0.5)));
         }
