@@ -14,7 +14,9 @@ use anyhow::{anyhow, bail, Context, Result};
 use fbpack_paper::figures::{Figure, Point};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
+use plotters::element::{DashedPathElement, Drawable, IntoDynElement, PointCollection};
 use plotters::prelude::*;
+use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 /// Colour-blind-safe palette (Okabe & Ito), then black.
 const PALETTE: [RGBColor; 8] = [
@@ -213,8 +215,11 @@ where
     {
         let mut mesh = ch.configure_mesh();
         mesh.light_line_style(RGBColor(235, 235, 235))
-            .label_style((FONT, px(15.0)))
+            .label_style((FONT, px(17.0)))
             .axis_desc_style((FONT, px(18.0)));
+        if integer_x(fig) {
+            mesh.x_label_formatter(&integer_tick);
+        }
         if main {
             mesh.x_desc(fig.x_label.as_str())
                 .y_desc(fig.y_label.as_str());
@@ -222,7 +227,7 @@ where
         mesh.draw().map_err(|e| anyhow!("{e}"))?;
     }
     let in_y = |v: f64| v >= y_lo && v <= y_hi;
-    for r in &fig.references {
+    for (ri, r) in fig.references.iter().enumerate() {
         // one line per run of points inside the plotted ordinate range
         let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
         for &(x, v) in &r.points {
@@ -232,21 +237,42 @@ where
                 runs.push(Vec::new());
             }
         }
+        // the first reference solid, the second dashed, any further one grey
+        let colour = if ri < 2 {
+            BLACK
+        } else {
+            RGBColor(120, 120, 120)
+        };
+        let style = colour.stroke_width(px(2.0).max(1));
+        let dashed = ri == 1;
         let mut first = true;
         for run in runs.into_iter().filter(|r| r.len() >= 2) {
-            let drawn = ch
-                .draw_series(LineSeries::new(run, BLACK.stroke_width(px(2.0).max(1))))
-                .map_err(|e| anyhow!("{e}"))?;
+            let drawn = if dashed {
+                ch.draw_series(DashedLineSeries::new(
+                    run,
+                    px(9.0) as i32,
+                    px(5.0) as i32,
+                    style,
+                ))
+            } else {
+                ch.draw_series(LineSeries::new(run, style))
+            }
+            .map_err(|e| anyhow!("{e}"))?;
             if main && first {
-                drawn.label(r.label.as_str()).legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], BLACK.stroke_width(2))
+                drawn.label(r.label.as_str()).legend(move |(x, y)| {
+                    let path = vec![(x, y), (x + 22, y)];
+                    if dashed {
+                        DashedPathElement::new(path, 7, 4, colour.stroke_width(2)).into_dyn()
+                    } else {
+                        PathElement::new(path, colour.stroke_width(2)).into_dyn()
+                    }
                 });
             }
             first = false;
         }
     }
     for (k, s) in fig.series.iter().enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
+        let (color, shape) = series_style(k);
         let mut pts: Vec<Point> = s
             .points
             .iter()
@@ -267,7 +293,12 @@ where
             line.label(s.label.as_str()).legend(move |(x, y)| {
                 EmptyElement::at((x, y))
                     + PathElement::new(vec![(0, 0), (22, 0)], color.stroke_width(2))
-                    + Circle::new((11, 0), 4, color.filled())
+                    + Marker {
+                        at: (11, 0),
+                        shape,
+                        r: 4,
+                        color,
+                    }
             });
         }
         let bars = pts
@@ -284,31 +315,95 @@ where
                 )
             });
         ch.draw_series(bars).map_err(|e| anyhow!("{e}"))?;
-        ch.draw_series(
-            pts.iter()
-                .map(|p| Circle::new((p.x, p.y), px(4.0).max(2), color.filled())),
-        )
+        let size = px(4.0).max(2) as i32;
+        ch.draw_series(pts.iter().map(|p| Marker {
+            at: (p.x, p.y),
+            shape,
+            r: size,
+            color,
+        }))
         .map_err(|e| anyhow!("{e}"))?;
     }
     if main && (fig.series.len() + fig.references.len()) > 0 {
+        let plot_px = ch.plotting_area().dim_in_pixel();
         ch.configure_series_labels()
             .label_font((FONT, 16))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .position(legend_corner(fig, (x_lo, x_hi), (y_lo, y_hi), keep))
+            .position(legend_corner(
+                fig,
+                (x_lo, x_hi),
+                (y_lo, y_hi),
+                keep,
+                plot_px,
+            ))
             .draw()
             .map_err(|e| anyhow!("{e}"))?;
     }
     Ok(())
 }
 
-/// The corner of the plot area with the fewest drawn points and curve samples near it
-/// (the upper right one is kept free for an inset).
+/// The colour and marker shape of series `k`: a colour each, and past the palette's
+/// length the next marker shape, so that 32 series differ in one or the other.
+fn series_style(k: usize) -> (RGBColor, usize) {
+    (PALETTE[k % PALETTE.len()], (k / PALETTE.len()) % 4)
+}
+
+/// A series' marker at `at`, `r` pixels in radius: a filled circle, triangle, square
+/// or a cross (`shape` 0 to 3).
+struct Marker<C> {
+    at: C,
+    shape: usize,
+    r: i32,
+    color: RGBColor,
+}
+
+impl<'a, C: 'a> PointCollection<'a, C> for &'a Marker<C> {
+    type Point = &'a C;
+    type IntoIter = std::iter::Once<&'a C>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<C, DB: DrawingBackend> Drawable<DB> for Marker<C> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> std::result::Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let Some((x, y)) = pos.next() else {
+            return Ok(());
+        };
+        let r = self.r;
+        let fill = self.color.filled();
+        match self.shape {
+            0 => backend.draw_circle((x, y), r as u32, &fill, true),
+            1 => {
+                let h = r + 1;
+                backend.fill_polygon(vec![(x, y - h), (x - h, y + h), (x + h, y + h)], &fill)
+            }
+            2 => backend.draw_rect((x - r, y - r), (x + r, y + r), &fill, true),
+            _ => {
+                let line = self.color.stroke_width(2);
+                backend.draw_line((x - r, y - r), (x + r, y + r), &line)?;
+                backend.draw_line((x - r, y + r), (x + r, y - r), &line)
+            }
+        }
+    }
+}
+
+/// The corner of the plot area where the legend's box (its size estimated from its
+/// entries and the plot's `size` in pixels) covers the least: a data point counts ten
+/// times a sample of a reference curve (the upper right corner is kept free for an
+/// inset).
 fn legend_corner(
     fig: &Figure,
     (x_lo, x_hi): (f64, f64),
     (y_lo, y_hi): (f64, f64),
     keep: &dyn Fn(f64) -> bool,
+    size: (u32, u32),
 ) -> SeriesLabelPosition {
     let fx = |x: f64| {
         if fig.log_x {
@@ -318,10 +413,10 @@ fn legend_corner(
         }
     };
     let fy = |y: f64| (y - y_lo) / (y_hi - y_lo);
-    let mut pts: Vec<(f64, f64)> = fig
+    let mut pts: Vec<(f64, f64, usize)> = fig
         .series
         .iter()
-        .flat_map(|s| s.points.iter().map(|p| (p.x, p.y)))
+        .flat_map(|s| s.points.iter().map(|p| (p.x, p.y, 10)))
         .collect();
     for r in &fig.references {
         // dense samples along the line, so that a line counts like a row of points
@@ -331,23 +426,35 @@ fn legend_corner(
                 (
                     w[0].0 + t * (w[1].0 - w[0].0),
                     w[0].1 + t * (w[1].1 - w[0].1),
+                    1,
                 )
             })
         }));
     }
-    let pts: Vec<(f64, f64)> = pts
+    let pts: Vec<(f64, f64, usize)> = pts
         .into_iter()
-        .filter(|&(x, y)| keep(x) && y.is_finite())
-        .map(|(x, y)| (fx(x), fy(y)))
+        .filter(|&(x, y, _)| keep(x) && y.is_finite())
+        .map(|(x, y, w)| (fx(x), fy(y), w))
         .collect();
-    let count = |right: bool, upper: bool| {
+    // the legend's box: 16 px text (about 9 px a character), an entry 21 px high
+    let labels = fig
+        .series
+        .iter()
+        .map(|s| &s.label)
+        .chain(fig.references.iter().map(|r| &r.label));
+    let chars = labels.clone().map(|l| l.chars().count()).max().unwrap_or(0);
+    let entries = labels.count();
+    let bw = ((chars * 9 + 55) as f64 / size.0.max(1) as f64).min(1.0);
+    let bh = ((entries * 21 + 20) as f64 / size.1.max(1) as f64).min(1.0);
+    let count = |right: bool, upper: bool| -> usize {
         pts.iter()
-            .filter(|&&(x, y)| {
-                let in_x = if right { x > 0.55 } else { x < 0.45 };
-                let in_y = if upper { y > 0.6 } else { y < 0.4 };
+            .filter(|&&(x, y, _)| {
+                let in_x = if right { x > 1.0 - bw } else { x < bw };
+                let in_y = if upper { y > 1.0 - bh } else { y < bh };
                 in_x && in_y && (0.0..=1.0).contains(&y)
             })
-            .count()
+            .map(|p| p.2)
+            .sum()
     };
     let mut corners = vec![
         (SeriesLabelPosition::UpperRight, count(true, true)),
@@ -363,6 +470,25 @@ fn legend_corner(
         .min_by_key(|c| c.1)
         .map(|c| c.0)
         .unwrap_or(SeriesLabelPosition::UpperRight)
+}
+
+/// Whether every abscissa of the series is a whole number and they span at least 10
+/// (iterations): the ticks are then written as integers.
+fn integer_x(fig: &Figure) -> bool {
+    let xs = || fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.x));
+    let (lo, hi) = xs().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    });
+    !fig.log_x && hi - lo >= 10.0 && xs().all(|x| x.is_finite() && x.fract() == 0.0)
+}
+
+/// A tick value of an integer axis: `2000`, not `2000.0`.
+fn integer_tick(v: &f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", *v as i64)
+    } else {
+        format!("{v}")
+    }
 }
 
 fn x_extent(fig: &Figure, keep: &dyn Fn(f64) -> bool) -> Option<(f64, f64)> {
@@ -431,5 +557,76 @@ mod tests {
         let empty = Figure::new("t", "x", "y");
         assert!(draw(&empty, &dir.join("x.svg")).is_err());
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    fn series(label: &str, pts: &[(f64, f64)]) -> Series {
+        Series {
+            label: label.into(),
+            points: pts
+                .iter()
+                .map(|&(x, y)| Point { x, y, y_err: 0.0 })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn every_series_of_a_large_figure_has_its_own_colour_and_marker() {
+        let styles: Vec<((u8, u8, u8), usize)> = (0..32)
+            .map(|k| {
+                let (c, m) = series_style(k);
+                ((c.0, c.1, c.2), m)
+            })
+            .collect();
+        for (i, a) in styles.iter().enumerate() {
+            assert!(!styles[i + 1..].contains(a), "series {i} shares {a:?}");
+        }
+    }
+
+    #[test]
+    fn an_axis_of_whole_numbers_is_labelled_with_whole_numbers() {
+        let mut fig = Figure::new("h", "iteration", "η");
+        fig.series
+            .push(series("η", &[(0.0, 0.5), (1000.0, 0.6), (2500.0, 0.65)]));
+        let text = svg(&fig).unwrap();
+        let ticks: Vec<&str> = text.lines().collect();
+        assert!(ticks.contains(&"2000"), "no tick 2000");
+        assert!(!ticks.contains(&"2000.0"), "a tick 2000.0");
+        // fractional abscissae keep the default ticks
+        let mut fig = Figure::new("g", "γ", "φ");
+        fig.series.push(series("φ", &[(0.0, 0.6), (0.5, 0.7)]));
+        assert!(svg(&fig)
+            .unwrap()
+            .lines()
+            .any(|l| l == "0.50" || l == "0.5"));
+    }
+
+    #[test]
+    fn the_legend_goes_where_it_covers_no_point() {
+        // a peak high on the left (as fig3), a tail low on the right, and a reference
+        // curve that falls from the upper left to the lower right
+        let mut fig = Figure::new("t", "γ", "φ");
+        let peak: Vec<(f64, f64)> = (0..10)
+            .map(|i| (i as f64 * 0.3, 0.64 + 0.005 * i as f64))
+            .collect();
+        let tail = [(10.0, 0.38), (20.0, 0.19), (40.0, 0.1), (80.0, 0.065)];
+        fig.series.push(series(
+            "ε = 0.1, ε_r = 0.02",
+            &[peak, tail.to_vec()].concat(),
+        ));
+        fig.references.push(fbpack_paper::figures::Reference {
+            label: "φ = 4.5/γ".into(),
+            points: (7..=80).map(|g| (g as f64, 4.5 / g as f64)).collect(),
+        });
+        // as in fig3, an inset keeps the upper right corner
+        fig.inset = Some(fbpack_paper::figures::Inset {
+            x_range: (0.0, 3.0),
+            y_range: None,
+        });
+        let keep = |_: f64| true;
+        let at = legend_corner(&fig, (-4.0, 84.0), (0.03, 0.73), &keep, (780, 520));
+        assert!(
+            matches!(at, SeriesLabelPosition::LowerLeft),
+            "the legend goes to {at:?}"
+        );
     }
 }

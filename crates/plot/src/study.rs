@@ -14,7 +14,7 @@ use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
 use fbpack_scheduler::study::sweep::Param;
 use fbpack_stats::accuracy::{self, CostReport};
-use fbpack_stats::select::Selection;
+use fbpack_stats::select::{Filter, Selection};
 
 use crate::draw::svg;
 
@@ -77,9 +77,20 @@ pub fn default_kind(store: &Store, study: &str) -> Result<String> {
 /// Study `study`'s figure `kind` (one of [`KINDS`]); an error says why it cannot be
 /// drawn (no finished jobs, no rods for S, ...).
 pub fn study_figure(store: &Store, study: &str, kind: &str) -> Result<Figure> {
+    study_figure_where(store, study, kind, &[])
+}
+
+/// Study `study`'s figure `kind` drawn from its jobs that meet `filters` only (all of
+/// them for none, as [`study_figure`]).
+pub fn study_figure_where(
+    store: &Store,
+    study: &str,
+    kind: &str,
+    filters: &[Filter],
+) -> Result<Figure> {
     Ok(match paper_figure(kind) {
-        Some(p) => p.build(&rows_from_store(store, study)?)?,
-        None if kind == "cost" => cost_figure(&cost_report(store, study)?)?,
+        Some(p) => p.build(&rows_where(store, study, filters)?)?,
+        None if kind == "cost" => cost_figure(&cost_where(store, study, filters)?)?,
         None => bail!("no figure `{kind}`"),
     })
 }
@@ -87,6 +98,26 @@ pub fn study_figure(store: &Store, study: &str, kind: &str) -> Result<Figure> {
 /// What `fbpack plot KIND --db DB --study STUDY --out F.svg` writes to F.svg.
 pub fn study_svg(store: &Store, study: &str, kind: &str) -> Result<String> {
     svg(&study_figure(store, study, kind)?)
+}
+
+/// The kinds of [`KINDS`] that study `study` (its jobs meeting `filters`) can be drawn
+/// as: those whose figure has a point to draw.
+pub fn drawable_kinds(store: &Store, study: &str, filters: &[Filter]) -> Vec<&'static str> {
+    let rows = rows_where(store, study, filters).ok();
+    KINDS
+        .iter()
+        .map(|(k, _)| *k)
+        .filter(|k| {
+            let fig = match (paper_figure(k), &rows) {
+                (Some(p), Some(rows)) => p.build(rows).ok(),
+                (Some(_), None) => None,
+                (None, _) => cost_where(store, study, filters)
+                    .ok()
+                    .and_then(|r| cost_figure(&r).ok()),
+            };
+            fig.is_some_and(|f| f.series.iter().any(|s| !s.points.is_empty()))
+        })
+        .collect()
 }
 
 /// A job's convergence history, η_nom and η_act against the iteration, as SVG text.
@@ -98,7 +129,16 @@ pub fn history_svg(job: &str, history: &[HistoryPoint]) -> Result<String> {
 /// of φ and S per (γ1, γ2, x1, ε, ε_r, N), seeds folded; where the study holds several
 /// n_tau or η_0 for a point, the one with the most seeds (said on stderr).
 pub fn rows_from_store(store: &Store, study: &str) -> Result<Vec<Row>> {
-    let table = query(store, &whole(study), Some(&FIGURE_BY))?;
+    rows_where(store, study, &[])
+}
+
+/// [`rows_from_store`] of the jobs that meet `filters`.
+fn rows_where(store: &Store, study: &str, filters: &[Filter]) -> Result<Vec<Row>> {
+    let sel = Selection {
+        study: Some(study.into()),
+        filters: filters.to_vec(),
+    };
+    let table = query(store, &sel, Some(&FIGURE_BY))?;
     let (rows, left) = rows_of(&table);
     if left > 0 {
         eprintln!(
@@ -107,10 +147,18 @@ pub fn rows_from_store(store: &Store, study: &str) -> Result<Vec<Row>> {
              {study} --by gamma1,n_tau,eta0 lists them all)"
         );
     }
-    if rows.is_empty() {
+    if rows.is_empty() && filters.is_empty() {
         bail!(
             "study `{study}` in {} has no finished jobs yet (fbpack status)",
             store.path()
+        );
+    }
+    if rows.is_empty() {
+        let w: Vec<String> = filters.iter().map(ToString::to_string).collect();
+        bail!(
+            "no finished job of study `{study}` in {} meets {}",
+            store.path(),
+            w.join(",")
         );
     }
     Ok(rows)
@@ -118,7 +166,16 @@ pub fn rows_from_store(store: &Store, study: &str) -> Result<Vec<Row>> {
 
 /// The costed rows of the whole of `study` (what `fbpack cost --study STUDY` prints).
 pub fn cost_report(store: &Store, study: &str) -> Result<CostReport> {
-    let table = query(store, &whole(study), Some(&COST_BY))?;
+    cost_where(store, study, &[])
+}
+
+/// [`cost_report`] of the jobs that meet `filters`.
+fn cost_where(store: &Store, study: &str, filters: &[Filter]) -> Result<CostReport> {
+    let sel = Selection {
+        study: Some(study.into()),
+        filters: filters.to_vec(),
+    };
+    let table = query(store, &sel, Some(&COST_BY))?;
     accuracy::assess(&table).with_context(|| format!("costing study `{study}`"))
 }
 
