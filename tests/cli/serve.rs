@@ -445,3 +445,161 @@ fn a_copy_of_the_database_file_alone_has_every_result_of_a_run_beside_serve() {
     );
     drop(s);
 }
+
+/// `where=` selects the figure's and the job lists' jobs as it selects the table's, and
+/// the figure with a condition is drawn, not refused (issue 29).
+#[test]
+fn where_selects_the_figure_and_the_jobs_listed_too() {
+    let (_dir, _db, s) = serving();
+    let all = s.get("/api/study/watch").json();
+    assert_eq!(all["jobs"].as_array().unwrap().len(), 4);
+    let rods = s.get("/api/study/watch?where=gamma1%3E%3D0.5").json();
+    let jobs = rods["jobs"].as_array().unwrap();
+    assert_eq!(jobs.len(), 2, "{rods}");
+    assert!(jobs.iter().all(|j| j["params"]["gamma1"] == 0.5), "{rods}");
+    assert_eq!(rods["jobs_total"], 2);
+    assert_eq!(rods["jobs_in_study"], 4);
+    assert_eq!(rods["table"]["rows"].as_array().unwrap().len(), 1);
+    assert_eq!(rods["where"], "gamma1>=0.5");
+    let whole = s.get("/study/watch/figure.svg?figure=fig3");
+    let part = s.get("/study/watch/figure.svg?figure=fig3&where=gamma1%3E%3D0.5");
+    assert_eq!(part.status, 200, "{}", part.text());
+    assert_ne!(whole.text(), part.text(), "the condition changed nothing");
+    // no job meets it: no figure to offer, an empty list
+    let none = s.get("/api/study/watch?where=gamma1%3E5").json();
+    assert_eq!(none["jobs"], serde_json::json!([]));
+    assert_eq!(none["figures"], serde_json::json!([]));
+    let r = s.get("/study/watch/figure.svg?where=gamma1%3E5");
+    assert_eq!(r.status, 404);
+    assert!(r.text().contains("meets gamma1>5"), "{}", r.text());
+    // the page's own download links carry the condition
+    let page = s.get("/study/watch?where=gamma1%3E%3D0.5").text();
+    assert!(
+        page.contains("/study/watch/query.csv?where=gamma1%3E%3D0.5"),
+        "{page}"
+    );
+}
+
+/// Only the figures a study can be drawn as are offered: no mixture figure for one
+/// species, none at all before a job has finished (issue 29).
+#[test]
+fn only_the_figures_that_apply_are_offered() {
+    let (dir, db, s) = serving();
+    let names = |v: &serde_json::Value| -> Vec<String> {
+        v["figures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let watch = names(&s.get("/api/study/watch").json());
+    assert!(watch.contains(&"fig3".to_string()), "{watch:?}");
+    assert!(watch.contains(&"fig4".to_string()), "{watch:?}");
+    assert!(!watch.contains(&"fig5".to_string()), "{watch:?}");
+    for kind in &watch {
+        let r = s.get(&format!("/study/watch/figure.svg?figure={kind}"));
+        assert_eq!(r.status, 200, "{kind}: {}", r.text());
+    }
+    // a study without a finished job: its one job stops at its iteration limit
+    let sweep = write(
+        dir.path(),
+        "later.toml",
+        "name = \"later\"\nn = 150\nn_tau = 2000\ngamma1 = 0.5\nmax_iter = 10\nseed = 0\n",
+    );
+    let out = run(
+        &["run", word(&sweep), "--db", word(&db), "--quiet"],
+        dir.path(),
+    );
+    assert!(!out.status.success(), "the job did not fail");
+    let r = s.get("/api/study/later");
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert_eq!(r.json()["study"]["failed"], 1);
+    assert_eq!(names(&r.json()), Vec::<String>::new());
+}
+
+/// A finished study's answer does not change from one poll to the next, and the server
+/// answers a poll that names its entity tag with 304 and no body (issue 29).
+#[test]
+fn an_unchanged_answer_is_a_304_without_a_body() {
+    let (_dir, _db, s) = serving();
+    for target in [
+        "/api/study/watch",
+        "/api/studies",
+        "/study/watch/figure.svg",
+    ] {
+        let first = s.get(target);
+        assert_eq!(first.status, 200);
+        let tag = first.header("etag").expect("an entity tag").to_string();
+        assert_eq!(first.header("cache-control"), Some("no-cache"));
+        assert_eq!(s.get(target).header("etag"), Some(tag.as_str()), "{target}");
+        let again = s.get_with(target, &[("If-None-Match", &tag)]);
+        assert_eq!(again.status, 304, "{target}");
+        assert!(again.body.is_empty(), "{target}");
+        let other = s.get_with(target, &[("If-None-Match", "\"0000000000000000\"")]);
+        assert_eq!(other.status, 200, "{target}");
+    }
+}
+
+/// The page's CSV and JSON downloads hold what `fbpack query --format csv` and `json`
+/// print, less the stored contact columns (issue 29).
+#[test]
+fn the_table_downloads_are_fbpack_query_s() {
+    let (dir, db, s) = serving();
+    let q = |format: &str| {
+        stdout(
+            &[
+                "query",
+                "--db",
+                word(&db),
+                "--study",
+                "watch",
+                "--by",
+                "gamma1",
+                "--format",
+                format,
+            ],
+            dir.path(),
+        )
+    };
+    let csv = s.get("/study/watch/query.csv?by=gamma1");
+    assert_eq!(csv.status, 200);
+    assert!(csv
+        .header("content-disposition")
+        .unwrap()
+        .contains("watch.csv"));
+    let served = csv_records(&csv.text());
+    let cli = csv_records(&q("csv"));
+    assert_eq!(served.len(), cli.len());
+    for (a, b) in served.iter().zip(&cli) {
+        assert!(!a.is_empty());
+        for (k, v) in a {
+            assert_eq!(Some(v), b.get(k), "column {k}");
+        }
+    }
+    let json = s.get("/study/watch/query.json?by=gamma1").json();
+    let mut cli: serde_json::Value = serde_json::from_str(&q("json")).unwrap();
+    for row in cli.as_array_mut().unwrap() {
+        row.as_object_mut().unwrap().remove("contacts");
+    }
+    assert_eq!(json, cli);
+}
+
+/// A study's page that is not there links the studies that are; a finished job's API
+/// says whether its packing and history are stored (issue 29).
+#[test]
+fn the_404_page_links_the_studies_and_a_job_says_what_it_stores() {
+    let (_dir, _db, s) = serving();
+    let t = s.get("/study/nope").text();
+    assert!(
+        t.contains(r#"<li><a href="/study/watch">watch</a></li>"#),
+        "{t}"
+    );
+    let job = s.get("/api/study/watch").json()["jobs"][0]["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let j = s.get(&format!("/api/job/{job}")).json();
+    assert_eq!(j["has_packing"], true);
+    assert_eq!(j["has_history"], true);
+}

@@ -36,7 +36,9 @@ export function createViewer(canvas, packing, legend) {
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(BACKGROUND);
   const camera = new THREE.PerspectiveCamera(35, width / height, L / 100, L * 50);
-  const home = new THREE.Vector3(1.0, 0.72, 1.25).normalize().multiplyScalar(2.9 * L);
+  // far enough that the box fits the narrower of the two directions of the view
+  const homeAt = (aspect) => new THREE.Vector3(1.0, 0.72, 1.25).normalize().multiplyScalar((2.9 * L) / Math.min(1, aspect));
+  let home = homeAt(width / height);
   camera.position.copy(home);
   scene.add(camera);
   scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 1.6));
@@ -94,6 +96,11 @@ export function createViewer(canvas, packing, legend) {
     canvas.dataset.frames = String(frames);
   }
   controls.addEventListener('change', render);
+  // until the view is turned, a resize keeps the whole box in view
+  let moved = false;
+  controls.addEventListener('start', () => {
+    moved = true;
+  });
   new ResizeObserver(() => {
     const w = canvas.clientWidth;
     const h = canvas.clientHeight;
@@ -101,6 +108,11 @@ export function createViewer(canvas, packing, legend) {
       renderer.setSize(w, h, false);
       camera.aspect = w / h;
       camera.updateProjectionMatrix();
+      if (!moved) {
+        home = homeAt(w / h);
+        camera.position.copy(home);
+        controls.update();
+      }
       render();
     }
   }).observe(canvas);

@@ -4,9 +4,10 @@
 use fbpack_plot::study::{default_kind, KINDS};
 use fbpack_scheduler::storage::query::query;
 use fbpack_scheduler::storage::store::Store;
-use fbpack_scheduler::storage::store::{JobStatus, StudyStatus};
+use fbpack_scheduler::storage::store::{JobStatus, StoreError, StudyStatus};
 use fbpack_scheduler::storage::watch::{self, Estimate, JobSummary};
 use fbpack_stats::aggregate::QueryTable;
+use fbpack_stats::select::Filter;
 use fbpack_stats::select::Selection;
 use serde_json::{json, Value};
 
@@ -57,7 +58,12 @@ fn status_json(s: &StudyStatus, unfinished: &[JobSummary], est: &Estimate) -> Va
     })
 }
 
+/// A job's summary; how long ago it reported only while it runs (the age of a finished
+/// job changes every second, and would change the answer's entity tag with it).
 fn job_json(j: &JobSummary) -> Value {
+    let age = (j.status == JobStatus::Running)
+        .then_some(j.age_seconds)
+        .flatten();
     json!({
         "id": j.id,
         "status": j.status.as_str(),
@@ -65,7 +71,7 @@ fn job_json(j: &JobSummary) -> Value {
         "attempts": j.attempts,
         "iteration": j.iteration,
         "eta_act": j.eta_act,
-        "age_seconds": j.age_seconds,
+        "age_seconds": age,
         "phi": j.phi,
         "nematic_s": j.nematic_s,
         "cpu_seconds": j.cpu_seconds,
@@ -87,21 +93,43 @@ pub fn studies(app: &App, store: &Store, q: Option<&str>) -> Result<Json, Fail> 
     Ok(Json(json!({ "db": app.db_label, "studies": studies })))
 }
 
+/// Whether job `j` meets every filter, as the SQL of a query decides it: `null` equals
+/// an absent value only, and an absent value meets no comparison with a number.
+fn meets(j: &JobSummary, filters: &[Filter]) -> bool {
+    use fbpack_stats::select::Op;
+    filters.iter().all(|f| {
+        let v = j
+            .params
+            .get(f.param)
+            .and_then(fbpack_scheduler::study::sweep::Value::number);
+        match (f.value, v) {
+            (None, v) => (f.op == Op::Eq) == v.is_none(),
+            (Some(_), None) => false,
+            (Some(x), Some(v)) => match f.op {
+                Op::Eq => v == x,
+                Op::Ne => v != x,
+                Op::Lt => v < x,
+                Op::Le => v <= x,
+                Op::Gt => v > x,
+                Op::Ge => v >= x,
+            },
+        }
+    })
+}
+
 /// `/api/study/NAME`: a study's counts, its `fbpack query` table (`?by=`, `?where=`),
-/// its figures, running jobs and (at most [`JOB_LIST`]) jobs.
+/// the figures it can be drawn as, its running jobs and (at most [`JOB_LIST`]) jobs;
+/// `?where=` also selects the figures and the jobs listed.
 pub fn study(app: &App, store: &Store, name: &str, q: Option<&str>) -> Result<Json, Fail> {
     store.study_id(name)?;
     let p = app.params(q, TABLE_PARAMS)?;
     let statuses = store.status()?;
     let st = status_of(&statuses, name);
     let est = app.estimate(store, &statuses)?;
-    let mut jobs = watch::study_jobs(store, name)?;
-    let unfinished: Vec<JobSummary> = jobs
-        .iter()
-        .filter(|j| matches!(j.status, JobStatus::Pending | JobStatus::Running))
-        .cloned()
-        .collect();
-    let running: Vec<Value> = unfinished
+    let all = watch::study_jobs(store, name)?;
+    let mut jobs: Vec<JobSummary> = all.into_iter().filter(|j| meets(j, &p.filters)).collect();
+    let unfinished = watch::unfinished_jobs(store, name)?;
+    let running: Vec<Value> = jobs
         .iter()
         .filter(|j| j.status == JobStatus::Running)
         .map(job_json)
@@ -121,8 +149,10 @@ pub fn study(app: &App, store: &Store, name: &str, q: Option<&str>) -> Result<Js
     let table = query(store, &sel, p.by.as_deref())?;
     let grid: Vec<&str> = store.grid_keys(name)?.iter().map(|p| p.name()).collect();
     let default_figure = default_kind(store, name).map_err(|e| Fail::Internal(format!("{e:#}")))?;
+    let drawable = crate::figure::kinds(app, store, name, &p.filters)?;
     let figures: Vec<Value> = KINDS
         .iter()
+        .filter(|(n, _)| drawable.contains(n))
         .map(|(n, d)| json!({"name": n, "description": d}))
         .collect();
     Ok(Json(json!({
@@ -135,20 +165,32 @@ pub fn study(app: &App, store: &Store, name: &str, q: Option<&str>) -> Result<Js
         "running": running,
         "jobs": jobs.iter().map(job_json).collect::<Vec<_>>(),
         "jobs_total": jobs_total,
+        "jobs_in_study": st.total(),
     })))
 }
 
-/// `/api/job/ID`: a job's summary, canonical parameters, studies and result.
+/// `/api/job/ID`: a job's summary, canonical parameters, studies and result, and
+/// whether its final packing and its history are stored here (a job imported from the
+/// dataset has its result only, unless its packing was shipped).
 pub fn job(app: &App, store: &Store, prefix: &str, q: Option<&str>) -> Result<Json, Fail> {
-    let (_, d) = app.job(store, q, &[], prefix)?;
+    let (id, d) = app.job(store, q, &[], prefix)?;
+    let has_packing = match store.packing(&id) {
+        Ok(_) => true,
+        Err(StoreError::NoPacking { .. }) => false,
+        Err(e) => return Err(e.into()),
+    };
+    let has_history = !store.history(&id)?.is_empty();
     let result = d
         .result
         .as_ref()
         .map(fbpack_scheduler::storage::json::result);
     let mut v = job_json(&d.summary);
+    v["age_seconds"] = json!(d.summary.age_seconds);
     v["canonical"] = json!(d.canonical);
     v["studies"] = json!(d.studies);
     v["result"] = result.unwrap_or(Value::Null);
+    v["has_packing"] = json!(has_packing);
+    v["has_history"] = json!(has_history);
     Ok(Json(v))
 }
 

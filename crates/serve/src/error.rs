@@ -13,6 +13,8 @@ use crate::html;
 pub enum Fail {
     /// 404: names what was not found.
     NotFound(String),
+    /// 404 with the pages there are instead (`(path, name)`, shown as links).
+    NotFoundOf(String, Vec<(String, String)>),
     /// 400: names the bad value and where it came from.
     Bad(String),
     /// 500.
@@ -35,7 +37,7 @@ impl Fail {
     /// The HTTP status it is answered with.
     pub fn status(&self) -> StatusCode {
         match self {
-            Fail::NotFound(_) => StatusCode::NOT_FOUND,
+            Fail::NotFound(_) | Fail::NotFoundOf(..) => StatusCode::NOT_FOUND,
             Fail::Bad(_) => StatusCode::BAD_REQUEST,
             Fail::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
@@ -44,13 +46,13 @@ impl Fail {
     /// What went wrong, for the reader.
     pub fn message(&self) -> &str {
         match self {
-            Fail::NotFound(m) | Fail::Bad(m) | Fail::Internal(m) => m,
+            Fail::NotFound(m) | Fail::NotFoundOf(m, _) | Fail::Bad(m) | Fail::Internal(m) => m,
         }
     }
 
     fn heading(&self) -> &'static str {
         match self {
-            Fail::NotFound(_) => "Not found",
+            Fail::NotFound(_) | Fail::NotFoundOf(..) => "Not found",
             Fail::Bad(_) => "Bad request",
             Fail::Internal(_) => "Server error",
         }
@@ -67,7 +69,17 @@ pub fn html_headers() -> [(header::HeaderName, &'static str); 2] {
 
 /// `f` as an HTML error page of the database labelled `db_label`.
 pub fn page_error(f: &Fail, db_label: &str) -> Response {
-    let body = html::error_page(f.status().as_u16(), f.heading(), f.message(), db_label);
+    let links: &[(String, String)] = match f {
+        Fail::NotFoundOf(_, links) => links,
+        _ => &[],
+    };
+    let body = html::error_page(
+        f.status().as_u16(),
+        f.heading(),
+        f.message(),
+        links,
+        db_label,
+    );
     (f.status(), html_headers(), body).into_response()
 }
 

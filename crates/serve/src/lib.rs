@@ -5,13 +5,16 @@
 //!
 //! - `/` — the studies, each with its jobs by state, CPU seconds and an ETA;
 //! - `/study/NAME` — the `fbpack query` table of a study (`?by=`, `?where=` as the
-//!   flags), its figure (`?figure=`; drawn by `fbpack_plot`, as `fbpack plot` draws
-//!   it), its running jobs and all its jobs;
+//!   flags; the table as CSV and JSON files), its figure (`?figure=`, one of those the
+//!   study can be drawn as; drawn by `fbpack_plot`, as `fbpack plot` draws it), its
+//!   running jobs and its jobs (`?where=` selects the figure's and the lists' jobs too);
 //! - `/job/ID` (or an id prefix) — a job's parameters, result, history plot and its
 //!   final packing in a 3D view (three.js, vendored and embedded: no network needed).
 //!
 //! The pages are shells that the embedded script fills from a JSON API under `/api/`
-//! and polls, so they stay live without a reload.
+//! and polls, so they stay live without a reload: every 1.5 s while a study has jobs
+//! pending or running, every 10 s once it has none (a later `fbpack run` may add some);
+//! an answer that has not changed is a 304 (entity tags, [`reply`]).
 //!
 //! **Invariants.** The database is opened read-only
 //! ([`fbpack_scheduler::storage::store::Store::open_reader`]: `SQLITE_OPEN_READ_ONLY` and `query_only`),
@@ -25,8 +28,8 @@
 //!
 //! **Layout, by role.** [`server`] binds and shuts down; [`router`] maps paths to
 //! handlers behind the [`guard`] (the DNS-rebinding `Host` check and the security
-//! headers); [`pages`] (HTML shells, from [`html`]), [`figure`] (SVG) and [`api`] (JSON)
-//! are the handlers, each a function of the request's state ([`state`]), a read-only
+//! headers); [`pages`] (HTML shells, from [`html`]), [`figure`] (SVG), [`download`]
+//! (CSV and JSON files) and [`api`] (JSON) are the handlers, each a function of the request's state ([`state`]), a read-only
 //! connection, its path segment and query, run by the one shape in [`reply`]; [`error`]
 //! maps a failure to its answer.
 
@@ -34,6 +37,7 @@
 
 mod api;
 pub mod assets;
+mod download;
 mod error;
 mod figure;
 mod guard;

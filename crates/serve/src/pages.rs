@@ -34,9 +34,23 @@ pub async fn studies(State(app): State<Arc<App>>, RawQuery(q): RawQuery) -> Resp
     (html_headers(), body).into_response()
 }
 
-/// `/study/NAME`: a study's table, figure and jobs.
+/// `/study/NAME`: a study's table, figure and jobs; a study not there is a 404 that
+/// links the studies there are.
 pub fn study(app: &App, store: &Store, name: &str, q: Option<&str>) -> Result<Page, Fail> {
-    store.study_id(name)?;
+    if let Err(e) = store.study_id(name) {
+        let f = Fail::from(e);
+        return Err(match f {
+            Fail::NotFound(m) => {
+                let links = store
+                    .study_names()?
+                    .into_iter()
+                    .map(|s| (format!("/study/{}", html::segment(&s)), s))
+                    .collect();
+                Fail::NotFoundOf(m, links)
+            }
+            f => f,
+        });
+    }
     let p = app.params(q, TABLE_PARAMS)?;
     let figure = match p.figure.clone() {
         Some(f) => f,

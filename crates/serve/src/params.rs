@@ -22,8 +22,15 @@ pub struct UrlParams {
 /// The query parameters of the study's page and table: its grouping, conditions and figure.
 pub const TABLE_PARAMS: &[&str] = &["by", "where", "figure"];
 
-/// The query parameters of a figure: which one, and a cache-busting version.
-pub const FIGURE_PARAMS: &[&str] = &["figure", "v"];
+/// The query parameters of a figure: which one, the conditions on its jobs, and a
+/// cache-busting version.
+pub const FIGURE_PARAMS: &[&str] = &["figure", "where", "v"];
+
+/// The query parameters of a job's history figure: a cache-busting version.
+pub const HISTORY_PARAMS: &[&str] = &["v"];
+
+/// The query parameters of a study's table as a file: its grouping and conditions.
+pub const DOWNLOAD_PARAMS: &[&str] = &["by", "where"];
 
 /// The longest query string taken (a page's own links are far shorter).
 const MAX_QUERY: usize = 2000;

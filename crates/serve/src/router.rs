@@ -17,7 +17,7 @@ use crate::error::{page_error, Fail};
 use crate::guard::guard;
 use crate::reply::{get_query, get_segment};
 use crate::state::App;
-use crate::{api, figure, pages};
+use crate::{api, download, figure, pages};
 
 /// Every route of the server.
 pub fn router(app: Arc<App>) -> Router {
@@ -25,6 +25,11 @@ pub fn router(app: Arc<App>) -> Router {
         .route("/", get(pages::studies))
         .route("/study/{name}", get_segment(pages::study))
         .route("/study/{name}/figure.svg", get_segment(figure::study))
+        .route("/study/{name}/query.csv", get_segment(download::query_csv))
+        .route(
+            "/study/{name}/query.json",
+            get_segment(download::query_json),
+        )
         .route("/job/{prefix}", get_segment(pages::job))
         .route("/job/{prefix}/history.svg", get_segment(figure::history))
         .route("/api/studies", get_query(api::studies))

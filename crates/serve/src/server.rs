@@ -53,6 +53,7 @@ pub fn bind(opts: &Options) -> Result<Server> {
             db: opts.db.clone(),
             pool: Mutex::new(vec![store]),
             figure_cache: Mutex::new(HashMap::new()),
+            kinds_cache: Mutex::new(HashMap::new()),
             estimate: Mutex::new(None),
             hosts: loopback_hosts(addr),
             etags: etags(),

@@ -14,7 +14,7 @@ use fbpack_scheduler::storage::watch::{self, Estimate};
 use crate::error::Fail;
 use crate::params::{self, UrlParams};
 
-/// The figure cache's key: study, figure, and the done count and CPU seconds of the
+/// The figure cache's key: study, figure and conditions, and the done count and CPU seconds of the
 /// study's finished jobs (they change whenever a job finishes).
 pub type FigureKey = (String, String, u64, u64);
 
@@ -28,6 +28,8 @@ pub struct App {
     pub pool: Mutex<Vec<Store>>,
     /// The study figures drawn, as SVG text.
     pub figure_cache: Mutex<HashMap<FigureKey, Arc<String>>>,
+    /// The figures each study can be drawn as (same key; the figure is its conditions).
+    pub kinds_cache: Mutex<HashMap<FigureKey, Arc<Vec<&'static str>>>>,
     /// The CPU-time estimate, with the finished jobs' count and CPU seconds it was
     /// calibrated on (it changes only when a job finishes).
     pub estimate: Mutex<Option<(u64, u64, Arc<Estimate>)>>,

@@ -73,6 +73,18 @@ impl Serve {
     pub fn get(&self, target: &str) -> Response {
         request(self.addr, "GET", target, &self.addr.to_string(), None)
     }
+
+    /// A GET with more header lines.
+    pub fn get_with(&self, target: &str, headers: &[(&str, &str)]) -> Response {
+        request_with(
+            self.addr,
+            "GET",
+            target,
+            &self.addr.to_string(),
+            headers,
+            None,
+        )
+    }
 }
 
 impl Drop for Serve {
@@ -114,10 +126,25 @@ pub fn request(
     host: &str,
     body: Option<&[u8]>,
 ) -> Response {
+    request_with(addr, method, target, host, &[], body)
+}
+
+/// [`request`] with more header lines (`name`, `value`).
+pub fn request_with(
+    addr: SocketAddr,
+    method: &str,
+    target: &str,
+    host: &str,
+    headers: &[(&str, &str)],
+    body: Option<&[u8]>,
+) -> Response {
     let mut s = TcpStream::connect_timeout(&addr, Duration::from_secs(10))
         .unwrap_or_else(|e| panic!("connecting to {addr}: {e}"));
     s.set_read_timeout(Some(Duration::from_secs(120))).unwrap();
     let mut req = format!("{method} {target} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n");
+    for (k, v) in headers {
+        req.push_str(&format!("{k}: {v}\r\n"));
+    }
     if let Some(b) = body {
         req.push_str(&format!(
             "Content-Type: application/json\r\nContent-Length: {}\r\n",
