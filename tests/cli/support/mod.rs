@@ -3,12 +3,14 @@
 //! a database, importing a dataset, reading CSV output, and the textbook mean and errors
 //! the tests recompute. `http` holds a running `fbpack serve` and an HTTP client.
 
+mod browser;
 mod http;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
+pub use browser::*;
 pub use http::*;
 
 /// The repository's root folder (fixtures, sweeps, results, docs).
