@@ -156,6 +156,18 @@ fn edit(line: &str, from: &str, to: &str) -> String {
     line.replacen(from, to, 1)
 }
 
+/// `line` with its result's φ set to `phi`, and (`history`) its last history point's
+/// η_act with it, as one who edits a row consistently would.
+fn edit_phi(line: &str, phi: f64, history: bool) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(line).unwrap();
+    v["result"]["phi"] = serde_json::json!(phi);
+    if history {
+        let h = v["history"].as_array_mut().unwrap();
+        h.last_mut().unwrap()[2] = serde_json::json!(phi);
+    }
+    v.to_string()
+}
+
 fn id_of(line: &str) -> String {
     let v: serde_json::Value = serde_json::from_str(line).unwrap();
     v["id"].as_str().unwrap().to_string()
@@ -169,6 +181,14 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
     import_ok(&good, &db);
     let before = dump(&db);
 
+    let spheres = rows
+        .iter()
+        .find(|r| {
+            let v: serde_json::Value = serde_json::from_str(r).unwrap();
+            v["params"]["gamma1"] == 0.0 && v["params"].get("gamma2").is_none_or(|g| g.is_null())
+        })
+        .expect("a shipped row of spheres")
+        .clone();
     // (file, line of the bad row, what the message must say)
     let seed_edit = edit(&rows[4], "\"seed\":", "\"seed\":1");
     let cases: Vec<(&str, Vec<String>, usize, String)> = vec![
@@ -193,6 +213,26 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
             }],
             2,
             "result.phi = 1.5 is outside (0, 1]".to_string(),
+        ),
+        // φ edited (the id hashes only the parameters): the history's last η_act says so
+        (
+            "edited-phi",
+            vec![rows[3].clone(), edit_phi(&rows[9], 0.69, false)],
+            2,
+            format!(
+                "job {}: result.phi = 0.69, but the history's last point",
+                id_of(&rows[9])
+            ),
+        ),
+        // φ and the history edited alike, past the densest packing of spheres (π/√18)
+        (
+            "too-dense",
+            vec![edit_phi(&spheres, 0.75, true)],
+            1,
+            format!(
+                "job {}: result.phi = 0.75 is denser than the densest packing of these particles (gamma1 = 0: 0.74048)",
+                id_of(&spheres)
+            ),
         ),
         // a field nobody knows (a typo)
         (
@@ -244,10 +284,9 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
         );
     }
 
-    // a row whose job the database holds with another result: refused, naming the job
-    let v: serde_json::Value = serde_json::from_str(&rows[1]).unwrap();
-    let phi = v["result"]["phi"].to_string();
-    let other = edit(&rows[1], &format!("\"phi\":{phi}"), "\"phi\":0.5");
+    // a row whose job the database holds with another result (its history edited with
+    // it, so that the row alone looks whole): refused, naming the job
+    let other = edit_phi(&rows[1], 0.5, true);
     let d = dataset(dir.path(), "conflict", &[rows[3].clone(), other]);
     let o = import(&d, &db);
     assert!(!o.status.success(), "a conflicting result was imported");

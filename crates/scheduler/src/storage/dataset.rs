@@ -343,6 +343,7 @@ fn check_row(row: JobRow, line: usize, path: &Path) -> Result<Checked, ImportErr
             }
             last = Some(it);
         }
+        crate::storage::edited::phi_check(&row.params, r.phi, r.iterations, &row.history)?;
         Ok((started, finished))
     };
     let (started_at, finished_at) = check().map_err(bad)?;

@@ -6,6 +6,7 @@
 
 pub mod analyses;
 pub mod dataset;
+pub mod edited;
 pub mod json;
 pub mod query;
 pub mod shard;

@@ -1,0 +1,66 @@
+//! What can be checked of a dataset row's φ, whose id hashes only its parameters (an
+//! edited φ keeps the id): the last point of its history, recorded at the final
+//! iteration, holds η_act, the packing fraction at the inner (overlap-free) scale, which
+//! is the φ reported; and no packing of one kind of sphere or spherocylinder is denser
+//! than the densest one known, its particles in hexagonal layers (spheres: π/√18).
+
+use std::f64::consts::PI;
+
+use crate::study::job::JobParams;
+
+/// How far the history's last η_act may lie from φ, relative: the two are computed the
+/// same way at the same scale (in the shipped dataset they differ by at most 4e-13).
+pub const HISTORY_TOLERANCE: f64 = 1e-9;
+
+/// The densest packing of spherocylinders of aspect ratio `gamma` (shaft length over
+/// diameter; 0: spheres) known: layers of parallel rods on a triangular lattice, the
+/// layers stacked as in hcp, `(π/6 + πγ/4) / ((√3/2)(γ + √(2/3)))`; π/√18 for spheres.
+pub fn densest(gamma: f64) -> f64 {
+    (PI / 6.0 + PI * gamma / 4.0) / (3f64.sqrt() / 2.0 * (gamma + (2.0f64 / 3.0).sqrt()))
+}
+
+/// Why a row's φ cannot be what its run gave, if it cannot: its last history point at
+/// iteration `iterations` disagrees with it, or it is denser than [`densest`] for one
+/// species (mixtures are not bounded so: small particles fill the gaps of large ones).
+pub fn phi_check(
+    params: &JobParams,
+    phi: f64,
+    iterations: u64,
+    history: &[(u64, f64, f64)],
+) -> Result<(), String> {
+    if let Some(&(it, _, act)) = history.last() {
+        if it == iterations && (act - phi).abs() > HISTORY_TOLERANCE * phi {
+            return Err(format!(
+                "result.phi = {phi}, but the history's last point (iteration {it}) has \
+                 eta_act = {act}: the result was edited (the id hashes only the parameters)"
+            ));
+        }
+    }
+    if params.gamma2.is_none() {
+        let bound = densest(params.gamma1);
+        if phi > bound {
+            return Err(format!(
+                "result.phi = {phi} is denser than the densest packing of these particles \
+                 (gamma1 = {}: {bound:.5}): the result was edited",
+                params.gamma1
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_densest_packings_are_hcp_for_spheres_and_hexagonal_columns_for_long_rods() {
+        assert!((densest(0.0) - PI / 18f64.sqrt()).abs() < 1e-12);
+        // γ → ∞: parallel cylinders on a triangular lattice, π/√12
+        assert!((densest(1e9) - PI / 12f64.sqrt()).abs() < 1e-6);
+        for g in [0.0, 0.4, 1.0, 5.0, 80.0] {
+            // above every random packing fbpack makes (φ ≈ 0.70 at γ = 0.5)
+            assert!(densest(g) > 0.74, "{g}");
+        }
+    }
+}
