@@ -202,3 +202,43 @@ fn compare_help_lists_every_claim_of_the_paper_file_and_an_unknown_paper_is_refu
     let err = refused(&["compare", "--paper", "nope"], tmp.path());
     assert!(err.contains("nope") && err.contains("bargiel2008"), "{err}");
 }
+
+/// A claim whose value depends on the contraction rate (claim 2, φ_max ≈ 0.705) is
+/// judged at every rate the shipped dataset holds, each row naming its rate and its
+/// study (issue 29).
+#[test]
+fn phi_max_is_judged_at_each_rate_of_the_shipped_dataset() {
+    let dir = tempdir();
+    let db = dir.path().join("shipped.sqlite");
+    import_ok(&repo().join("results"), &db);
+    let md = stdout(
+        &["compare", "--db", word(&db), "--format", "markdown"],
+        dir.path(),
+    );
+    let rows = rows_of(&md, 2);
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert!(rows[0].contains("at n_tau = 1e5"), "{}", rows[0]);
+    assert!(
+        rows[0].contains("| 0.6947 ± 0.0002 (γ1 = 0.5) |"),
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[0].contains("study fig3, N 2000, n_tau 100000"),
+        "{}",
+        rows[0]
+    );
+    assert!(rows[1].contains("at n_tau = 1e6"), "{}", rows[1]);
+    assert!(
+        rows[1].contains("| 0.7057 ± 0.0003 (γ1 = 0.5) |"),
+        "{}",
+        rows[1]
+    );
+    assert!(
+        rows[1].contains("study fig2-1e6, N 2000, n_tau 1000000"),
+        "{}",
+        rows[1]
+    );
+    // claims that do not depend on the rate keep their one row
+    assert_eq!(rows_of(&md, 1).len(), 1);
+}

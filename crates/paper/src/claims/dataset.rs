@@ -43,6 +43,9 @@ pub struct Dataset {
     pub settings: QueryTable,
     /// Per point (γ1, γ2), the finished jobs at its other settings, left out.
     pub left_out: Vec<LeftOut>,
+    /// For a `per_rate` dataset, the same data at each contraction rate `n_tau` apart
+    /// (in increasing order; empty otherwise).
+    pub rates: Vec<(f64, Dataset)>,
 }
 
 /// A grid point of a dataset.

@@ -4,8 +4,9 @@
 //! This is the only part of the engine that reads rows; [`super::assess`] is a pure
 //! function of what it returns.
 
+use fbpack_kernel::param::Param;
 use fbpack_stats::aggregate::QueryTable;
-use fbpack_stats::select::{Filter, Selection};
+use fbpack_stats::select::{Filter, Op, Selection};
 use fbpack_stats::source::RowSource;
 use thiserror::Error;
 
@@ -13,7 +14,7 @@ use super::assess::assess;
 use super::dataset::{Dataset, Source};
 use super::inputs::Inputs;
 use super::report::Report;
-use super::spec::{DatasetSpec, Paper};
+use super::spec::{DatasetSpec, Paper, MIN_RATE_POINTS};
 use crate::setting::{one_setting_per_point, BY_POINT, BY_SETTING_ETA0};
 
 /// What went wrong in [`compare`], reading rows that fail with `E`.
@@ -36,11 +37,12 @@ pub enum CompareError<E> {
 
 /// Queries one dataset: from the candidate study (present in `names`) with the most
 /// finished jobs meeting `filters`, the first on a tie; from every job when no
-/// candidate study exists.
+/// candidate study exists. `per_rate`: also at each contraction rate apart.
 fn dataset<R: RowSource>(
     rows: &R,
     names: &[String],
     spec: &DatasetSpec,
+    per_rate: bool,
 ) -> Result<Dataset, R::Error> {
     let select = |study: Option<&str>, filters: &[Filter]| Selection {
         study: study.map(str::to_string),
@@ -56,7 +58,7 @@ fn dataset<R: RowSource>(
     if present.is_empty() {
         best = Some((Source::AllJobs, 0));
     }
-    for study in present {
+    for &study in &present {
         let t: QueryTable = rows.table(&select(Some(study), &spec.filters), &BY_POINT)?;
         let jobs: u64 = t.rows.iter().map(|r| r.count).sum();
         if best.as_ref().is_none_or(|b| jobs > b.1) {
@@ -70,22 +72,62 @@ fn dataset<R: RowSource>(
     };
     let full = rows.table(&select(study, &spec.filters), &BY_SETTING_ETA0)?;
     let (points, settings, left_out) = one_setting_per_point(&full);
+    let mut rates = Vec::new();
+    if per_rate {
+        // the rates the candidate studies (or all jobs) hold
+        let mut found: Vec<f64> = Vec::new();
+        let studies: Vec<Option<&str>> = if present.is_empty() {
+            vec![None]
+        } else {
+            present.iter().map(|s| Some(*s)).collect()
+        };
+        for study in studies {
+            let t = rows.table(&select(study, &spec.filters), &[Param::NTau])?;
+            found.extend(
+                t.rows
+                    .iter()
+                    .filter_map(|r| r.key.first().copied().flatten()),
+            );
+        }
+        found.sort_by(f64::total_cmp);
+        found.dedup();
+        for rate in found {
+            let mut at = spec.clone();
+            at.filters.push(Filter {
+                param: Param::NTau,
+                op: Op::Eq,
+                value: Some(rate),
+            });
+            let d = dataset(rows, names, &at, false)?;
+            if d.points.rows.len() >= MIN_RATE_POINTS {
+                rates.push((rate, d));
+            }
+        }
+    }
     Ok(Dataset {
         wanted: spec.studies[0].clone(),
         source,
         points,
         settings,
         left_out,
+        rates,
     })
 }
 
-/// Runs the queries of every dataset of `paper`.
+/// Runs the queries of every dataset of `paper` (at each rate apart too for a dataset
+/// of a `per_rate` claim).
 pub fn gather<R: RowSource>(rows: &R, paper: &Paper) -> Result<Inputs, R::Error> {
     let names = rows.study_names()?;
     paper
         .datasets
         .iter()
-        .map(|d| Ok((d.name.clone(), dataset(rows, &names, d)?)))
+        .map(|d| {
+            let per_rate = paper
+                .claims
+                .iter()
+                .any(|c| c.per_rate && c.datasets.contains(&d.name));
+            Ok((d.name.clone(), dataset(rows, &names, d, per_rate)?))
+        })
         .collect()
 }
 
@@ -208,7 +250,7 @@ mod tests {
         match compare(&rows, &bargiel()) {
             Err(CompareError::NoResults { path, studies }) => {
                 assert_eq!(path, "memory");
-                assert_eq!(studies, "fig3, fig2, fig4, fig5");
+                assert_eq!(studies, "fig3, fig2, fig4, fig2-1e6, fig5");
             }
             other => panic!("expected NoResults, got {other:?}"),
         }

@@ -14,7 +14,11 @@
 //!   column; by default made from `value` or `at`), `datasets` (one row, or more, per
 //!   dataset; those in `optional` only where they have data), the `statistic` with its
 //!   `quantity`, and the `test` against the paper's `value`. See [`Statistic`],
-//!   [`Quantity`] and [`Test`] for the rest of the fields.
+//!   [`Quantity`] and [`Test`] for the rest of the fields. A claim whose value depends
+//!   on the contraction rate, which the paper does not state, says `per_rate = true`: it
+//!   is judged at each rate `n_tau` its datasets' candidate studies hold, each rate from
+//!   the candidate with the most jobs at it and with at least [`MIN_RATE_POINTS`] grid
+//!   points there, each row naming its rate.
 
 use std::collections::BTreeSet;
 
@@ -59,6 +63,10 @@ pub enum SpecError {
         why: String,
     },
 }
+
+/// The fewest grid points at one rate for a `per_rate` dataset to judge a claim there
+/// (a maximum over fewer says nothing of a curve's peak).
+pub const MIN_RATE_POINTS: usize = 3;
 
 /// The finished jobs a claim is measured on.
 #[derive(Clone, Debug, PartialEq)]
@@ -180,6 +188,8 @@ pub struct ClaimSpec {
     pub statistic: Statistic,
     /// Decimal places of its values.
     pub digits: usize,
+    /// Judged at each contraction rate apart (`per_rate = true`).
+    pub per_rate: bool,
 }
 
 impl ClaimSpec {
@@ -285,6 +295,8 @@ struct RawClaim {
     local_maxima: bool,
     baseline: Option<RawBaseline>,
     digits: Option<usize>,
+    #[serde(default)]
+    per_rate: bool,
 }
 
 impl Paper {
@@ -532,6 +544,7 @@ fn claim(
         optional: c.optional,
         statistic,
         digits: c.digits.unwrap_or(4),
+        per_rate: c.per_rate,
     })
 }
 

@@ -9,10 +9,21 @@ mod builder;
 mod peak;
 mod values;
 
+use super::dataset::Dataset;
 use super::inputs::Inputs;
 use super::report::Report;
 use super::spec::{Paper, Statistic};
+use super::text::g;
 use builder::{Builder, On};
+
+/// A contraction rate as the rows name it: `1e5`, `3e5`, `2000`.
+fn rate_text(rate: f64) -> String {
+    if rate >= 1e4 {
+        format!("{rate:e}")
+    } else {
+        g(rate)
+    }
+}
 
 /// The rows of every claim of `paper`, measured on `inputs` (the datasets by name).
 pub fn assess(paper: &Paper, inputs: &Inputs) -> Report {
@@ -25,17 +36,32 @@ pub fn assess(paper: &Paper, inputs: &Inputs) -> Report {
                 continue;
             };
             let optional = claim.optional.contains(name);
-            let at = On {
-                ds,
-                label: &spec.label,
-                name,
-                optional,
+            // a claim on a `per_rate` dataset: its rows at each rate, each naming it
+            let parts: Vec<(Option<f64>, &Dataset)> = if claim.per_rate && !ds.rates.is_empty() {
+                ds.rates.iter().map(|(r, d)| (Some(*r), d)).collect()
+            } else {
+                vec![(None, ds)]
             };
-            match &claim.statistic {
-                Statistic::Argmax { .. } => argmax::rows(&mut b, claim, &at, inputs),
-                Statistic::Peak { at: g2 } => peak::rows(&mut b, claim, &at, *g2),
-                Statistic::Max { .. } | Statistic::EachPoint { .. } | Statistic::AtPoint { .. } => {
-                    values::rows(&mut b, claim, &at)
+            for (rate, ds) in parts {
+                let at = On {
+                    ds,
+                    label: &spec.label,
+                    name,
+                    optional,
+                };
+                let first = b.rows.len();
+                match &claim.statistic {
+                    Statistic::Argmax { .. } => argmax::rows(&mut b, claim, &at, inputs),
+                    Statistic::Peak { at: g2 } => peak::rows(&mut b, claim, &at, *g2),
+                    Statistic::Max { .. }
+                    | Statistic::EachPoint { .. }
+                    | Statistic::AtPoint { .. } => values::rows(&mut b, claim, &at),
+                }
+                if let Some(rate) = rate {
+                    for row in &mut b.rows[first..] {
+                        row.what
+                            .push_str(&format!(" at n_tau = {}", rate_text(rate)));
+                    }
                 }
             }
         }

@@ -60,6 +60,7 @@ fn ds(source: Source, wanted: &str, pts: &[Pt]) -> Dataset {
             rows: settings,
         },
         left_out: Vec::new(),
+        rates: Vec::new(),
     }
 }
 
@@ -573,4 +574,38 @@ value = 0.64
         "{}",
         rep.rows[0].data
     );
+}
+
+#[test]
+fn claim_2_is_judged_at_each_rate_naming_it_and_the_others_once() {
+    // the main curve (most seeds) peaks at 0.70; the rates apart: 1e5 as it, and a
+    // slower 1e6 whose curve peaks at 0.705
+    let mut peak = ds(study("fig3"), "fig3", &parabola(0.4));
+    let slow: Vec<Pt> = parabola(0.4)
+        .into_iter()
+        .map(|(g, g2, phi, se, s)| (g, g2, phi + 0.005, se, s))
+        .collect();
+    peak.rates = vec![
+        (1e5, ds(study("fig3"), "fig3", &parabola(0.4))),
+        (1e6, ds(study("fig2-1e6"), "fig3", &slow)),
+    ];
+    let rot = [
+        ds(study("fig2"), "fig2", &parabola(0.4)),
+        ds(study("fig2"), "fig2", &parabola(0.4)),
+        ds(study("fig2"), "fig2", &parabola(0.4)),
+    ];
+    let long = empty(study("fig3"), "fig3");
+    let rep = assess(&inputs(peak, long, rot, empty(Source::AllJobs, "fig5")));
+    let r2 = rows_of(&rep, 2);
+    assert_eq!(r2.len(), 2, "{r2:?}");
+    assert!(r2[0].what.ends_with(" at n_tau = 1e5"), "{}", r2[0].what);
+    assert!(close(r2[0].value.unwrap().value, 0.70));
+    assert_eq!(r2[0].verdict, "outside (5.0 se)");
+    assert!(r2[1].what.ends_with(" at n_tau = 1e6"), "{}", r2[1].what);
+    assert!(close(r2[1].value.unwrap().value, 0.705));
+    assert_eq!(r2[1].verdict, "within 1 se");
+    assert!(r2[1].data.starts_with("study fig2-1e6"), "{}", r2[1].data);
+    // a claim that does not depend on the rate keeps its one row
+    assert_eq!(rows_of(&rep, 1).len(), 1);
+    assert!(!rows_of(&rep, 1)[0].what.contains("n_tau"));
 }
