@@ -178,8 +178,31 @@ fn shipped_and_live_pages_show_no_error_fit_the_window_and_poll_quietly() {
     assert_eq!(g.len(), 180);
     assert!(g.iter().all(|&g| g >= 1.0), "{g:?}");
     // the job list sorts by a clicked heading, and back the other way
+    s.resize(1400, 1000);
     s.goto(&server.url("/study/fig3"));
     s.wait("the fig3 study page", 60, &study_ready("true"));
+    // at 1400 px the figure is shown at 3/4 of its size or more (tick labels drawn at
+    // 17 px a point, 13.7 px in the SVG, read at 10 px or more), with links to it whole
+    let scale = s
+        .js("const i = document.getElementById('figure'); return i.clientWidth / i.naturalWidth;")
+        .as_f64()
+        .unwrap();
+    assert!(
+        scale >= 0.75,
+        "the figure is shown at {scale:.2} of its size"
+    );
+    let links: Vec<String> = serde_json::from_value(
+        s.js("return [...document.querySelectorAll('#figure-links a')].map(a => a.textContent);"),
+    )
+    .unwrap();
+    assert_eq!(links, ["SVG", "PNG"]);
+    let href = s.js(
+        "return new URL(document.querySelector('#figure-links a').href).pathname
+        + new URL(document.querySelector('#figure-links a').href).search;",
+    );
+    let svg = server.get(href.as_str().unwrap());
+    assert_eq!(svg.status, 200, "{href}");
+    assert!(svg.text().starts_with("<svg"), "{href}");
     s.click("#jobs th[title='sort by φ']");
     let up = phi_column(&s);
     assert!(up.windows(2).all(|w| w[0] <= w[1]), "not sorted: {up:?}");
