@@ -19,6 +19,10 @@ pub fn densest(gamma: f64) -> f64 {
     (PI / 6.0 + PI * gamma / 4.0) / (3f64.sqrt() / 2.0 * (gamma + (2.0f64 / 3.0).sqrt()))
 }
 
+/// The densest known packing of ellipsoids of any shape: Donev, Stillinger, Chaikin and
+/// Torquato's crystal of nearly spherical ellipsoids (aspect ratios near √3), 0.7707.
+pub const DENSEST_ELLIPSOIDS: f64 = 0.7707;
+
 /// Why a row's φ cannot be what its run gave, if it cannot: its last history point at
 /// iteration `iterations` disagrees with it, or it is denser than [`densest`] for one
 /// species (mixtures are not bounded so: small particles fill the gaps of large ones).
@@ -36,13 +40,21 @@ pub fn phi_check(
             ));
         }
     }
+    // ellipsoids: the densest known packing of any ellipsoid is a crystal at 0.7707
+    // (Donev et al., Phys. Rev. Lett. 92, 255506 (2004)), an upper bound here
+    let bound = match params.alpha {
+        Some(_) => DENSEST_ELLIPSOIDS,
+        None => densest(params.gamma1),
+    };
     if params.gamma2.is_none() {
-        let bound = densest(params.gamma1);
         if phi > bound {
             return Err(format!(
                 "result.phi = {phi} is denser than the densest packing of these particles \
-                 (gamma1 = {}: {bound:.5}): the result was edited",
-                params.gamma1
+                 ({}: {bound:.5}): the result was edited",
+                match params.alpha {
+                    Some(a) => format!("ellipsoids, alpha = {a}"),
+                    None => format!("gamma1 = {}", params.gamma1),
+                }
             ));
         }
     }
