@@ -146,7 +146,12 @@ fn main() {
             None,
             1,
         ),
-        ("spheres as ellipsoids 1:1:1, eps_r = 0", &ell_spheres, None, 1),
+        (
+            "spheres as ellipsoids 1:1:1, eps_r = 0",
+            &ell_spheres,
+            None,
+            1,
+        ),
         ("ellipsoids 1:1.3:1.69, eps_r = 0", &ell_norot, None, 1),
         ("ellipsoids 1:1.3:1.69, eps_r = 0.6", &ell, None, 1),
     ];

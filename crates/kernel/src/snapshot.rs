@@ -44,10 +44,7 @@ pub enum Phase {
         /// Axes of the last accepted state.
         saved_axis: Vec<[f64; 3]>,
         /// Ellipsoids' orientations of the last accepted state (empty otherwise).
-        #[cfg_attr(
-            feature = "serde",
-            serde(default, skip_serializing_if = "Vec::is_empty")
-        )]
+        #[cfg_attr(feature = "serde", serde(skip))]
         saved_quat: Vec<[f64; 4]>,
     },
     /// Finished.
@@ -87,11 +84,10 @@ pub struct Snapshot {
     pub positions: Vec<[f64; 3]>,
     /// Axes.
     pub axes: Vec<[f64; 3]>,
-    /// Ellipsoids' orientations, unit quaternions `[w, x, y, z]` (empty otherwise).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Vec::is_empty")
-    )]
+    /// Ellipsoids' orientations, unit quaternions `[w, x, y, z]` (empty otherwise). Left
+    /// out of the serde form, as the growth phase's saved ones are (the form of spheres'
+    /// and rods' snapshots stays that of the stored checkpoints): a store appends them.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub orientations: Vec<[f64; 4]>,
     /// History so far.
     pub history: Vec<HistoryPoint>,

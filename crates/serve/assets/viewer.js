@@ -56,11 +56,12 @@ export function createViewer(canvas, packing, legend) {
   edges.position.set(L / 2, L / 2, L / 2);
   world.add(edges);
 
-  // one instanced mesh per shape (diameter, length)
+  // one instanced mesh per shape (diameter, length); ellipsoids share one unit sphere,
+  // scaled per instance by their semi-axes and turned by their orientation
   const shapes = new Map();
   particles.forEach((p, i) => {
-    const key = `${p.diameter}|${p.length}`;
-    if (!shapes.has(key)) shapes.set(key, { d: p.diameter, l: p.length, members: [] });
+    const key = p.semi_axes ? 'ellipsoid' : `${p.diameter}|${p.length}`;
+    if (!shapes.has(key)) shapes.set(key, { d: p.diameter, l: p.length, e: !!p.semi_axes, members: [] });
     shapes.get(key).members.push(i);
   });
   const material = new THREE.MeshStandardMaterial({ roughness: 0.55, metalness: 0.05 });
@@ -70,13 +71,23 @@ export function createViewer(canvas, packing, legend) {
   const q = new THREE.Quaternion();
   const one = new THREE.Vector3(1, 1, 1);
   for (const s of shapes.values()) {
-    const geometry =
-      s.l > 0 ? new THREE.CapsuleGeometry(s.d / 2, s.l, 6, 16) : new THREE.SphereGeometry(s.d / 2, 20, 14);
+    const geometry = s.e
+      ? new THREE.SphereGeometry(1, 20, 14)
+      : s.l > 0
+        ? new THREE.CapsuleGeometry(s.d / 2, s.l, 6, 16)
+        : new THREE.SphereGeometry(s.d / 2, 20, 14);
     const mesh = new THREE.InstancedMesh(geometry, material, s.members.length);
     s.members.forEach((i, k) => {
       const p = particles[i];
-      q.setFromUnitVectors(up, new THREE.Vector3(...p.axis).normalize());
-      m.compose(new THREE.Vector3(...p.center), q, one);
+      if (s.e) {
+        // the file's quaternion is [w, x, y, z], body frame to box frame
+        const [w, x, y, z] = p.orientation;
+        q.set(x, y, z, w);
+        m.compose(new THREE.Vector3(...p.center), q, new THREE.Vector3(...p.semi_axes));
+      } else {
+        q.setFromUnitVectors(up, new THREE.Vector3(...p.axis).normalize());
+        m.compose(new THREE.Vector3(...p.center), q, one);
+      }
       mesh.setMatrixAt(k, m);
     });
     mesh.instanceMatrix.needsUpdate = true;
@@ -118,14 +129,15 @@ export function createViewer(canvas, packing, legend) {
   }).observe(canvas);
 
   const species = [...new Set(particles.map((p) => p.species))].sort((a, b) => a - b);
-  const rods = particles.some((p) => p.length > 0);
+  const rods = particles.some((p) => p.length > 0 || p.semi_axes);
 
   function setColour(mode) {
     const byOrientation = mode === 'orientation' && rods;
     for (const { mesh, members } of meshes) {
       members.forEach((i, k) => {
         const p = particles[i];
-        mesh.setColorAt(k, byOrientation && p.length > 0 ? orientationColour(p.axis) : speciesColour(p.species));
+        const oriented = p.length > 0 || (p.semi_axes && p.semi_axes[0] < p.semi_axes[2]);
+        mesh.setColorAt(k, byOrientation && oriented ? orientationColour(p.axis) : speciesColour(p.species));
       });
       mesh.instanceColor.needsUpdate = true;
     }
@@ -141,7 +153,11 @@ export function createViewer(canvas, packing, legend) {
             const swatch = document.createElement('span');
             swatch.className = 'swatch';
             swatch.style.background = PALETTE[k % PALETTE.length];
-            const shape = p.length > 0 ? `spherocylinders, d = ${p.diameter.toFixed(4)}, l = ${p.length.toFixed(4)}` : `spheres, d = ${p.diameter.toFixed(4)}`;
+            const shape = p.semi_axes
+              ? `ellipsoids, semi-axes ${p.semi_axes.map((a) => a.toFixed(4)).join(' : ')}`
+              : p.length > 0
+                ? `spherocylinders, d = ${p.diameter.toFixed(4)}, l = ${p.length.toFixed(4)}`
+                : `spheres, d = ${p.diameter.toFixed(4)}`;
             return [swatch, ` species ${k}: ${n} ${shape}   `];
           }),
           mode === 'orientation' && !rods ? '(spheres have no orientation)' : '',

@@ -119,18 +119,14 @@ pub struct Particle {
     /// Index of its species.
     pub species: usize,
     /// An ellipsoid's semi-axes `[a, b, c]` (body frame, `a ≤ b ≤ c`); then `diameter`
-    /// is `2c`, its bounding sphere's, `length` is 0 and `axis` is the `c` axis.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
+    /// is `2c`, its bounding sphere's, `length` is 0 and `axis` is the `c` axis. Left out
+    /// of the serde form (which stored packings of spheres and rods keep unchanged):
+    /// stores append the ellipsoids' fields after it.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub semi_axes: Option<[f64; 3]>,
     /// An ellipsoid's orientation: the unit quaternion `[w, x, y, z]` from its body
     /// frame to the box frame.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub orientation: Option<[f64; 4]>,
 }
 

@@ -506,7 +506,7 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 fn encode(snap: &Snapshot) -> Vec<u8> {
-    postcard::to_stdvec(snap).expect("a snapshot of plain numbers encodes")
+    crate::storage::blob::encode_snapshot(snap)
 }
 
 /// Runs one job to its end, a stop, or a failure; the returned message is the last the
@@ -530,7 +530,7 @@ fn run_job(
         Err(e) => return fail(e.to_string()),
     };
     let resumed = claim.checkpoint.as_ref().and_then(|cp| {
-        let snap: Snapshot = postcard::from_bytes(&cp.snapshot).ok()?;
+        let snap: Snapshot = crate::storage::blob::decode_snapshot(&cp.snapshot).ok()?;
         if snap.seed != params.seed {
             return None;
         }

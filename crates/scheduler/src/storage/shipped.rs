@@ -72,7 +72,8 @@ pub(crate) fn store_shipped(
         let mut packing = doc.to_packing();
         packing.contraction_iterations = job.contraction_iterations;
         packing.phi_contraction = job.phi_contraction;
-        let blob = postcard::to_stdvec(&packing).map_err(|e| bad(e.to_string()))?;
+        let blob =
+            crate::storage::blob::encode_packing(&packing).map_err(|e| bad(e.to_string()))?;
         new += tx
             .execute(
                 "INSERT OR IGNORE INTO packings (job_key, packing)

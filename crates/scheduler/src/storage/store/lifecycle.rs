@@ -199,11 +199,12 @@ impl Store {
         let doing = format!("storing the result of job {job}");
         let mut packing = f.packing.clone();
         let history = std::mem::take(&mut packing.history);
-        let blob = postcard::to_stdvec(&packing).map_err(|e| StoreError::Corrupt {
-            path: p.clone(),
-            job: job.into(),
-            what: format!("cannot encode the packing: {e}"),
-        })?;
+        let blob =
+            crate::storage::blob::encode_packing(&packing).map_err(|e| StoreError::Corrupt {
+                path: p.clone(),
+                job: job.into(),
+                what: format!("cannot encode the packing: {e}"),
+            })?;
         self.if_held(
             &doing,
             |tx| tx.execute(

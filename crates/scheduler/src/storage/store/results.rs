@@ -141,7 +141,7 @@ impl Store {
             job: job.into(),
         })?;
         let mut packing: Packing =
-            postcard::from_bytes(&blob).map_err(|e| StoreError::Corrupt {
+            crate::storage::blob::decode_packing(&blob).map_err(|e| StoreError::Corrupt {
                 path: self.path.clone(),
                 job: job.into(),
                 what: format!("unreadable packing: {e}"),
