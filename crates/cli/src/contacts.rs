@@ -9,7 +9,6 @@ use fbpack_scheduler::storage::analyses::StoredAnalysis;
 use fbpack_scheduler::storage::store::ResultRow;
 use fbpack_stats::aggregate::{QueryTable, Stats};
 use fbpack_stats::contacts::ContactGroup;
-use serde_json::{json, Value};
 
 use crate::analyze::gap_text;
 use crate::text_table::Columns;
@@ -40,13 +39,7 @@ fn stored_list() -> String {
         .join(", ")
 }
 
-/// Two query keys are the same grid point (bit for bit).
-pub fn same_key(a: &[Option<f64>], b: &[Option<f64>]) -> bool {
-    a.len() == b.len()
-        && a.iter()
-            .zip(b)
-            .all(|(x, y)| x.map(f64::to_bits) == y.map(f64::to_bits))
-}
+pub use fbpack_scheduler::storage::json::{export_json, json_rows, same_key};
 
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x}"))
@@ -138,38 +131,6 @@ pub fn csv_columns(cols: &mut Columns, t: &QueryTable, contacts: &[ContactGroup]
     cols.push_column("crystal_sem", column(&|c| opt(cr(c).and_then(|x| x.sem))));
 }
 
-/// `fbpack query`'s JSON rows with each point's stored contacts under `"contacts"`
-/// (null without any).
-pub fn json_rows(rows: &mut [Value], t: &QueryTable, contacts: &[ContactGroup]) {
-    let find = |key: &[Option<f64>]| contacts.iter().find(|c| same_key(&c.key, key));
-    for (v, r) in rows.iter_mut().zip(&t.rows) {
-        v["contacts"] = find(&r.key).map_or(Value::Null, group_json);
-    }
-}
-
-fn group_json(c: &ContactGroup) -> Value {
-    let per_gap: Vec<Value> = c
-        .z
-        .iter()
-        .map(|(g, z)| {
-            let find =
-                |v: &[(f64, Option<Stats>)]| v.iter().find(|(x, _)| x == g).and_then(|(_, s)| *s);
-            json!({
-                "gap": g,
-                "z": fbpack_scheduler::storage::json::stats(Some(z)),
-                "z_backbone": fbpack_scheduler::storage::json::stats(find(&c.z_backbone).as_ref()),
-                "rattlers": fbpack_scheduler::storage::json::stats(c.rattlers.iter().find(|(x, _)| x == g).map(|(_, s)| s)),
-                "side_side": fbpack_scheduler::storage::json::stats(find(&c.side_side).as_ref()),
-            })
-        })
-        .collect();
-    json!({
-        "analysed": c.count,
-        "gaps": per_gap,
-        "crystal_share": fbpack_scheduler::storage::json::stats(c.crystal_share.as_ref()),
-    })
-}
-
 /// The columns `fbpack export` adds per job: for each stored δ the contacts, then the
 /// crystallinity and the analysis's CPU seconds (empty where a job has no analysis).
 pub fn export_columns(
@@ -208,26 +169,4 @@ pub fn export_columns(
         "analysis_cpu_seconds",
         column(&|a| opt(a.map(|a| a.cpu_seconds))),
     );
-}
-
-/// A job's export JSON with its stored analysis under `"analysis"` (null without one).
-pub fn export_json(mut v: Value, a: Option<&StoredAnalysis>) -> Value {
-    v["analysis"] = a.map_or(Value::Null, |a| {
-        json!({
-            "analysis_version": a.version,
-            "crystal_share": a.crystal_share,
-            "q6_mean": a.q6_mean,
-            "cpu_seconds": a.cpu_seconds,
-            "contacts": a.contacts.iter().map(|c| json!({
-                "gap": c.gap,
-                "z_mean": c.z_mean,
-                "z_backbone": c.z_backbone,
-                "rattlers": c.rattlers,
-                "cap_cap": c.kinds.map(|k| k[0]),
-                "cap_side": c.kinds.map(|k| k[1]),
-                "side_side": c.kinds.map(|k| k[2]),
-            })).collect::<Vec<_>>(),
-        })
-    });
-    v
 }

@@ -1,11 +1,14 @@
-//! The JSON forms of query tables and result rows, one for every reader: `fbpack query
-//! --format json`, `fbpack export --format json` and the API of `fbpack serve` give the
-//! same objects with the same keys.
+//! The JSON forms of query tables and result rows, with their stored contacts and
+//! analyses, one for every reader: `fbpack query --format json`, `fbpack export --format
+//! json`, the API of `fbpack serve` and the Python package give the same objects with the
+//! same keys.
 
 use serde_json::{json, Map, Value};
 
+use crate::storage::analyses::StoredAnalysis;
 use crate::storage::store::ResultRow;
 use fbpack_stats::aggregate::{QueryTable, Stats};
+use fbpack_stats::contacts::ContactGroup;
 
 /// `{"mean", "std", "sem", "count"}`, or `null`.
 pub fn stats(st: Option<&Stats>) -> Value {
@@ -62,4 +65,66 @@ pub fn result(r: &ResultRow) -> Value {
         "started_at": r.started_at,
         "finished_at": r.finished_at,
     })
+}
+
+/// Two query keys are the same grid point (bit for bit).
+pub fn same_key(a: &[Option<f64>], b: &[Option<f64>]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| x.map(f64::to_bits) == y.map(f64::to_bits))
+}
+
+/// `fbpack query`'s JSON rows with each point's stored contacts under `"contacts"`
+/// (null without any).
+pub fn json_rows(rows: &mut [Value], t: &QueryTable, contacts: &[ContactGroup]) {
+    let find = |key: &[Option<f64>]| contacts.iter().find(|c| same_key(&c.key, key));
+    for (v, r) in rows.iter_mut().zip(&t.rows) {
+        v["contacts"] = find(&r.key).map_or(Value::Null, group_json);
+    }
+}
+
+fn group_json(c: &ContactGroup) -> Value {
+    let per_gap: Vec<Value> = c
+        .z
+        .iter()
+        .map(|(g, z)| {
+            let find =
+                |v: &[(f64, Option<Stats>)]| v.iter().find(|(x, _)| x == g).and_then(|(_, s)| *s);
+            json!({
+                "gap": g,
+                "z": stats(Some(z)),
+                "z_backbone": stats(find(&c.z_backbone).as_ref()),
+                "rattlers": stats(c.rattlers.iter().find(|(x, _)| x == g).map(|(_, s)| s)),
+                "side_side": stats(find(&c.side_side).as_ref()),
+            })
+        })
+        .collect();
+    json!({
+        "analysed": c.count,
+        "gaps": per_gap,
+        "crystal_share": stats(c.crystal_share.as_ref()),
+    })
+}
+
+/// A job's export JSON with its stored analysis under `"analysis"` (null without one).
+pub fn export_json(mut v: Value, a: Option<&StoredAnalysis>) -> Value {
+    v["analysis"] = a.map_or(Value::Null, |a| {
+        json!({
+            "analysis_version": a.version,
+            "crystal_share": a.crystal_share,
+            "q6_mean": a.q6_mean,
+            "cpu_seconds": a.cpu_seconds,
+            "contacts": a.contacts.iter().map(|c| json!({
+                "gap": c.gap,
+                "z_mean": c.z_mean,
+                "z_backbone": c.z_backbone,
+                "rattlers": c.rattlers,
+                "cap_cap": c.kinds.map(|k| k[0]),
+                "cap_side": c.kinds.map(|k| k[1]),
+                "side_side": c.kinds.map(|k| k[2]),
+            })).collect::<Vec<_>>(),
+        })
+    });
+    v
 }
