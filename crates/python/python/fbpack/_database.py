@@ -42,12 +42,17 @@ def query_frame(rows: List[Dict[str, Any]]) -> Any:
     JSON objects, except that the statistics ``phi`` and ``s`` ({"mean", "std", "sem",
     "count"}, or null for spheres' S) become ``phi_mean``, ``phi_std``, ``phi_sem``,
     ``phi_count`` and ``s_mean`` ... (NaN where null); ``contacts`` stays one column of
-    objects (None where no analysis is stored)."""
+    objects (None where no analysis is stored). The grouping parameters come first, in
+    the table's order, then ``count``, the statistics and ``contacts``."""
     pd = _pandas()
+    names = [row["name"] for row in _fbpack.param_table()]
+    first = ["count", "phi", "s", "iterations_mean", "cpu_seconds_mean", "contacts"]
     flat = []
     for r in rows:
         o: Dict[str, Any] = {}
-        for k, v in r.items():
+        keys = [k for k in names if k in r] + [k for k in first if k in r]
+        for k in keys + [k for k in r if k not in keys]:
+            v = r[k]
             if k in _STATS:
                 for f in _STAT_FIELDS:
                     o[f"{k}_{f}"] = None if v is None else v[f]
@@ -59,13 +64,17 @@ def query_frame(rows: List[Dict[str, Any]]) -> Any:
 
 def jobs_frame(rows: List[Dict[str, Any]]) -> Any:
     """The DataFrame of ``fbpack export --format json`` rows: ``job``, then one column
-    per parameter (the ``params`` object spread, as ``fbpack export --format csv`` has
-    them), then the results; ``analysis`` stays one column of objects."""
+    per settable parameter in the table's order (the ``params`` object spread, as
+    ``fbpack export --format csv`` has them; None where a job has none, as gamma2 for one
+    species), then the results; ``analysis`` stays one column of objects."""
     pd = _pandas()
+    order = [row["name"] for row in _fbpack.param_table()]
     flat = []
     for r in rows:
         o: Dict[str, Any] = {"job": r["job"]}
-        o.update(r["params"])
+        params = r["params"]
+        o.update({k: params.get(k) for k in order})
+        o.update({k: v for k, v in params.items() if k not in o})
         o.update({k: v for k, v in r.items() if k not in ("job", "params")})
         flat.append(o)
     return pd.DataFrame(flat)
