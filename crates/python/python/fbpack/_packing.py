@@ -177,9 +177,10 @@ class Packing:
                 "Packing.to_freud needs freud: pip install freud-analysis"
             ) from e
         box = freud.box.Box.cube(self.box)
-        # the centres shifted into freud's [-L/2, L/2), wrapped periodically
-        points = box.wrap(np.array(self.centers) - 0.5 * self.box)
-        return box, np.asarray(points, dtype=np.float64)
+        # the centres shifted into freud's [-L/2, L/2], in float64 (freud's own wrap
+        # rounds to float32)
+        points = np.mod(self.centers, self.box) - 0.5 * self.box
+        return box, points
 
 
 def load(path: PathLike) -> Packing:
