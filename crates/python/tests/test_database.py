@@ -11,7 +11,7 @@ import pytest
 import fbpack
 from conftest import ROOT, run_cli
 
-pd = pytest.importorskip("pandas")  # core: .ci/run installs it; a visible skip elsewhere
+import pandas as pd  # noqa: E402  (core: Database returns DataFrames)
 
 # (study, by, where) and the same as flags
 QUERIES = [
