@@ -6,7 +6,9 @@ Runs the same packing in turns, A B A B ...: A is `fbpack.pack(...)` in this pro
 timed around the whole call (parameters, validation, the run, the Packing with its
 arrays); B is `fbpack pack` with the same flags, timed by the command itself
 (`wall_seconds`: the run loop, without process start, flag parsing or output). The
-ratio A/B is taken pair by pair and its median printed (docs/PYTHON.md).
+ratio A/B is taken pair by pair and its median printed (docs/PYTHON.md), for wall time
+and for CPU time (this process's `time.process_time()` against `cpu_seconds`), which a
+busy machine disturbs less.
 """
 
 from __future__ import annotations
@@ -29,23 +31,26 @@ def main() -> None:
     a = ap.parse_args()
     kw = dict(n=a.n, gamma=a.gamma, n_tau=a.n_tau, seed=1, progress=False)
     flags = ["pack", "--n", str(a.n), "--gamma", str(a.gamma), "--n-tau", str(a.n_tau), "--seed", "1"]
-    ratios, py, cli = [], [], []
+    rows = {"wall": ([], [], []), "cpu": ([], [], [])}
     for i in range(a.pairs + 1):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fbpack.pack(**kw)
-        dt_py = time.perf_counter() - t
+        py = {"wall": time.perf_counter() - t, "cpu": time.process_time() - c}
         out = subprocess.run([a.fbpack, *flags], check=True, capture_output=True, text=True).stdout
-        dt_cli = float(next(line.split()[1] for line in out.splitlines() if line.startswith("wall_seconds")))
+        said = dict(line.split()[:2] for line in out.splitlines() if line.strip())
+        cli = {"wall": float(said["wall_seconds"]), "cpu": float(said["cpu_seconds"])}
         if i == 0:
             continue  # warm-up
-        py.append(dt_py)
-        cli.append(dt_cli)
-        ratios.append(dt_py / dt_cli)
+        for k, (p, q, r) in rows.items():
+            p.append(py[k])
+            q.append(cli[k])
+            r.append(py[k] / cli[k])
     med = statistics.median
     print(f"N {a.n}, gamma {a.gamma}, n_tau {a.n_tau:g}, {a.pairs} pairs")
-    print(f"fbpack.pack (whole call)   median {med(py):.4f} s  min {min(py):.4f}  max {max(py):.4f}")
-    print(f"fbpack pack (wall_seconds) median {med(cli):.4f} s  min {min(cli):.4f}  max {max(cli):.4f}")
-    print(f"ratio Python/CLI, pair by pair: median {med(ratios):.4f}  min {min(ratios):.4f}  max {max(ratios):.4f}")
+    for k, (p, q, r) in rows.items():
+        print(f"{k}: fbpack.pack (whole call) median {med(p):.4f} s  [{min(p):.4f}, {max(p):.4f}]")
+        print(f"{k}: fbpack pack ({k}_seconds) median {med(q):.4f} s  [{min(q):.4f}, {max(q):.4f}]")
+        print(f"{k}: ratio Python/CLI pair by pair: median {med(r):.4f}  [{min(r):.4f}, {max(r):.4f}]")
 
 
 if __name__ == "__main__":

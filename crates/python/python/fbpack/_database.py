@@ -194,7 +194,8 @@ def run(
             with a dict per event (``{"event": "begin", "study", "total", "done",
             "todo"}``, then ``"started"``, ``"finished"`` (with ``phi``,
             ``nematic_s``, ``cpu_seconds``), ``"failed"`` (with ``error``),
-            ``"released"``, ``"lost"``, each with ``job`` and ``describe``).
+            ``"released"``, ``"lost"``, each with ``job`` and ``describe``); an
+            exception it raises stops the run as Ctrl-C does and propagates.
 
     Returns:
         A dict: ``study``; this run's ``finished``, ``failed``, ``released`` and
