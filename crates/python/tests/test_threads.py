@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-import hashlib
+import subprocess
+import sys
 import threading
 import time
+import warnings
 
 import fbpack
 
@@ -13,6 +15,7 @@ KW = dict(n=2000, gamma=0.4, n_tau=1e4, seed=5)
 
 
 def _timed(threads: int) -> float:
+    """Seconds for `threads` Python threads packing KW at once."""
     out = []
     ts = [threading.Thread(target=lambda: out.append(fbpack.pack(**KW))) for _ in range(threads)]
     t = time.perf_counter()
@@ -25,36 +28,41 @@ def _timed(threads: int) -> float:
     return dt
 
 
+def _processes(k: int) -> float:
+    """Seconds for `k` processes packing KW at once (no GIL between them)."""
+    code = f"import fbpack; fbpack.pack(**{KW!r}, progress=False)"
+    t = time.perf_counter()
+    ps = [subprocess.Popen([sys.executable, "-c", code]) for _ in range(k)]
+    assert all(p.wait() == 0 for p in ps)
+    return time.perf_counter() - t
+
+
 def test_two_threads_pack_in_parallel():
-    # the machine may be shared: take the best of three tries of (one, two, one)
-    ratios = []
-    for _ in range(3):
+    # Two threads must pack in under 1.6 times one's time. On a machine shared with other
+    # work the second core may not be free: then two processes (which share no GIL) do
+    # no better, and the threads are held to what the processes reached (within 15 %),
+    # with a warning that says so; the GIL itself is checked independently of the load
+    # by test_python_runs_while_a_packing_runs.
+    tries = []
+    for _ in range(4):
         one = _timed(1)
         two = _timed(2)
         one = min(one, _timed(1))
-        ratios.append(two / one)
-        if ratios[-1] < 1.6:
-            break
-    assert min(ratios) < 1.6, (
-        f"two threads took {ratios} times one's time (GIL held?); for comparison, two "
-        f"threads of sha256, which releases the GIL, took {_reference():.2f} times one's "
-        "(near 2 there: the machine had no second core free)"
+        if two / one < 1.6:
+            return
+        procs = _processes(2) / _processes(1)
+        tries.append((round(two / one, 3), round(procs, 3)))
+        if procs >= 1.6 and two / one <= 1.15 * procs:
+            warnings.warn(
+                f"two threads took {two / one:.2f} times one's time, two processes "
+                f"{procs:.2f} times: this machine had no second core free",
+                stacklevel=1,
+            )
+            return
+    raise AssertionError(
+        f"(two threads / one, two processes / one) per try: {tries}: the threads do not "
+        "run in parallel (GIL held?)"
     )
-
-
-def _reference() -> float:
-    data = b"x" * 100_000_000
-
-    def timed(k: int) -> float:
-        ts = [threading.Thread(target=lambda: hashlib.sha256(data).digest()) for _ in range(k)]
-        t = time.perf_counter()
-        for th in ts:
-            th.start()
-        for th in ts:
-            th.join()
-        return time.perf_counter() - t
-
-    return timed(2) / timed(1)
 
 
 def test_python_runs_while_a_packing_runs():
