@@ -187,3 +187,20 @@ def test_load_refuses_a_bad_file_naming_the_field(tmp_path):
     assert "center" in str(e.value) and str(bad) in str(e.value)
     with pytest.raises(FileNotFoundError):
         fbpack.load(tmp_path / "missing.json")
+
+
+def test_progress_true_draws_a_tqdm_bar(capsys, tmp_path):
+    pytest.importorskip("tqdm")
+    p = fbpack.pack(n=2000, gamma=0.4, n_tau=1e4, progress=True)
+    err = capsys.readouterr().err
+    assert "packing" in err and "eta_act" in err, err
+    assert p.phi > 0
+    out = fbpack.run(_tiny_sweep(tmp_path), db=tmp_path / "t.sqlite", jobs=1, progress=True)
+    err = capsys.readouterr().err
+    assert out["done"] == 1 and "tiny" in err and "jobs" in err, err
+
+
+def _tiny_sweep(tmp_path):
+    sweep = tmp_path / "tiny.toml"
+    sweep.write_text('name = "tiny"\ndescription = "one job"\nn = 300\nn_tau = 1000\n')
+    return sweep
