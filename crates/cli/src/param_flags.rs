@@ -214,7 +214,7 @@ mod tests {
         );
         for (args, want) in [
             (&["--shape", "ellipsoid"][..], "needs --semi-axes"),
-            (&["--semi-axes", "1,2"][..], "three numbers"),
+            (&["--semi-axes", "1,2"][..], "three finite numbers"),
             (&["--semi-axes", "1,0,2"][..], "> 0"),
             (
                 &["--semi-axes", "1,1,2", "--alpha", "2"][..],
