@@ -122,7 +122,7 @@ fn check_particle(i: usize, p: &ParticleDoc, box_len: f64) -> Result<(), DocErro
         )));
     }
     if let Some(s) = p.semi_axes {
-        if s.iter().any(|&x| !(x > 0.0)) || !(s[0] <= s[1] && s[1] <= s[2]) {
+        if s.iter().any(|&x| x.is_nan() || x <= 0.0) || s[0] > s[1] || s[1] > s[2] {
             return Err(fail(format!(
                 "{} = {s:?} is not three positive semi-axes a <= b <= c",
                 field("semi_axes")

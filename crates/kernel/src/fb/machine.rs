@@ -17,6 +17,13 @@ use crate::periodic::wrap_vec;
 use crate::shape::ellipsoid;
 use crate::snapshot::{HistoryPoint, Phase};
 
+/// One ellipsoid's turn: its orientation, long axis and shape matrix (updated), its summed
+/// turn vector and its reference semi-axes.
+type Turn<'a> = (
+    ((&'a mut [f64; 4], &'a mut Vector3<f64>), &'a mut Matrix3<f64>),
+    (&'a Vector3<f64>, &'a [f64; 3]),
+);
+
 impl Packer {
     pub(super) fn run<F: Family, const POLY: bool, const ROT: bool>(&mut self, budget: u64) {
         let p = &self.scene.params;
@@ -470,10 +477,7 @@ impl Packer {
                 &mut self.shape_m,
                 &self.semi_ref,
             );
-            let turn = |(((q, u), m), (d, s)): (
-                ((&mut [f64; 4], &mut Vector3<f64>), &mut Matrix3<f64>),
-                (&Vector3<f64>, &[f64; 3]),
-            )| {
+            let turn = |(((q, u), m), (d, s)): Turn<'_>| {
                 if *d != Vector3::zeros() {
                     *q = ellipsoid::turn(*q, *d);
                     *u = ellipsoid::body_axis(*q, 2);

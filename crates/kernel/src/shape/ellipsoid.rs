@@ -179,7 +179,7 @@ pub fn contact_below(
 ) -> Option<Contact> {
     let r2 = r.norm_squared();
     let scale2 = ma.trace() + mb.trace();
-    if !(r2 > 1e-300 * scale2) {
+    if r2.is_nan() || r2 <= 1e-300 * scale2 {
         return Some(Contact {
             f: 0.0,
             lambda: 0.5,

@@ -46,17 +46,15 @@ pub fn phi_check(
         Some(_) => DENSEST_ELLIPSOIDS,
         None => densest(params.gamma1),
     };
-    if params.gamma2.is_none() {
-        if phi > bound {
-            return Err(format!(
-                "result.phi = {phi} is denser than the densest packing of these particles \
-                 ({}: {bound:.5}): the result was edited",
-                match params.alpha {
-                    Some(a) => format!("ellipsoids, alpha = {a}"),
-                    None => format!("gamma1 = {}", params.gamma1),
-                }
-            ));
-        }
+    if params.gamma2.is_none() && phi > bound {
+        return Err(format!(
+            "result.phi = {phi} is denser than the densest packing of these particles \
+             ({}: {bound:.5}): the result was edited",
+            match params.alpha {
+                Some(a) => format!("ellipsoids, alpha = {a}"),
+                None => format!("gamma1 = {}", params.gamma1),
+            }
+        ));
     }
     Ok(())
 }
