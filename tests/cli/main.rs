@@ -15,6 +15,7 @@ mod compare;
 mod dataset;
 mod domains;
 mod e2e;
+mod ellipsoids;
 mod figures;
 mod packing_file;
 mod serve;

@@ -20,7 +20,10 @@ use crate::snapshot::{HistoryPoint, Phase};
 /// One ellipsoid's turn: its orientation, long axis and shape matrix (updated), its summed
 /// turn vector and its reference semi-axes.
 type Turn<'a> = (
-    ((&'a mut [f64; 4], &'a mut Vector3<f64>), &'a mut Matrix3<f64>),
+    (
+        (&'a mut [f64; 4], &'a mut Vector3<f64>),
+        &'a mut Matrix3<f64>,
+    ),
     (&'a Vector3<f64>, &'a [f64; 3]),
 );
 

@@ -666,4 +666,39 @@ mod tests {
         .unwrap();
         assert_eq!(s.grid_keys(), vec![Param::Eps]);
     }
+
+    #[test]
+    fn shape_keys_set_alpha_and_beta_or_are_refused_by_name() {
+        let s = Study::parse(
+            "name = \"e\"\nshape = \"ellipsoid\"\nsemi_axes = [1, 1.3, 1.69]\n",
+            "t",
+        )
+        .unwrap();
+        let Some(Value::Float(a)) = s.fixed.get(&Param::Alpha).copied() else {
+            panic!("{:?}", s.fixed)
+        };
+        let Some(Value::Float(b)) = s.fixed.get(&Param::Beta).copied() else {
+            panic!("{:?}", s.fixed)
+        };
+        assert!(
+            (a - 1.69).abs() < 1e-15 && (b - 0.5).abs() < 1e-12,
+            "{a} {b}"
+        );
+        let grid =
+            "name = \"e\"\nshape = \"ellipsoid\"\n[grid]\nalpha = [1.2, 2.0]\nbeta = [0, 1]\n";
+        assert!(Study::parse(grid, "t").is_ok());
+        for (text, want) in [
+            ("shape = \"ellipsoid\"", "key `alpha`"),
+            ("shape = \"cube\"", "key `shape`"),
+            ("shape = \"sphere\"\nalpha = 2", "key `alpha`"),
+            ("semi_axes = [1, 2]", "key `semi_axes`"),
+            ("semi_axes = [1, 0, 2]", "key `semi_axes`"),
+            ("semi_axes = [1, 1, 2]\nalpha = 2", "key `semi_axes`"),
+        ] {
+            let e = Study::parse(&format!("name = \"e\"\n{text}\n"), "t")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{text}: {e}");
+        }
+    }
 }
