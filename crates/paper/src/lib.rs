@@ -104,4 +104,36 @@ mod tests {
         assert_eq!(p.claims[5].paper, "< 0.02");
         assert_eq!(p.claims[8].paper, "(0.4, 0.4)");
     }
+
+    #[test]
+    fn cgw15_states_its_three_claims_on_alpha_beta_points() {
+        use claims::spec::{Quantity, Statistic, Test};
+        let p = paper("cgw15").unwrap();
+        assert_eq!(
+            p.point,
+            vec![
+                fbpack_kernel::param::Param::Alpha,
+                fbpack_kernel::param::Param::Beta
+            ]
+        );
+        assert_eq!(p.datasets[0].studies, ["cgw15", "cgw15-quick"]);
+        let stats: Vec<&Statistic> = p.claims.iter().map(|c| &c.statistic).collect();
+        assert!(matches!(stats[0], Statistic::Argmax { at, .. } if at == &[1.69, 0.5]));
+        assert_eq!(
+            stats[1],
+            &Statistic::Max {
+                quantity: Quantity::Phi,
+                test: Test::Near(0.719),
+                baseline: false
+            }
+        );
+        assert_eq!(
+            stats[2],
+            &Statistic::Max {
+                quantity: Quantity::CrystalShare,
+                test: Test::Below(0.02),
+                baseline: false
+            }
+        );
+    }
 }

@@ -1,4 +1,5 @@
-//! A grid point is measured at one setting. Where the jobs of a point (its γ1, γ2, …)
+//! A grid point is measured at one setting. Where the jobs of a point (its γ1, γ2, or
+//! the other parameters a paper file's `point` names)
 //! span several N, N_τ or η_0, the row with the most finished jobs is kept and the others
 //! are counted as left out, never averaged in: a mean over different schedules, sizes or
 //! start densities is no grid point. `compare`, `plot` and the contact figures all go
@@ -7,7 +8,8 @@
 use fbpack_kernel::param::Param;
 use fbpack_stats::aggregate::{GroupRow, QueryTable};
 
-/// The grouping of a dataset's points: one row per (γ1, γ2).
+/// The grouping of a dataset's points: one row per (γ1, γ2), the default point
+/// parameters ([`by_setting`] and [`by_setting_eta0`] make the groupings of others).
 pub const BY_POINT: [Param; 2] = [Param::Gamma1, Param::Gamma2];
 
 /// The grouping of a dataset's settings: the point, then x1, N and N_τ.
@@ -29,8 +31,25 @@ pub const BY_SETTING_ETA0: [Param; 6] = [
     Param::Eta0,
 ];
 
-/// A point (γ1, γ2) and the number of its finished jobs left out.
+/// A point (γ1, γ2), or its coordinates of other point parameters, and the number of
+/// its finished jobs left out.
 pub type LeftOut = (f64, Option<f64>, u64);
+
+/// The grouping of a dataset's settings for the point parameters `point`: the point,
+/// then x1, N and N_τ ([`BY_SETTING`] for (γ1, γ2)).
+pub fn by_setting(point: &[Param]) -> Vec<Param> {
+    let mut by = point.to_vec();
+    by.extend([Param::X1, Param::N, Param::NTau]);
+    by
+}
+
+/// What a point's jobs must share: [`by_setting`] and η_0 ([`BY_SETTING_ETA0`] for
+/// (γ1, γ2)).
+pub fn by_setting_eta0(point: &[Param]) -> Vec<Param> {
+    let mut by = by_setting(point);
+    by.push(Param::Eta0);
+    by
+}
 
 /// Per point (the values of the `point` parameters in a row's key), the row of `t` with
 /// the most finished jobs; on a tie the larger N_τ, then the larger N, then the first.
@@ -66,30 +85,36 @@ pub fn most_seeds_per_point<'t>(t: &'t QueryTable, point: &[Param]) -> Vec<(&'t 
     kept
 }
 
-/// From rows grouped by [`BY_SETTING_ETA0`], per point (γ1, γ2) the one setting (x1, N,
-/// N_τ, η_0) with the most finished jobs ([`most_seeds_per_point`]). Returns the chosen
-/// rows grouped by [`BY_POINT`] and by [`BY_SETTING`], and per point the number of jobs
-/// left out (points without any are not listed).
-pub fn one_setting_per_point(full: &QueryTable) -> (QueryTable, QueryTable, Vec<LeftOut>) {
+/// From rows grouped by [`by_setting_eta0`] of the point parameters `point` (one or
+/// two; [`BY_SETTING_ETA0`] for [`BY_POINT`]), per point the one setting (x1, N, N_τ,
+/// η_0) with the most finished jobs ([`most_seeds_per_point`]). Returns the chosen rows
+/// grouped by `point` and by [`by_setting`], and per point the number of jobs left out
+/// (points without any are not listed).
+pub fn one_setting_per_point(
+    full: &QueryTable,
+    point: &[Param],
+) -> (QueryTable, QueryTable, Vec<LeftOut>) {
     let ix = |p: Param| full.by.iter().position(|b| *b == p);
-    let get = |r: &GroupRow, p: Param| ix(p).and_then(|i| r.key.get(i).copied().flatten());
-    let chosen = most_seeds_per_point(full, &BY_POINT);
+    let get = |r: &GroupRow, p: Option<&Param>| {
+        p.and_then(|&p| ix(p).and_then(|i| r.key.get(i).copied().flatten()))
+    };
+    let chosen = most_seeds_per_point(full, point);
     let left_out = chosen
         .iter()
         .filter(|(_, left)| *left > 0)
-        .filter_map(|(r, left)| Some((get(r, Param::Gamma1)?, get(r, Param::Gamma2), *left)))
+        .filter_map(|(r, left)| Some((get(r, point.first())?, get(r, point.get(1)), *left)))
         .collect();
     let keyed = |by: &[Param]| QueryTable {
         by: by.to_vec(),
         rows: chosen
             .iter()
             .map(|(r, _)| GroupRow {
-                key: by.iter().map(|&p| get(r, p)).collect(),
+                key: by.iter().map(|p| get(r, Some(p))).collect(),
                 ..(*r).clone()
             })
             .collect(),
     };
-    (keyed(&BY_POINT), keyed(&BY_SETTING), left_out)
+    (keyed(point), keyed(&by_setting(point)), left_out)
 }
 
 #[cfg(test)]
@@ -133,7 +158,7 @@ mod tests {
                 gr(k(2.0, 500.0, 1e3, 0.7), 2, 0.62),
             ],
         };
-        let (points, settings, left) = one_setting_per_point(&full);
+        let (points, settings, left) = one_setting_per_point(&full, &BY_POINT);
         assert_eq!(points.by, BY_POINT.to_vec());
         assert_eq!(settings.by, BY_SETTING.to_vec());
         let got: Vec<(Vec<Option<f64>>, u64, f64)> = points
@@ -167,5 +192,51 @@ mod tests {
         let kept = most_seeds_per_point(&t, &BY_POINT);
         assert_eq!(kept.len(), 1);
         assert_eq!((kept[0].0.phi.mean, kept[0].1), (0.7, 3));
+    }
+
+    #[test]
+    fn other_point_parameters_group_their_settings_and_keep_one_per_point() {
+        assert_eq!(by_setting(&BY_POINT), BY_SETTING.to_vec());
+        assert_eq!(by_setting_eta0(&BY_POINT), BY_SETTING_ETA0.to_vec());
+        let point = [Param::Alpha, Param::Beta];
+        let by = by_setting_eta0(&point);
+        assert_eq!(
+            by,
+            vec![
+                Param::Alpha,
+                Param::Beta,
+                Param::X1,
+                Param::N,
+                Param::NTau,
+                Param::Eta0
+            ]
+        );
+        // keys: α, β, x1, N, n_tau, η0; (1.69, 0.5) at two rates, (1.69, 0.25) at one
+        let k =
+            |a: f64, b: f64, nt: f64| vec![Some(a), Some(b), None, Some(1e3), Some(nt), Some(0.8)];
+        let full = QueryTable {
+            by,
+            rows: vec![
+                gr(k(1.69, 0.25, 4e3), 2, 0.68),
+                gr(k(1.69, 0.5, 1e3), 1, 0.70),
+                gr(k(1.69, 0.5, 4e3), 2, 0.69),
+            ],
+        };
+        let (points, settings, left) = one_setting_per_point(&full, &point);
+        assert_eq!(points.by, point.to_vec());
+        let got: Vec<(Vec<Option<f64>>, f64)> = points
+            .rows
+            .iter()
+            .map(|r| (r.key.clone(), r.phi.mean))
+            .collect();
+        assert_eq!(
+            got,
+            vec![
+                (vec![Some(1.69), Some(0.25)], 0.68),
+                (vec![Some(1.69), Some(0.5)], 0.69)
+            ]
+        );
+        assert_eq!(settings.rows[1].key[4], Some(4e3));
+        assert_eq!(left, vec![(1.69, Some(0.5), 1)]);
     }
 }

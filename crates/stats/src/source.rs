@@ -4,6 +4,7 @@
 //! the papers' claims, takes any source and never sees SQL.
 
 use crate::aggregate::{fold, Observation, QueryTable};
+use crate::contacts::ContactGroup;
 use crate::select::Selection;
 use fbpack_kernel::param::Param;
 
@@ -25,5 +26,13 @@ pub trait RowSource {
     /// The selected finished jobs folded per distinct value of `by`.
     fn table(&self, sel: &Selection, by: &[Param]) -> Result<QueryTable, Self::Error> {
         Ok(fold(by.to_vec(), self.observations(sel, by)?))
+    }
+
+    /// The stored analyses (contacts, crystal share) of the selected finished jobs
+    /// folded per distinct value of `by`, only the groups with analyses; a source that
+    /// stores none has none.
+    fn analyses(&self, sel: &Selection, by: &[Param]) -> Result<Vec<ContactGroup>, Self::Error> {
+        let _ = (sel, by);
+        Ok(Vec::new())
     }
 }

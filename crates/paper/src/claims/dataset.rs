@@ -5,8 +5,10 @@ use std::fmt;
 
 use fbpack_kernel::param::Param;
 use fbpack_stats::aggregate::{GroupRow, QueryTable};
+use fbpack_stats::contacts::ContactGroup;
 
 use super::measured::Measured;
+use super::point::symbol;
 use super::spec::Quantity;
 use super::text::{plural, range_text, same};
 use crate::setting::LeftOut;
@@ -37,12 +39,18 @@ pub struct Dataset {
     pub wanted: String,
     /// Where the rows came from.
     pub source: Source,
-    /// Grouped by [`crate::setting::BY_POINT`].
+    /// The parameters that place a point (the paper's `point`; (γ1, γ2) by default).
+    pub point: Vec<Param>,
+    /// Grouped by `point`.
     pub points: QueryTable,
-    /// Grouped by [`crate::setting::BY_SETTING`]: the N, N_τ (and x1) of each point.
+    /// Grouped by [`crate::setting::by_setting`] of `point`: the N, N_τ (and x1) of each
+    /// point.
     pub settings: QueryTable,
-    /// Per point (γ1, γ2), the finished jobs at its other settings, left out.
+    /// Per point, the finished jobs at its other settings, left out.
     pub left_out: Vec<LeftOut>,
+    /// The stored analyses of each point's jobs at its one setting, by the point's key
+    /// (the values of `point`): read only where a claim on the dataset asks for one.
+    pub analyses: Vec<(Vec<Option<f64>>, ContactGroup)>,
     /// For a `per_rate` dataset, the same data at each contraction rate `n_tau` apart
     /// (in increasing order; empty otherwise).
     pub rates: Vec<(f64, Dataset)>,
@@ -51,12 +59,17 @@ pub struct Dataset {
 /// A grid point of a dataset.
 #[derive(Clone, Copy, Debug)]
 pub struct Point<'a> {
-    /// Aspect ratio of species 1.
-    pub gamma1: f64,
-    /// Aspect ratio of species 2 (mixtures).
-    pub gamma2: Option<f64>,
+    /// Its value of the first point parameter (γ1: the aspect ratio of species 1).
+    pub x: f64,
+    /// Its value of the second (γ2: the aspect ratio of species 2 of a mixture), where
+    /// it has one.
+    pub y: Option<f64>,
+    /// The point parameters.
+    pub point: &'a [Param],
     /// Its aggregates.
     pub row: &'a GroupRow,
+    /// Its stored analyses, where read.
+    pub analysis: Option<&'a ContactGroup>,
 }
 
 impl Point<'_> {
@@ -65,19 +78,36 @@ impl Point<'_> {
         Measured::of(&self.row.phi)
     }
 
-    /// The point's value of `q`, where it has one (S: rods only).
+    /// Whether its particles have an axis, so that S is defined: rods (γ1 > 0) where
+    /// the point is placed by γ1, else every point that has an S (ellipsoids: the long
+    /// axes).
+    pub fn has_axis(&self) -> bool {
+        self.point.first() != Some(&Param::Gamma1) || self.x > 0.0
+    }
+
+    /// The point's value of `q`, where it has one (S: [`Point::has_axis`]; the crystal
+    /// share: where its analyses were read and have one).
     pub fn quantity(&self, q: Quantity) -> Option<Measured> {
         match q {
             Quantity::Phi => Some(self.phi()),
-            Quantity::S if self.gamma1 > 0.0 => self.row.nematic_s.as_ref().map(Measured::of),
+            Quantity::S if self.has_axis() => self.row.nematic_s.as_ref().map(Measured::of),
             Quantity::S => None,
-            Quantity::PhiGamma => Some(self.phi().scaled(self.gamma1)),
+            Quantity::PhiGamma => Some(self.phi().scaled(self.x)),
+            Quantity::CrystalShare => self
+                .analysis
+                .and_then(|a| a.crystal_share.as_ref())
+                .map(Measured::of),
         }
     }
 
-    /// Whether it lies at (γ1, γ2).
-    pub fn is_at(&self, gamma1: f64, gamma2: Option<f64>) -> bool {
-        same(self.gamma1, gamma1) && same_opt(self.gamma2, gamma2)
+    /// Whether it lies at (x, y).
+    pub fn is_at(&self, x: f64, y: Option<f64>) -> bool {
+        same(self.x, x) && same_opt(self.y, y)
+    }
+
+    /// The symbol of its first point parameter (`γ1`, `α`).
+    pub fn x_symbol(&self) -> &'static str {
+        self.point.first().map_or("γ1", |&p| symbol(p))
     }
 }
 
@@ -89,26 +119,34 @@ fn same_opt(a: Option<f64>, b: Option<f64>) -> bool {
     }
 }
 
-/// The points of a table grouped by (γ1, γ2), sorted by γ2 (none first), then γ1.
-pub fn points(t: &QueryTable) -> Vec<Point<'_>> {
-    let i1 = t.by.iter().position(|p| *p == Param::Gamma1);
-    let i2 = t.by.iter().position(|p| *p == Param::Gamma2);
+/// The points of a table grouped by the point parameters `point` (one or two), sorted
+/// by the second (none first), then the first; each with its entry of `analyses` (by
+/// key), if any.
+pub fn points<'a>(
+    t: &'a QueryTable,
+    point: &'a [Param],
+    analyses: &'a [(Vec<Option<f64>>, ContactGroup)],
+) -> Vec<Point<'a>> {
+    let ix = |k: usize| point.get(k).and_then(|p| t.by.iter().position(|b| b == p));
+    let (i1, i2) = (ix(0), ix(1));
     let mut v: Vec<Point<'_>> = t
         .rows
         .iter()
         .filter_map(|row| {
-            let gamma1 = row.key.get(i1?).copied().flatten()?;
-            let gamma2 = i2.and_then(|i| row.key.get(i).copied().flatten());
+            let x = row.key.get(i1?).copied().flatten()?;
+            let y = i2.and_then(|i| row.key.get(i).copied().flatten());
             Some(Point {
-                gamma1,
-                gamma2,
+                x,
+                y,
+                point,
                 row,
+                analysis: analyses.iter().find(|(k, _)| *k == row.key).map(|(_, a)| a),
             })
         })
         .collect();
     v.sort_by(|a, b| {
-        let g2 = |p: &Point<'_>| p.gamma2.unwrap_or(f64::NEG_INFINITY);
-        g2(a).total_cmp(&g2(b)).then(a.gamma1.total_cmp(&b.gamma1))
+        let y = |p: &Point<'_>| p.y.unwrap_or(f64::NEG_INFINITY);
+        y(a).total_cmp(&y(b)).then(a.x.total_cmp(&b.x))
     });
     v
 }
@@ -116,7 +154,7 @@ pub fn points(t: &QueryTable) -> Vec<Point<'_>> {
 impl Dataset {
     /// Its points.
     pub fn pts(&self) -> Vec<Point<'_>> {
-        points(&self.points)
+        points(&self.points, &self.point, &self.analyses)
     }
 
     /// "no data" text naming the study that would provide it.
@@ -140,8 +178,12 @@ impl Dataset {
 
     /// The values of `param` in the settings rows of these points.
     fn setting_values(&self, pts: &[Point<'_>], param: Param) -> Vec<f64> {
-        let ix = |p: Param| self.settings.by.iter().position(|b| *b == p);
-        let (i1, i2, iv) = (ix(Param::Gamma1), ix(Param::Gamma2), ix(param));
+        let ix = |p: Option<&Param>| p.and_then(|p| self.settings.by.iter().position(|b| b == p));
+        let (i1, i2, iv) = (
+            ix(self.point.first()),
+            ix(self.point.get(1)),
+            ix(Some(&param)),
+        );
         self.settings
             .rows
             .iter()

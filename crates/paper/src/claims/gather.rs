@@ -14,8 +14,8 @@ use super::assess::assess;
 use super::dataset::{Dataset, Source};
 use super::inputs::Inputs;
 use super::report::Report;
-use super::spec::{DatasetSpec, Paper, MIN_RATE_POINTS};
-use crate::setting::{one_setting_per_point, BY_POINT, BY_SETTING_ETA0};
+use super::spec::{DatasetSpec, Paper, Quantity, Statistic, MIN_RATE_POINTS};
+use crate::setting::{by_setting_eta0, most_seeds_per_point, one_setting_per_point};
 
 /// What went wrong in [`compare`], reading rows that fail with `E`.
 #[derive(Debug, Error)]
@@ -35,14 +35,23 @@ pub enum CompareError<E> {
     },
 }
 
+/// What a dataset is read for: its points placed by `point`, at each contraction rate
+/// apart too (`per_rate`), with the stored analyses of its points (`analyses`).
+#[derive(Clone, Copy)]
+struct Read<'a> {
+    point: &'a [Param],
+    per_rate: bool,
+    analyses: bool,
+}
+
 /// Queries one dataset: from the candidate study (present in `names`) with the most
 /// finished jobs meeting `filters`, the first on a tie; from every job when no
-/// candidate study exists. `per_rate`: also at each contraction rate apart.
+/// candidate study exists.
 fn dataset<R: RowSource>(
     rows: &R,
     names: &[String],
     spec: &DatasetSpec,
-    per_rate: bool,
+    read: Read<'_>,
 ) -> Result<Dataset, R::Error> {
     let select = |study: Option<&str>, filters: &[Filter]| Selection {
         study: study.map(str::to_string),
@@ -59,7 +68,7 @@ fn dataset<R: RowSource>(
         best = Some((Source::AllJobs, 0));
     }
     for &study in &present {
-        let t: QueryTable = rows.table(&select(Some(study), &spec.filters), &BY_POINT)?;
+        let t: QueryTable = rows.table(&select(Some(study), &spec.filters), read.point)?;
         let jobs: u64 = t.rows.iter().map(|r| r.count).sum();
         if best.as_ref().is_none_or(|b| jobs > b.1) {
             best = Some((Source::Study(study.to_string()), jobs));
@@ -70,10 +79,21 @@ fn dataset<R: RowSource>(
         Source::Study(s) => Some(s.as_str()),
         Source::AllJobs => None,
     };
-    let full = rows.table(&select(study, &spec.filters), &BY_SETTING_ETA0)?;
-    let (points, settings, left_out) = one_setting_per_point(&full);
+    let by = by_setting_eta0(read.point);
+    let full = rows.table(&select(study, &spec.filters), &by)?;
+    let (points, settings, left_out) = one_setting_per_point(&full, read.point);
+    let mut analyses = Vec::new();
+    if read.analyses {
+        // each point's analyses at the setting its φ is measured at
+        let groups = rows.analyses(&select(study, &spec.filters), &by)?;
+        for (r, _) in most_seeds_per_point(&full, read.point) {
+            if let Some(a) = groups.iter().find(|a| a.key == r.key) {
+                analyses.push((r.key[..read.point.len()].to_vec(), a.clone()));
+            }
+        }
+    }
     let mut rates = Vec::new();
-    if per_rate {
+    if read.per_rate {
         // the rates the candidate studies (or all jobs) hold
         let mut found: Vec<f64> = Vec::new();
         let studies: Vec<Option<&str>> = if present.is_empty() {
@@ -98,7 +118,15 @@ fn dataset<R: RowSource>(
                 op: Op::Eq,
                 value: Some(rate),
             });
-            let d = dataset(rows, names, &at, false)?;
+            let d = dataset(
+                rows,
+                names,
+                &at,
+                Read {
+                    per_rate: false,
+                    ..read
+                },
+            )?;
             if d.points.rows.len() >= MIN_RATE_POINTS {
                 rates.push((rate, d));
             }
@@ -107,26 +135,45 @@ fn dataset<R: RowSource>(
     Ok(Dataset {
         wanted: spec.studies[0].clone(),
         source,
+        point: read.point.to_vec(),
         points,
         settings,
         left_out,
+        analyses,
         rates,
     })
 }
 
+/// Whether a claim measures a quantity of the stored analyses.
+fn reads_analyses(s: &Statistic) -> bool {
+    matches!(
+        s,
+        Statistic::Max { quantity, .. }
+        | Statistic::EachPoint { quantity, .. }
+        | Statistic::AtPoint { quantity, .. } if *quantity == Quantity::CrystalShare
+    )
+}
+
 /// Runs the queries of every dataset of `paper` (at each rate apart too for a dataset
-/// of a `per_rate` claim).
+/// of a `per_rate` claim; with the stored analyses for one of a claim that measures
+/// them).
 pub fn gather<R: RowSource>(rows: &R, paper: &Paper) -> Result<Inputs, R::Error> {
     let names = rows.study_names()?;
     paper
         .datasets
         .iter()
         .map(|d| {
-            let per_rate = paper
-                .claims
-                .iter()
-                .any(|c| c.per_rate && c.datasets.contains(&d.name));
-            Ok((d.name.clone(), dataset(rows, &names, d, per_rate)?))
+            let on = |c: &&super::spec::ClaimSpec| c.datasets.contains(&d.name);
+            let read = Read {
+                point: &paper.point,
+                per_rate: paper.claims.iter().filter(on).any(|c| c.per_rate),
+                analyses: paper
+                    .claims
+                    .iter()
+                    .filter(on)
+                    .any(|c| reads_analyses(&c.statistic)),
+            };
+            Ok((d.name.clone(), dataset(rows, &names, d, read)?))
         })
         .collect()
 }

@@ -27,9 +27,13 @@ pub mod dataset;
 pub mod gather;
 pub mod inputs;
 pub mod measured;
+pub mod point;
 pub mod report;
 pub mod spec;
 pub mod text;
+
+#[cfg(test)]
+mod cgw15_tests;
 
 pub use assess::assess;
 pub use dataset::{Dataset, Source};

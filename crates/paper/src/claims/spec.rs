@@ -2,7 +2,9 @@
 //! into the binary), their checks, and the help text made from them.
 //!
 //! A file holds the paper's `id`, its `citation`, the `notes` printed under the table,
-//! its `[[dataset]]`s and its `[[claim]]`s:
+//! the parameters that place a grid point (`point`, in the order of a claim's `at`;
+//! default `["gamma1", "gamma2"]`, [`super::point`]), its `[[dataset]]`s and its
+//! `[[claim]]`s:
 //!
 //! - **dataset**: `name`, `label` (shown in claim texts as `{label}`), `studies` (the
 //!   candidate studies: the one holding the most finished jobs that meet `where` is
@@ -10,7 +12,8 @@
 //!   named when data is missing) and `where` (conditions as `fbpack query --where` reads
 //!   them).
 //! - **claim**: `number`, `text` (placeholders `{label}`, and in `row_text`, the text of
-//!   a row per point or per curve, also `{gamma1}`, `{gamma2}`), `paper` (the paper
+//!   a row per point or per curve, also the point parameters, `{gamma1}`, `{gamma2}`
+//!   or `{alpha}`, `{beta}`), `paper` (the paper
 //!   column; by default made from `value` or `at`), `datasets` (one row, or more, per
 //!   dataset; those in `optional` only where they have data), the `statistic` with its
 //!   `quantity`, and the `test` against the paper's `value`. See [`Statistic`],
@@ -22,10 +25,12 @@
 
 use std::collections::BTreeSet;
 
+use fbpack_kernel::param::Param;
 use fbpack_stats::select::Filter;
 use serde::Deserialize;
 use thiserror::Error;
 
+use super::point::{parse_point, DEFAULT_POINT};
 use super::text::g;
 
 /// A paper file that does not parse or does not hold together.
@@ -91,6 +96,9 @@ pub enum Quantity {
     S,
     /// φ · γ1 (the long-rod limit).
     PhiGamma,
+    /// The crystal-like share of the centres by q6 (the stored analysis, a point's mean
+    /// over its analysed seeds).
+    CrystalShare,
 }
 
 impl Quantity {
@@ -100,6 +108,7 @@ impl Quantity {
             Quantity::Phi => "φ",
             Quantity::S => "S",
             Quantity::PhiGamma => "φ·γ",
+            Quantity::CrystalShare => "crystal share",
         }
     }
 }
@@ -176,7 +185,8 @@ pub struct ClaimSpec {
     pub number: u8,
     /// What the paper says, of which data (`{label}`: the dataset's label).
     pub text: String,
-    /// The text of a row per point or curve (`{gamma1}`, `{gamma2}`, `{label}`).
+    /// The text of a row per point or curve (`{label}` and the point parameters:
+    /// `{gamma1}`, `{gamma2}`, or `{alpha}`, `{beta}`).
     pub row_text: Option<String>,
     /// The paper column.
     pub paper: String,
@@ -198,15 +208,15 @@ impl ClaimSpec {
         self.text.replace("{label}", label)
     }
 
-    /// The text of a row of one point or curve.
-    pub fn row_text_for(&self, label: &str, gamma1: Option<f64>, gamma2: Option<f64>) -> String {
+    /// The text of a row of one point or curve, at the coordinates given of the point
+    /// parameters `point`.
+    pub fn row_text_for(&self, label: &str, point: &[Param], at: [Option<f64>; 2]) -> String {
         let t = self.row_text.as_deref().unwrap_or(&self.text);
         let mut t = t.replace("{label}", label);
-        if let Some(x) = gamma1 {
-            t = t.replace("{gamma1}", &g(x));
-        }
-        if let Some(x) = gamma2 {
-            t = t.replace("{gamma2}", &g(x));
+        for (p, x) in point.iter().zip(at) {
+            if let Some(x) = x {
+                t = t.replace(&format!("{{{}}}", p.name()), &g(x));
+            }
         }
         t
     }
@@ -221,6 +231,8 @@ pub struct Paper {
     pub citation: String,
     /// Notes printed under the table.
     pub notes: Vec<String>,
+    /// The parameters that place a grid point, in the order of `at`.
+    pub point: Vec<Param>,
     /// The datasets, in file order.
     pub datasets: Vec<DatasetSpec>,
     /// The claims, in file order.
@@ -234,6 +246,7 @@ struct RawPaper {
     citation: String,
     #[serde(default)]
     notes: Vec<String>,
+    point: Option<Vec<String>>,
     dataset: Vec<RawDataset>,
     claim: Vec<RawClaim>,
 }
@@ -308,6 +321,10 @@ impl Paper {
             paper: paper.clone(),
             why,
         };
+        let point = match &raw.point {
+            None => DEFAULT_POINT.to_vec(),
+            Some(names) => parse_point(names).map_err(&perr)?,
+        };
         let mut names = BTreeSet::new();
         let mut datasets = Vec::new();
         for d in raw.dataset {
@@ -336,7 +353,7 @@ impl Paper {
         }
         let mut claims: Vec<ClaimSpec> = Vec::new();
         for c in raw.claim {
-            let claim = claim(&paper, c, &names, &claims)?;
+            let claim = claim(&paper, c, &names, &claims, point.len())?;
             claims.push(claim);
         }
         if claims.is_empty() {
@@ -346,6 +363,7 @@ impl Paper {
             id: raw.id,
             citation: raw.citation,
             notes: raw.notes,
+            point,
             datasets,
             claims,
         })
@@ -397,6 +415,7 @@ fn claim(
     c: RawClaim,
     datasets: &BTreeSet<String>,
     earlier: &[ClaimSpec],
+    dims: usize,
 ) -> Result<ClaimSpec, SpecError> {
     let number = c.number;
     let err = |why: &str| SpecError::Claim {
@@ -438,7 +457,7 @@ fn claim(
     };
     let quantity = || {
         c.quantity
-            .ok_or_else(|| err("needs a quantity: phi, s or phi_gamma"))
+            .ok_or_else(|| err("needs a quantity: phi, s, phi_gamma or crystal_share"))
     };
     let unused = |what: &str, set: bool| {
         if set {
@@ -464,8 +483,10 @@ fn claim(
         RawStatistic::Argmax => {
             unused("quantity (argmax is of φ)", c.quantity.is_some())?;
             unused("test", c.test.is_some() || c.value.is_some())?;
-            if !(1..=2).contains(&c.at.len()) {
-                return Err(err("argmax needs at = [γ1] or [γ1, γ2]"));
+            if !(1..=dims).contains(&c.at.len()) {
+                return Err(err(
+                    "argmax needs at = [γ1] or [γ1, γ2] (the point's parameters)",
+                ));
             }
             let reference = match (c.reference.clone(), c.reference_label.clone()) {
                 (None, None) => None,
@@ -560,122 +581,4 @@ pub fn point_text(at: &[f64]) -> String {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    const HEAD: &str = r#"
-id = "t"
-citation = "T"
-[[dataset]]
-name = "d"
-label = "L"
-studies = ["s"]
-where = ["eps=0.1", "gamma2=null"]
-"#;
-
-    fn with(claims: &str) -> Result<Paper, SpecError> {
-        Paper::parse(&format!("{HEAD}\n{claims}"))
-    }
-
-    #[test]
-    fn a_claim_gets_its_statistic_and_a_paper_column_from_its_numbers() {
-        let p = with(
-            r#"
-[[claim]]
-number = 1
-text = "max at {label}"
-datasets = ["d"]
-statistic = "argmax"
-at = [0.4, 0.5]
-[[claim]]
-number = 2
-text = "S"
-datasets = ["d"]
-statistic = "max"
-quantity = "s"
-test = "below"
-value = 0.02
-baseline = "random_axes"
-[[claim]]
-number = 3
-text = "vs"
-datasets = ["d"]
-statistic = "at_point"
-quantity = "phi"
-at = [0.0]
-test = "versus"
-versus = 2
-"#,
-        )
-        .unwrap();
-        assert_eq!(p.datasets[0].filters.len(), 2);
-        assert_eq!(p.claims[0].paper, "(0.4, 0.5)");
-        assert_eq!(p.claims[0].text_for("L"), "max at L");
-        assert_eq!(p.claims[1].paper, "< 0.02");
-        assert_eq!(
-            p.claims[1].statistic,
-            Statistic::Max {
-                quantity: Quantity::S,
-                test: Test::Below(0.02),
-                baseline: true
-            }
-        );
-        assert_eq!(p.claims[2].paper, "beside row 2");
-        assert_eq!(p.claims[2].digits, 4);
-        let help = p.sources_help();
-        assert!(
-            help.contains("1. max at L\n     from study s (eps=0.1, gamma2=null)"),
-            "{help}"
-        );
-    }
-
-    #[test]
-    fn claims_that_do_not_hold_together_are_refused_naming_the_claim() {
-        for (body, why) in [
-            ("statistic = \"max\"\nquantity = \"phi\"", "needs a test"),
-            (
-                "statistic = \"max\"\ntest = \"near\"\nvalue = 1.0",
-                "needs a quantity",
-            ),
-            (
-                "statistic = \"max\"\nquantity = \"phi\"\ntest = \"near\"",
-                "need value",
-            ),
-            (
-                "statistic = \"max\"\nquantity = \"phi\"\ntest = \"versus\"\nversus = 9",
-                "no earlier claim 9",
-            ),
-            (
-                "statistic = \"max\"\nquantity = \"phi\"\ntest = \"near\"\nvalue = 1.0\nbaseline = \"random_axes\"",
-                "baseline of S",
-            ),
-            ("statistic = \"argmax\"", "argmax needs at"),
-            (
-                "statistic = \"argmax\"\nat = [0.4]\nreference = \"d\"",
-                "go together",
-            ),
-            ("statistic = \"peak\"\nat = [0.4]\nlocal_maxima = true", "local_maxima"),
-            ("statistic = \"at_point\"\nquantity = \"phi\"\ntest = \"near\"\nvalue = 1.0", "at_point needs at"),
-        ] {
-            let text = format!("[[claim]]\nnumber = 7\ntext = \"t\"\ndatasets = [\"d\"]\n{body}\n");
-            let e = with(&text).unwrap_err().to_string();
-            assert!(e.contains("claim 7") && e.contains(why), "{body}: {e}");
-        }
-        let e = with("[[claim]]\nnumber = 1\ntext = \"t\"\ndatasets = [\"x\"]\nstatistic = \"peak\"\nat = [0.4]\n")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("no dataset x"), "{e}");
-        // unknown fields and bad conditions
-        let e = with("[[claim]]\nnumber = 1\ntext = \"t\"\ndatasets = [\"d\"]\nstatistic = \"peak\"\nat = [0.4]\ncolour = 1\n")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("colour"), "{e}");
-        let bad = HEAD.replace("eps=0.1", "eps~0.1");
-        let e = Paper::parse(&format!(
-            "{bad}\n[[claim]]\nnumber = 1\ntext = \"t\"\ndatasets = [\"d\"]\nstatistic = \"peak\"\nat = [0.4]\n"
-        ))
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("dataset d") && e.contains("eps~0.1"), "{e}");
-    }
-}
+mod tests;

@@ -6,7 +6,7 @@
 //! ([`Store::put_analysis`]); `fbpack analyze --db` fills in the jobs that finished
 //! before, or under an older [`fbpack_analysis::ANALYSIS_VERSION`]
 //! ([`Store::jobs_to_analyse`]). [`query_contacts`] folds the seeds of each grid point
-//! like [`crate::storage::query::query`] folds φ.
+//! like [`crate::storage::query::query`] folds φ; a database is a [`RowSource`] of both.
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -14,12 +14,13 @@ use fbpack_analysis::{Summary, ANALYSIS_VERSION};
 use fbpack_kernel::Packing;
 use rusqlite::{params, OptionalExtension, TransactionBehavior};
 
-use crate::storage::query::selection_sql;
+use crate::storage::query::{observations, selection_sql};
 use crate::storage::store::{now, Store, StoreError};
 use crate::study::sweep::Param;
-use fbpack_stats::aggregate::Stats;
+use fbpack_stats::aggregate::{Observation, Stats};
 use fbpack_stats::contacts::ContactGroup;
 use fbpack_stats::select::Selection;
+use fbpack_stats::source::RowSource;
 
 /// The contacts of one job at one gap tolerance, as stored.
 #[derive(Clone, Debug, PartialEq)]
@@ -363,4 +364,25 @@ pub fn query_contacts(
         out.push(finish(a));
     }
     Ok(out)
+}
+
+/// A database as a source of statistics rows and of their stored analyses.
+impl RowSource for Store {
+    type Error = StoreError;
+
+    fn origin(&self) -> String {
+        self.path().to_string()
+    }
+
+    fn study_names(&self) -> Result<Vec<String>, StoreError> {
+        Store::study_names(self)
+    }
+
+    fn observations(&self, sel: &Selection, by: &[Param]) -> Result<Vec<Observation>, StoreError> {
+        observations(self, sel, by)
+    }
+
+    fn analyses(&self, sel: &Selection, by: &[Param]) -> Result<Vec<ContactGroup>, StoreError> {
+        query_contacts(self, sel, by)
+    }
 }

@@ -1,6 +1,6 @@
 //! The reads behind the statistics: a [`Selection`] as an SQL condition, the finished
-//! jobs' result rows ([`Store::results`]), their observations in key order (the
-//! [`RowSource`] of a database) and [`query`], which folds them into a [`QueryTable`].
+//! jobs' result rows ([`Store::results`]), their observations in key order (read by the
+//! database's `RowSource`, [`crate::storage::analyses`]) and [`query`], which folds them into a [`QueryTable`].
 //!
 //! ```no_run
 //! use fbpack_stats::select::Selection;
@@ -22,7 +22,6 @@ use crate::study::job::JobParams;
 use crate::study::sweep::Param;
 use fbpack_stats::aggregate::{fold, Observation, QueryTable};
 use fbpack_stats::select::{Op, Selection};
-use fbpack_stats::source::RowSource;
 
 /// The SQL condition of a selection on `jobs j` and its arguments.
 pub(crate) fn selection_sql(
@@ -109,7 +108,7 @@ pub fn query(
 }
 
 /// The selected finished jobs, keyed by the columns of `by`, in key order.
-fn observations(
+pub(crate) fn observations(
     store: &Store,
     sel: &Selection,
     by: &[Param],
@@ -148,21 +147,4 @@ fn observations(
         });
     }
     Ok(out)
-}
-
-/// A database as a source of statistics rows.
-impl RowSource for Store {
-    type Error = StoreError;
-
-    fn origin(&self) -> String {
-        self.path().to_string()
-    }
-
-    fn study_names(&self) -> Result<Vec<String>, StoreError> {
-        Store::study_names(self)
-    }
-
-    fn observations(&self, sel: &Selection, by: &[Param]) -> Result<Vec<Observation>, StoreError> {
-        observations(self, sel, by)
-    }
 }

@@ -6,34 +6,36 @@ use super::super::curve::{argmax_by, first_local_max, MIN_CURVE};
 use super::super::dataset::Point;
 use super::super::inputs::Inputs;
 use super::super::measured::{Measured, Verdict};
+use super::super::point::location_text;
 use super::super::spec::{point_text, ClaimSpec, Statistic};
 use super::super::text::{g, pm, same, signed_g, spm};
 use super::builder::{edge_note, too_few, Builder, On};
 
-/// A location on the grid: γ1, and γ2 where the claim is about mixtures.
+/// A location on the grid: its first point coordinate (γ1), and the second (γ2) where
+/// the claim is about both (mixtures; (α, β)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Loc {
-    gamma1: f64,
-    gamma2: Option<f64>,
+    x: f64,
+    y: Option<f64>,
 }
 
 impl Loc {
     fn of(p: &Point<'_>, dims: usize) -> Loc {
         Loc {
-            gamma1: p.gamma1,
-            gamma2: if dims == 2 { p.gamma2 } else { None },
+            x: p.x,
+            y: if dims == 2 { p.y } else { None },
         }
     }
 
     fn coords(self) -> Vec<f64> {
-        std::iter::once(self.gamma1).chain(self.gamma2).collect()
+        std::iter::once(self.x).chain(self.y).collect()
     }
 
     fn holds(self, p: &Point<'_>) -> bool {
-        same(p.gamma1, self.gamma1)
-            && match self.gamma2 {
+        same(p.x, self.x)
+            && match self.y {
                 None => true,
-                Some(g2) => p.gamma2.is_some_and(|x| same(x, g2)),
+                Some(g2) => p.y.is_some_and(|x| same(x, g2)),
             }
     }
 }
@@ -75,8 +77,8 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, inputs: &Inp
         return;
     };
     let paper_at = Loc {
-        gamma1: at[0],
-        gamma2: at.get(1).copied(),
+        x: at[0],
+        y: at.get(1).copied(),
     };
     // the maximum the others are compared with: the reference dataset's, or the paper's
     let measured_ref = reference.as_ref().and_then(|(name, label)| {
@@ -126,33 +128,32 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, inputs: &Inp
             what.clone(),
             claim.paper.clone(),
             format!(
-                "γ1 = {} (φ = {}{})",
-                g(best.gamma1),
+                "{} (φ = {}{})",
+                location_text(best.point, best.x, None),
                 pm(best.phi(), claim.digits),
                 edge_note(&pts, best)
             ),
-            format!("{}{vs}", signed_g(here.gamma1 - ref_at.gamma1)),
+            format!("{}{vs}", signed_g(here.x - ref_at.x)),
             verdict,
             data.clone(),
-            Some(Measured::exact(here.gamma1)),
-            Some(Measured::exact(here.gamma1 - ref_at.gamma1)),
+            Some(Measured::exact(here.x)),
+            Some(Measured::exact(here.x - ref_at.x)),
         );
     } else {
-        let g2 = best.gamma2.unwrap_or(f64::NAN);
-        let ref_g2 = ref_at.gamma2.unwrap_or(f64::NAN);
+        let g2 = best.y.unwrap_or(f64::NAN);
+        let ref_g2 = ref_at.y.unwrap_or(f64::NAN);
         b.push(
             claim.number,
             what.clone(),
             claim.paper.clone(),
             format!(
-                "(γ1, γ2) = ({}, {}) (φ = {})",
-                g(best.gamma1),
-                g(g2),
+                "{} (φ = {})",
+                location_text(best.point, best.x, Some(g2)),
                 pm(best.phi(), claim.digits)
             ),
             format!(
                 "({}, {}){vs}",
-                signed_g(best.gamma1 - ref_at.gamma1),
+                signed_g(best.x - ref_at.x),
                 signed_g(g2 - ref_g2)
             ),
             verdict,
@@ -162,15 +163,7 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, inputs: &Inp
         );
     }
     if *local_maxima && dims == 1 {
-        local_max_row(
-            b,
-            claim,
-            &what,
-            &pts,
-            best,
-            (ref_at.gamma1, &ref_label),
-            data,
-        );
+        local_max_row(b, claim, &what, &pts, best, (ref_at.x, &ref_label), data);
     }
 }
 
@@ -186,11 +179,11 @@ fn local_max_row(
     (ref_gamma, ref_label): (f64, &str),
     data: String,
 ) {
-    let curve: Vec<(f64, Measured)> = pts.iter().map(|p| (p.gamma1, p.phi())).collect();
+    let curve: Vec<(f64, Measured)> = pts.iter().map(|p| (p.x, p.phi())).collect();
     let Some((at, phi, rise)) = first_local_max(&curve) else {
         return;
     };
-    if same(at, best.gamma1) {
+    if same(at, best.x) {
         return;
     }
     b.push(
@@ -198,8 +191,8 @@ fn local_max_row(
         format!("{what}: first local maximum (> 2 se above both neighbours)"),
         claim.paper.clone(),
         format!(
-            "γ1 = {} (φ = {}, {} over its higher neighbour)",
-            g(at),
+            "{} (φ = {}, {} over its higher neighbour)",
+            location_text(best.point, at, None),
             pm(phi, claim.digits),
             spm(rise, claim.digits)
         ),

@@ -3,6 +3,7 @@
 
 use super::super::dataset::{Dataset, Point};
 use super::super::measured::{Measured, Verdict};
+use super::super::point::location_text;
 use super::super::report::Row;
 use super::super::spec::ClaimSpec;
 use super::super::text::{g, pm, same, spm};
@@ -114,30 +115,27 @@ pub(super) fn too_few(n: usize) -> String {
 }
 
 /// Where the maximum `best` of a curve lies when that says it may not be the curve's
-/// maximum: the only point, or the largest γ1 measured (or the smallest above 0).
-pub(super) fn edge_note(pts: &[Point<'_>], best: &Point<'_>) -> &'static str {
-    let lo = pts.iter().map(|p| p.gamma1).fold(f64::INFINITY, f64::min);
-    let hi = pts
-        .iter()
-        .map(|p| p.gamma1)
-        .fold(f64::NEG_INFINITY, f64::max);
+/// maximum: the only point, or the largest γ1 (first point parameter) measured (or the
+/// smallest above 0).
+pub(super) fn edge_note(pts: &[Point<'_>], best: &Point<'_>) -> String {
+    let lo = pts.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+    let hi = pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
+    let x = best.x_symbol();
     if pts.len() < 2 {
-        "; the only γ1 measured"
-    } else if same(best.gamma1, hi) {
-        "; the largest γ1 measured"
-    } else if same(best.gamma1, lo) && lo > 0.0 {
-        "; the smallest γ1 measured"
+        format!("; the only {x} measured")
+    } else if same(best.x, hi) {
+        format!("; the largest {x} measured")
+    } else if same(best.x, lo) && lo > 0.0 {
+        format!("; the smallest {x} measured")
     } else {
-        ""
+        String::new()
     }
 }
 
-/// `γ1 = 0.4`, or `(γ1, γ2) = (0.4, 2)` for a mixture.
+/// `γ1 = 0.4`, or `(γ1, γ2) = (0.4, 2)` for a mixture (`(α, β) = …` for other point
+/// parameters).
 pub(super) fn location(p: &Point<'_>) -> String {
-    match p.gamma2 {
-        None => format!("γ1 = {}", g(p.gamma1)),
-        Some(g2) => format!("(γ1, γ2) = ({}, {})", g(p.gamma1), g(g2)),
-    }
+    location_text(p.point, p.x, p.y)
 }
 
 /// A dataset as one claim sees it.

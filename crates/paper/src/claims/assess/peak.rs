@@ -11,7 +11,7 @@ use super::builder::{Builder, On};
 /// The rows of a peak claim on one dataset: one per γ2.
 pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, peak_at: f64) {
     let mix = on.ds.pts();
-    let mut gamma2s: Vec<f64> = mix.iter().filter_map(|p| p.gamma2).collect();
+    let mut gamma2s: Vec<f64> = mix.iter().filter_map(|p| p.y).collect();
     gamma2s.dedup_by(|a, b| same(*a, *b));
     if gamma2s.is_empty() {
         if !on.optional {
@@ -23,13 +23,13 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, peak_at: f64
         let curve: Vec<Point<'_>> = mix
             .iter()
             .copied()
-            .filter(|p| p.gamma2.is_some_and(|x| same(x, g2)))
+            .filter(|p| p.y.is_some_and(|x| same(x, g2)))
             .collect();
         let expected = same(g2, peak_at);
         let paper = if expected { "peak" } else { "no peak" };
-        let what = claim.row_text_for(on.label, None, Some(g2));
+        let what = claim.row_text_for(on.label, &on.ds.point, [None, Some(g2)]);
         let data = on.ds.describe(&curve, true);
-        let cv: Vec<(f64, Measured)> = curve.iter().map(|p| (p.gamma1, p.phi())).collect();
+        let cv: Vec<(f64, Measured)> = curve.iter().map(|p| (p.x, p.phi())).collect();
         match peak_test(&cv) {
             None => b.push(
                 claim.number,

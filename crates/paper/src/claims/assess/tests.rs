@@ -51,6 +51,7 @@ fn ds(source: Source, wanted: &str, pts: &[Pt]) -> Dataset {
     Dataset {
         wanted: wanted.into(),
         source,
+        point: BY_POINT.to_vec(),
         points: QueryTable {
             by: BY_POINT.to_vec(),
             rows,
@@ -60,6 +61,7 @@ fn ds(source: Source, wanted: &str, pts: &[Pt]) -> Dataset {
             rows: settings,
         },
         left_out: Vec::new(),
+        analyses: Vec::new(),
         rates: Vec::new(),
     }
 }

@@ -36,7 +36,7 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>) {
             let edge = if quantity == Quantity::Phi {
                 edge_note(&pts, &p)
             } else {
-                ""
+                String::new()
             };
             let at = format!("{}{edge}", location(&p));
             tested(
@@ -62,12 +62,12 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>) {
                 any = true;
                 let at = match quantity {
                     Quantity::PhiGamma => format!("φ = {}", pm(p.phi(), 4)),
-                    Quantity::Phi | Quantity::S => String::new(),
+                    Quantity::Phi | Quantity::S | Quantity::CrystalShare => String::new(),
                 };
                 tested(
                     b,
                     claim,
-                    claim.row_text_for(on.label, Some(p.gamma1), p.gamma2),
+                    claim.row_text_for(on.label, p.point, [Some(p.x), p.y]),
                     quantity,
                     test,
                     v,
@@ -82,7 +82,7 @@ pub(super) fn rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>) {
         Statistic::AtPoint { quantity, at, test } => {
             let found = pts
                 .iter()
-                .filter(|p| same(p.gamma1, at))
+                .filter(|p| same(p.x, at))
                 .find_map(|p| Some((p, p.quantity(quantity)?)));
             match found {
                 None => no_data(b),
@@ -188,7 +188,7 @@ fn tested(
 /// ([`fbpack_kernel::order::random_axes_s`]) beside the claim's S.
 fn baseline_rows(b: &mut Builder, claim: &ClaimSpec, on: &On<'_>, pts: &[Point<'_>], s: Measured) {
     let row = format!("row {}", claim.number);
-    let rods: Vec<Point<'_>> = pts.iter().copied().filter(|p| p.gamma1 > 0.0).collect();
+    let rods: Vec<Point<'_>> = pts.iter().copied().filter(Point::has_axis).collect();
     for n in on.ds.ns(&rods) {
         let r = random_axes_s(n);
         let base = Measured {
