@@ -11,6 +11,7 @@ mod support;
 
 mod analyze;
 mod bad_input;
+mod cgw15;
 mod compare;
 mod dataset;
 mod domains;

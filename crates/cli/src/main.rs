@@ -67,8 +67,8 @@ enum Command {
     Import(import::ImportArgs),
     /// Requeue failed jobs (then `fbpack run` the sweep file again).
     Retry(status::RetryArgs),
-    /// Draw one of the paper's figures (fig2 … fig5), or `cost` (error against CPU time),
-    /// as SVG or PNG from aggregated rows.
+    /// Draw one of the paper's figures (fig2 … fig5), `cost` (error against CPU time) or
+    /// `cgw15` (CGW'15 Fig. 1b of ellipsoids), as SVG or PNG from aggregated rows.
     Plot(plot::PlotArgs),
     /// What accuracy costs in time: phi ± se, bias against the slowest setting, CPU
     /// seconds per packing and the front, per (N, n_tau); with --target-se and

@@ -5,6 +5,7 @@
 
 use anyhow::{bail, Context, Result};
 use fbpack_kernel::HistoryPoint;
+use fbpack_paper::figures::cgw15::{cgw15_figure, CGW15_BY, CGW15_STUDY};
 use fbpack_paper::figures::contacts::{contact_points, ContactPoint};
 use fbpack_paper::figures::cost::{cost_figure, COST_BY, COST_STUDY};
 use fbpack_paper::figures::history::history_figure;
@@ -20,7 +21,7 @@ use crate::draw::svg;
 
 /// The figures a study can be drawn as: the name (`fbpack plot NAME`, `?figure=NAME`),
 /// and what it shows.
-pub const KINDS: [(&str, &str); 5] = [
+pub const KINDS: [(&str, &str); 6] = [
     ("fig2", "φ against γ, one curve per (ε, ε_r)"),
     ("fig3", "φ against γ over the whole range, with φ = 4.5/γ"),
     ("fig4", "the nematic order S against γ"),
@@ -29,6 +30,10 @@ pub const KINDS: [(&str, &str); 5] = [
         "bidisperse mixtures: φ against γ1, one curve per γ2",
     ),
     ("cost", "error of one packing against its CPU seconds"),
+    (
+        "cgw15",
+        "ellipsoids 1 : α^β : α: φ against α, one curve per β (CGW'15 Fig. 1b)",
+    ),
 ];
 
 /// The paper figure of this kind, if it is one.
@@ -43,18 +48,19 @@ pub fn paper_figure(kind: &str) -> Option<PaperFigure> {
 }
 
 /// The study a figure of this kind is drawn from by default: the paper figure's own
-/// (`fig2` … `fig5`), [`COST_STUDY`] for `cost`.
+/// (`fig2` … `fig5`), [`COST_STUDY`] for `cost`, [`CGW15_STUDY`] for `cgw15`.
 pub fn default_study(kind: &str) -> &str {
     match paper_figure(kind) {
         Some(p) => p.study(),
         None if kind == "cost" => COST_STUDY,
+        None if kind == "cgw15" => CGW15_STUDY,
         None => kind,
     }
 }
 
 /// The figure a study is shown as first: the one named by the study's name
-/// (`fig3-quick` → fig3, `accuracy…` → cost), else fig5 for a study of mixtures, else
-/// fig3.
+/// (`fig3-quick` → fig3, `accuracy…` → cost, `cgw15-quick` → cgw15), else fig5 for a
+/// study of mixtures, else fig3.
 pub fn default_kind(store: &Store, study: &str) -> Result<String> {
     for (kind, _) in KINDS {
         if study.starts_with(default_study(kind)) {
@@ -91,6 +97,7 @@ pub fn study_figure_where(
     Ok(match paper_figure(kind) {
         Some(p) => p.build(&rows_where(store, study, filters)?)?,
         None if kind == "cost" => cost_figure(&cost_where(store, study, filters)?)?,
+        None if kind == "cgw15" => ellipsoids_where(store, study, filters)?,
         None => bail!("no figure `{kind}`"),
     })
 }
@@ -111,6 +118,7 @@ pub fn drawable_kinds(store: &Store, study: &str, filters: &[Filter]) -> Vec<&'s
             let fig = match (paper_figure(k), &rows) {
                 (Some(p), Some(rows)) => p.build(rows).ok(),
                 (Some(_), None) => None,
+                (None, _) if *k == "cgw15" => ellipsoids_where(store, study, filters).ok(),
                 (None, _) => cost_where(store, study, filters)
                     .ok()
                     .and_then(|r| cost_figure(&r).ok()),
@@ -162,6 +170,27 @@ fn rows_where(store: &Store, study: &str, filters: &[Filter]) -> Result<Vec<Row>
         );
     }
     Ok(rows)
+}
+
+/// CGW'15's Fig. 1b of the jobs of `study` that meet `filters`: φ against α, one curve
+/// per β; where the study holds several n_tau or η_0 for a point, the one with the most
+/// seeds (said on stderr).
+fn ellipsoids_where(store: &Store, study: &str, filters: &[Filter]) -> Result<Figure> {
+    let sel = Selection {
+        study: Some(study.into()),
+        filters: filters.to_vec(),
+    };
+    let table = query(store, &sel, Some(&CGW15_BY))?;
+    let (fig, left) =
+        cgw15_figure(&table).with_context(|| format!("study `{study}` in {}", store.path()))?;
+    if left > 0 {
+        eprintln!(
+            "study `{study}` holds several n_tau or eta0 for some points: drawing the one \
+             with the most seeds per point, {left} jobs left out (fbpack query --study \
+             {study} --by alpha,beta,n_tau,eta0 lists them all)"
+        );
+    }
+    Ok(fig)
 }
 
 /// The costed rows of the whole of `study` (what `fbpack cost --study STUDY` prints).

@@ -18,6 +18,10 @@ pub enum PlotWhat {
     Fig4,
     /// Bidisperse mixtures (Fig. 5).
     Fig5,
+    /// Ellipsoids of semi-axes 1 : alpha^beta : alpha, phi against alpha, one curve per
+    /// beta (Fig. 1b of Bargiel et al., CGW'15; study cgw15, or --study cgw15-quick);
+    /// needs --db.
+    Cgw15,
     /// Error of one packing's φ against its CPU seconds, the front marked (see `fbpack
     /// cost`); needs --db.
     Cost,
@@ -35,7 +39,7 @@ impl PlotWhat {
             PlotWhat::Fig3 => Some(PaperFigure::Fig3),
             PlotWhat::Fig4 => Some(PaperFigure::Fig4),
             PlotWhat::Fig5 => Some(PaperFigure::Fig5),
-            PlotWhat::Cost | PlotWhat::Contacts => None,
+            PlotWhat::Cost | PlotWhat::Contacts | PlotWhat::Cgw15 => None,
         }
     }
 
@@ -48,6 +52,7 @@ impl PlotWhat {
             PlotWhat::Fig5 => "fig5",
             PlotWhat::Cost => "cost",
             PlotWhat::Contacts => "contacts",
+            PlotWhat::Cgw15 => "cgw15",
         }
     }
 }
@@ -56,7 +61,7 @@ impl PlotWhat {
 #[derive(Args, Debug)]
 #[command(mut_arg("study", |a| a.help(
     "Study (sweep name) in the database; default: the figure's own (fig2 … fig5, accuracy \
-     for cost), or the database's only study when it has just one. A point the study \
+     for cost, cgw15), or the database's only study when it has just one. A point the study \
      holds at several n_tau or eta0 is drawn at the one with the most seeds"
 )))]
 pub struct PlotArgs {

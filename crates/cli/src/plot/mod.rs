@@ -1,5 +1,6 @@
-//! `fbpack plot fig2|fig3|fig4|fig5|cost|contacts`: one of the paper's figures from
-//! aggregated rows, what accuracy costs in time, or the stored contacts. The figures'
+//! `fbpack plot fig2|fig3|fig4|fig5|cost|cgw15|contacts`: one of the paper's figures
+//! from aggregated rows, what accuracy costs in time, CGW'15's Fig. 1b of ellipsoids, or
+//! the stored contacts. The figures'
 //! data come from `fbpack_paper::figures`, a study's figure from the database and the
 //! drawing from `fbpack_plot`; [`input`] reads `--rows` files, [`contacts`] writes the
 //! contact figures.
@@ -36,7 +37,7 @@ pub fn run(a: PlotArgs) -> Result<ExitCode> {
             let study = resolve_study(&store, a.study.name(), default_study(kind))?;
             study_figure(&store, &study, kind)?
         }
-        (None, Some(_), _) => bail!("plot cost reads a database: --db FILE"),
+        (None, Some(_), _) => bail!("plot {} reads a database: --db FILE", a.figure.kind()),
         (_, None, None) => bail!("give the rows to plot: --rows FILE.json|FILE.csv (or --db)"),
     };
     a.style(&mut fig, true);

@@ -1,8 +1,10 @@
 //! The data of fbpack's figures: the model ([`model`]), the rows they are drawn from
-//! ([`rows`]), the paper's Figs. 2–5 ([`paper`]), what accuracy costs ([`cost`]), the
+//! ([`rows`]), the paper's Figs. 2–5 ([`paper`]), CGW'15's Fig. 1b of ellipsoids
+//! ([`cgw15`]), what accuracy costs ([`cost`]), the
 //! stored contacts ([`contacts`]) and a job's convergence ([`history`]). Nothing here
 //! draws: the crate `fbpack-plot` turns a [`Figure`] into SVG or PNG.
 
+pub mod cgw15;
 pub mod contacts;
 pub mod cost;
 pub mod history;
