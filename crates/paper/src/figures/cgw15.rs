@@ -72,7 +72,7 @@ pub fn cgw15_figure(table: &QueryTable) -> Result<(Figure, u64), FigureError> {
     };
     let mut fig = Figure::new(
         &format!(
-            "Ellipsoids 1 : α^β : α, packing density against α (CGW'15 Fig. 1b; N = {}{eps_note})",
+            "Ellipsoids 1 : α^β : α, CGW'15 Fig. 1b (N = {}{eps_note})",
             n_text.join("/")
         ),
         "long semi-axis α (semi-axes 1 : α^β : α)",
