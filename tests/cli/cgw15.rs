@@ -164,6 +164,34 @@ fn plot_cgw15_draws_a_curve_per_beta_and_compare_judges_its_claims() {
     };
     assert_eq!(c3[5], verdict, "{md}");
 
+    // `fbpack serve` offers the figure and shows an ellipsoid study as it first, whatever
+    // its name
+    write(
+        dir,
+        "other.toml",
+        &SMALL
+            .replace("cgw15-quick", "shapes")
+            .replace("replicas = 2", "replicas = 1"),
+    );
+    run_sweep(dir, "other.toml", "e.sqlite", &[]);
+    let s = Serve::start(&dir.join("e.sqlite"), &[]);
+    for study in ["cgw15-quick", "shapes"] {
+        let v = s.get(&format!("/api/study/{study}")).json();
+        assert_eq!(v["default_figure"], "cgw15", "{study}: {v}");
+        let figures = v["figures"].as_array().unwrap();
+        assert!(
+            figures.iter().any(|f| f["name"] == "cgw15"),
+            "{study}: {figures:?}"
+        );
+        assert!(
+            !figures.iter().any(|f| f["name"] == "fig5"),
+            "{study}: {figures:?}"
+        );
+    }
+    let svg = s.get("/study/shapes/figure.svg").text();
+    assert!(svg.contains("β = 0.5"), "{svg}");
+    drop(s);
+
     // the sphere database of another paper has no ellipsoids: no data, and which study
     // provides them
     write(

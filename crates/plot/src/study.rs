@@ -59,13 +59,23 @@ pub fn default_study(kind: &str) -> &str {
 }
 
 /// The figure a study is shown as first: the one named by the study's name
-/// (`fig3-quick` → fig3, `accuracy…` → cost, `cgw15-quick` → cgw15), else fig5 for a
-/// study of mixtures, else fig3.
+/// (`fig3-quick` → fig3, `accuracy…` → cost, `cgw15-quick` → cgw15), else cgw15 for a
+/// study of ellipsoids, fig5 for one of mixtures, else fig3.
 pub fn default_kind(store: &Store, study: &str) -> Result<String> {
     for (kind, _) in KINDS {
         if study.starts_with(default_study(kind)) {
             return Ok(kind.to_string());
         }
+    }
+    let ellipsoids = Selection {
+        study: Some(study.into()),
+        filters: vec!["alpha!=null".parse()?],
+    };
+    if !query(store, &ellipsoids, Some(&[Param::Alpha]))?
+        .rows
+        .is_empty()
+    {
+        return Ok("cgw15".to_string());
     }
     let sel = Selection {
         study: Some(study.into()),
