@@ -11,6 +11,7 @@ use nalgebra::Vector3;
 use super::family::{Ellipsoids, Family};
 use super::list::Chunk;
 use super::pair::{PairOut, PairView};
+use super::reduce::half_pass;
 use super::root::Candidate;
 use crate::periodic::minimum_image_inside;
 use crate::rng::pair_direction;
@@ -125,25 +126,6 @@ impl Family for Ellipsoids {
         du: &mut [Vector3<f64>],
         _cands: &mut Vec<Candidate>,
     ) -> (f64, bool) {
-        let mut m = v.rho;
-        let mut any = false;
-        for &(i, j) in pairs {
-            let (i, j) = (i as usize, j as usize);
-            if let Some(o) = v.ellipsoid_pair::<ROT>(i, j) {
-                any = true;
-                m = m.min(o.scale);
-                dr[i] += o.fi;
-                dr[j] += o.fj;
-                if ROT {
-                    if let Some(t) = o.ti {
-                        du[i] += t;
-                    }
-                    if let Some(t) = o.tj {
-                        du[j] += t;
-                    }
-                }
-            }
-        }
-        (m, any)
+        half_pass::<ROT>(v.rho, pairs, dr, du, |i, j| v.ellipsoid_pair::<ROT>(i, j))
     }
 }

@@ -93,22 +93,45 @@ impl Family for Spheres {
         v: &PairView,
         pairs: &[(u32, u32)],
         dr: &mut [Vector3<f64>],
-        _du: &mut [Vector3<f64>],
+        du: &mut [Vector3<f64>],
         _cands: &mut Vec<Candidate>,
     ) -> (f64, bool) {
-        let mut m = v.rho;
-        let mut any = false;
-        for &(i, j) in pairs {
-            let (i, j) = (i as usize, j as usize);
-            if let Some(o) = v.sphere_pair::<POLY>(i, j) {
-                any = true;
-                m = m.min(o.scale);
-                dr[i] += o.fi;
-                dr[j] += o.fj;
+        half_pass::<false>(v.rho, pairs, dr, du, |i, j| v.sphere_pair::<POLY>(i, j))
+    }
+}
+
+/// One pass over a half list of pairs `(i, j)`, `i < j`, sorted: each pair's
+/// contribution from `pair` (`None`: no overlap) added to both particles as it comes
+/// (turns too when `ROT`); returns the smallest contact scale (or `rho`) and whether any
+/// pair overlaps. Each particle's sum has the order of the gather over the full list.
+#[inline(always)]
+pub(super) fn half_pass<const ROT: bool>(
+    rho: f64,
+    pairs: &[(u32, u32)],
+    dr: &mut [Vector3<f64>],
+    du: &mut [Vector3<f64>],
+    mut pair: impl FnMut(usize, usize) -> Option<PairOut>,
+) -> (f64, bool) {
+    let mut m = rho;
+    let mut any = false;
+    for &(i, j) in pairs {
+        let (i, j) = (i as usize, j as usize);
+        if let Some(o) = pair(i, j) {
+            any = true;
+            m = m.min(o.scale);
+            dr[i] += o.fi;
+            dr[j] += o.fj;
+            if ROT {
+                if let Some(t) = o.ti {
+                    du[i] += t;
+                }
+                if let Some(t) = o.tj {
+                    du[j] += t;
+                }
             }
         }
-        (m, any)
     }
+    (m, any)
 }
 
 impl Family for Rods {
