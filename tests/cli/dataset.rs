@@ -185,10 +185,24 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
         .iter()
         .find(|r| {
             let v: serde_json::Value = serde_json::from_str(r).unwrap();
-            v["params"]["gamma1"] == 0.0 && v["params"].get("gamma2").is_none_or(|g| g.is_null())
+            v["params"]["gamma1"] == 0.0
+                && v["params"].get("gamma2").is_none_or(|g| g.is_null())
+                && v["params"].get("alpha").is_none_or(|a| a.is_null())
         })
         .expect("a shipped row of spheres")
         .clone();
+    // an ellipsoid row: bounded by the densest known ellipsoid packing instead (0.7707)
+    let ellipsoid = rows
+        .iter()
+        .find(|r| {
+            let v: serde_json::Value = serde_json::from_str(r).unwrap();
+            v["params"].get("alpha").is_some_and(|a| a.is_number())
+        })
+        .expect("a shipped row of ellipsoids")
+        .clone();
+    let alpha = serde_json::from_str::<serde_json::Value>(&ellipsoid).unwrap()["params"]["alpha"]
+        .as_f64()
+        .unwrap();
     // (file, line of the bad row, what the message must say)
     let seed_edit = edit(&rows[4], "\"seed\":", "\"seed\":1");
     let cases: Vec<(&str, Vec<String>, usize, String)> = vec![
@@ -232,6 +246,16 @@ fn edited_bad_and_conflicting_rows_are_refused_and_change_nothing() {
             format!(
                 "job {}: result.phi = 0.75 is denser than the densest packing of these particles (gamma1 = 0: 0.74048)",
                 id_of(&spheres)
+            ),
+        ),
+        // an ellipsoid row edited past 0.7707 (0.75 would be legal for ellipsoids)
+        (
+            "too-dense-ellipsoids",
+            vec![edit_phi(&ellipsoid, 0.78, true)],
+            1,
+            format!(
+                "job {}: result.phi = 0.78 is denser than the densest packing of these particles (ellipsoids, alpha = {alpha}: 0.77070)",
+                id_of(&ellipsoid)
             ),
         ),
         // a field nobody knows (a typo)
