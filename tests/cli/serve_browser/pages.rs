@@ -105,12 +105,16 @@ fn shipped_and_live_pages_show_no_error_fit_the_window_and_poll_quietly() {
     let s = Session::new(&driver, &chromium, &dir.path().join("profile"), shots);
 
     // --- the front page: every study, each stage under its figure's study -------------
+    let studies = std::fs::read_to_string(repo().join("results/studies.jsonl"))
+        .unwrap()
+        .lines()
+        .count();
     check_page(
         &s,
         &server,
         "shipped-studies",
         "/",
-        "return document.querySelectorAll('#studies tbody tr').length === 23;",
+        &format!("return document.querySelectorAll('#studies tbody tr').length === {studies};"),
     );
     let rows = front_rows(&s);
     let stages: Vec<&(String, bool)> = rows.iter().filter(|r| r.1).collect();
@@ -138,7 +142,7 @@ fn shipped_and_live_pages_show_no_error_fit_the_window_and_poll_quietly() {
     s.wait(
         "the 404 page",
         10,
-        "return document.querySelectorAll('#instead a').length === 23;",
+        &format!("return document.querySelectorAll('#instead a').length === {studies};"),
     );
     let errors = s.console_errors();
     assert!(

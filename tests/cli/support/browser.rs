@@ -225,7 +225,18 @@ impl<'a> Session<'a> {
                 return last;
             }
             if start.elapsed() > Duration::from_secs(secs) {
-                self.shot(&format!("timeout-{name}"));
+                // a file name: the wait's name may hold a path (`/study/x at 390 px`)
+                let file: String = name
+                    .chars()
+                    .map(|c| {
+                        if c.is_ascii_alphanumeric() || c == '-' {
+                            c
+                        } else {
+                            '_'
+                        }
+                    })
+                    .collect();
+                self.shot(&format!("timeout-{file}"));
                 panic!(
                     "timed out after {secs} s waiting for {name}: last {last}; page: {}",
                     self.js("return document.body.innerText.slice(0, 3000)")
