@@ -64,6 +64,8 @@ def pack(
     gamma: Optional[_Num] = 0.0,
     gamma2: Optional[_Num] = None,
     x1: Optional[_Num] = 0.5,
+    alpha: Optional[_Num] = None,
+    beta: Optional[_Num] = 0.0,
     eps: Optional[_Num] = 0.1,
     eps_r: Optional[_Num] = 0.02,
     n_tau: Optional[_Num] = 10000.0,
