@@ -1,7 +1,7 @@
 //! The packing as plain arrays, and a visitor of centre pairs within a cutoff.
 
 use fbpack_kernel::periodic::{minimum_image_inside, wrap_vec};
-use fbpack_kernel::shape::ellipsoid::shape_matrix;
+use fbpack_kernel::shape::ellipsoid::particle_shape_matrix;
 use fbpack_kernel::Packing;
 use nalgebra::{Matrix3, Vector3};
 
@@ -38,13 +38,7 @@ impl Geom {
         let rods = len.iter().any(|&x| x > 0.0);
         let ellipsoids = p.particles.iter().any(|q| q.semi_axes.is_some());
         let shape = if ellipsoids {
-            p.particles
-                .iter()
-                .map(|q| match (q.semi_axes, q.orientation) {
-                    (Some(s), Some(o)) => shape_matrix(o, s),
-                    _ => Matrix3::identity() * (0.25 * q.diameter * q.diameter),
-                })
-                .collect()
+            p.particles.iter().map(particle_shape_matrix).collect()
         } else {
             Vec::new()
         };

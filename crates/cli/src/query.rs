@@ -117,10 +117,6 @@ fn key_text(p: Param, v: Option<f64>) -> String {
     }
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |x| format!("{x}"))
-}
-
 /// `fbpack query`'s output with the stored contacts of each grid point
 /// ([`crate::contacts`]): in the table a `⟨z⟩` column per δ of `gaps`, in CSV and JSON
 /// every stored δ. With `hide_constant`, the table leaves out the grouping columns that
@@ -163,41 +159,11 @@ pub fn render(t: &QueryTable, format: Format, hide_constant: bool) -> String {
 /// What the table format prints when no finished job matches.
 pub const NO_ROWS: &str = "no finished jobs match\n";
 
-/// The CSV columns of a query table: the grouping parameters, then the statistics.
+/// The CSV columns of a query table: the grouping parameters, then the statistics
+/// (`QueryTable::csv_header` and `csv_cells`, the form `serve` downloads too).
 pub fn csv_columns(t: &QueryTable) -> Columns {
-    let mut c = Columns::new(t.by.iter().map(|p| p.name()).chain([
-        "count",
-        "phi_mean",
-        "phi_std",
-        "phi_sem",
-        "s_mean",
-        "s_std",
-        "s_sem",
-        "iterations_mean",
-        "cpu_seconds_mean",
-    ]));
-    for r in &t.rows {
-        let mut cells: Vec<String> =
-            t.by.iter()
-                .zip(&r.key)
-                .map(|(p, v)| {
-                    if v.is_none() {
-                        String::new()
-                    } else {
-                        key_text(*p, *v)
-                    }
-                })
-                .collect();
-        cells.push(r.count.to_string());
-        cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
-        let s3 = r
-            .nematic_s
-            .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
-        cells.extend(s3.map(opt));
-        cells.push(format!("{}", r.iterations_mean));
-        cells.push(format!("{}", r.cpu_seconds_mean));
-        c.rows.push(cells);
-    }
+    let mut c = Columns::new(t.csv_header());
+    c.rows = t.csv_cells();
     c
 }
 

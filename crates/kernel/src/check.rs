@@ -6,6 +6,7 @@ use crate::cells::{Geometry, PairList};
 use crate::distance::shaft_shaft;
 use crate::fb::Packing;
 use crate::periodic::minimum_image;
+use crate::shape::ellipsoid::particle_shape_matrix;
 
 /// A pair closer than the sum of its radii.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,14 +62,6 @@ fn pair_overlap(p: &Packing, i: usize, j: usize, rel_tol: f64) -> Option<Overlap
     }
 }
 
-/// The shape matrix of a particle of an ellipsoid packing (a sphere: `(d/2)² I`).
-fn shape_of(q: &crate::fb::Particle) -> nalgebra::Matrix3<f64> {
-    match (q.semi_axes, q.orientation) {
-        (Some(s), Some(o)) => crate::shape::ellipsoid::shape_matrix(o, s),
-        _ => nalgebra::Matrix3::identity() * (0.25 * q.diameter * q.diameter),
-    }
-}
-
 /// Ellipsoids (and spheres among them): overlapping when the independent contact scale
 /// ([`crate::shape::oracle::touch_scale`]) is below 1; reported as distance `scale · D`
 /// against contact `D`, `D` the mean bounding diameter.
@@ -84,7 +77,8 @@ fn ellipsoid_overlap(
     if r.norm_squared() >= contact * contact {
         return None;
     }
-    let s = crate::shape::oracle::touch_scale(r, &shape_of(a), &shape_of(b));
+    let s =
+        crate::shape::oracle::touch_scale(r, &particle_shape_matrix(a), &particle_shape_matrix(b));
     if s < 1.0 - rel_tol || !s.is_finite() {
         Some(Overlap {
             i,

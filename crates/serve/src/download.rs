@@ -25,47 +25,11 @@ fn table(app: &App, store: &Store, name: &str, q: Option<&str>) -> Result<QueryT
     Ok(query(store, &sel, p.by.as_deref())?)
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |x| format!("{x}"))
-}
-
-/// The CSV text of a table: the grouping parameters (integers as integers, empty where
-/// a row has none), then count, φ and S mean, sd and se, mean iterations and CPU seconds.
+/// The CSV text of a table (the cells of `fbpack query --format csv`, from the stats
+/// crate; none of them holds a comma or a quote).
 pub fn csv(t: &QueryTable) -> String {
-    let mut head: Vec<String> = t.by.iter().map(|p| p.name().to_string()).collect();
-    head.extend(
-        [
-            "count",
-            "phi_mean",
-            "phi_std",
-            "phi_sem",
-            "s_mean",
-            "s_std",
-            "s_sem",
-            "iterations_mean",
-            "cpu_seconds_mean",
-        ]
-        .map(String::from),
-    );
-    let mut out = head.join(",") + "\n";
-    for r in &t.rows {
-        let mut cells: Vec<String> =
-            t.by.iter()
-                .zip(&r.key)
-                .map(|(p, v)| match v {
-                    None => String::new(),
-                    Some(x) if p.is_integer() => format!("{}", *x as i64),
-                    Some(x) => format!("{x}"),
-                })
-                .collect();
-        cells.push(r.count.to_string());
-        cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
-        let s = r
-            .nematic_s
-            .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
-        cells.extend(s.map(opt));
-        cells.push(format!("{}", r.iterations_mean));
-        cells.push(format!("{}", r.cpu_seconds_mean));
+    let mut out = t.csv_header().join(",") + "\n";
+    for cells in t.csv_cells() {
         out.push_str(&cells.join(","));
         out.push('\n');
     }

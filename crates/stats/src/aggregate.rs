@@ -72,6 +72,60 @@ pub struct QueryTable {
     pub rows: Vec<GroupRow>,
 }
 
+impl QueryTable {
+    /// The header of the table's CSV form (`fbpack query --format csv`, `serve`'s
+    /// download): the grouping parameters, then count, φ and S mean, sd and se, mean
+    /// iterations and CPU seconds.
+    pub fn csv_header(&self) -> Vec<String> {
+        self.by
+            .iter()
+            .map(|p| p.name())
+            .chain([
+                "count",
+                "phi_mean",
+                "phi_std",
+                "phi_sem",
+                "s_mean",
+                "s_std",
+                "s_sem",
+                "iterations_mean",
+                "cpu_seconds_mean",
+            ])
+            .map(String::from)
+            .collect()
+    }
+
+    /// The cells of the CSV form's rows, one per row of [`QueryTable::csv_header`]'s
+    /// columns: integer parameters as integers, empty where a row has no value.
+    pub fn csv_cells(&self) -> Vec<Vec<String>> {
+        let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+        self.rows
+            .iter()
+            .map(|r| {
+                let mut cells: Vec<String> = self
+                    .by
+                    .iter()
+                    .zip(&r.key)
+                    .map(|(p, v)| match v {
+                        None => String::new(),
+                        Some(x) if p.is_integer() => format!("{}", *x as i64),
+                        Some(x) => format!("{x}"),
+                    })
+                    .collect();
+                cells.push(r.count.to_string());
+                cells.extend([format!("{}", r.phi.mean), opt(r.phi.std), opt(r.phi.sem)]);
+                let s = r
+                    .nematic_s
+                    .map_or([None, None, None], |st| [Some(st.mean), st.std, st.sem]);
+                cells.extend(s.map(opt));
+                cells.push(format!("{}", r.iterations_mean));
+                cells.push(format!("{}", r.cpu_seconds_mean));
+                cells
+            })
+            .collect()
+    }
+}
+
 /// One finished job as the statistics see it: its key (the values of the grouping
 /// parameters, `None` for NULL) and what is averaged.
 #[derive(Clone, Debug, PartialEq)]

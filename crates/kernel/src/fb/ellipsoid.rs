@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use super::family::{Ellipsoids, Family};
 use super::list::Chunk;
 use super::pair::{PairOut, PairView};
-use super::reduce::half_pass;
+use super::reduce::{gather_chunk, half_pass};
 use super::root::Candidate;
 use crate::periodic::minimum_image_inside;
 use crate::rng::pair_direction;
@@ -80,43 +80,14 @@ impl Family for Ellipsoids {
     const SHAFTS: bool = false;
     const QUATERNIONS: bool = true;
 
-    /// Each particle's partners in order, the push (and turn) of each overlapping one
-    /// added, as for spheres.
+    /// The gather over the chunk, as for spheres ([`gather_chunk`]).
     fn chunk<const POLY: bool, const ROT: bool>(
         v: &PairView,
         ch: &mut Chunk,
         dr: &mut [Vector3<f64>],
         du: &mut [Vector3<f64>],
     ) {
-        let mut m = v.rho;
-        let mut any = false;
-        for (k, s) in (ch.begin..ch.end).enumerate() {
-            let mut acc = Vector3::zeros();
-            let mut turn = Vector3::zeros();
-            let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
-            let mid = from + ch.lower[k] as usize;
-            for (e, &t) in ch.nbr[from..to].iter().enumerate() {
-                let t = t as usize;
-                let first = from + e >= mid;
-                let (a, b) = if first { (s, t) } else { (t, s) };
-                if let Some(o) = v.ellipsoid_pair::<ROT>(a, b) {
-                    any = true;
-                    m = m.min(o.scale);
-                    acc += if first { o.fi } else { o.fj };
-                    if ROT {
-                        if let Some(t) = if first { o.ti } else { o.tj } {
-                            turn += t;
-                        }
-                    }
-                }
-            }
-            dr[k] = acc;
-            if ROT {
-                du[k] = turn;
-            }
-        }
-        ch.rho_min = m;
-        ch.any = any;
+        gather_chunk::<ROT>(v.rho, ch, dr, du, |a, b| v.ellipsoid_pair::<ROT>(a, b));
     }
 
     fn half<const POLY: bool, const ROT: bool>(

@@ -42,6 +42,17 @@ pub use state::{
 };
 use state::{SKIN, SKIN_PER_LENGTH};
 
+/// The unit quaternion `[w, x, y, z]` that turns the z axis onto the unit vector `a` (about
+/// x by π when `a` is −z).
+fn quaternion_from_z(a: Vector3<f64>) -> [f64; 4] {
+    let q = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &a)
+        .unwrap_or_else(|| {
+            nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+        })
+        .into_inner();
+    [q.w, q.i, q.j, q.k]
+}
+
 impl Packer {
     /// A packer at iteration 0: centres uniform in the box, axes uniform on the sphere,
     /// all drawn from the portable stream of `seed` (centres first, then axes).
@@ -133,7 +144,14 @@ impl Packer {
             pos.push(wrap_vec(Vector3::from(*c), l));
             axis.push(u / norm);
         }
-        Ok(Packer::assemble(scene, 0, pos, axis))
+        let ellipsoids = scene.has_ellipsoids;
+        let mut p = Packer::assemble(scene, 0, pos, axis);
+        if ellipsoids {
+            // the c axis along the given axis
+            let quat = p.axis.iter().map(|a| quaternion_from_z(*a)).collect();
+            p.set_orientations(quat);
+        }
+        Ok(p)
     }
 
     fn assemble(
@@ -165,28 +183,10 @@ impl Packer {
             }
             volume += s.count as f64 * s.volume();
         }
-        // A given configuration's ellipsoids: the c axis along the given axis.
-        let quat: Vec<[f64; 4]> = if ellipsoids {
-            axis.iter()
-                .map(|a| {
-                    let q = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), a)
-                        .unwrap_or_else(|| {
-                            nalgebra::UnitQuaternion::from_axis_angle(
-                                &Vector3::x_axis(),
-                                std::f64::consts::PI,
-                            )
-                        })
-                        .into_inner();
-                    [q.w, q.i, q.j, q.k]
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
         let l = scene.box_len;
         let vfrac = volume / (l * l * l);
         let step = 1.0 / (2.0 * scene.params.n_tau);
-        let mut p = Packer {
+        Packer {
             scene,
             seed,
             d_ref,
@@ -197,7 +197,7 @@ impl Packer {
             vfrac,
             pos,
             axis,
-            quat,
+            quat: Vec::new(),
             semi_ref,
             d_eq,
             shape_m: Vec::new(),
@@ -225,11 +225,7 @@ impl Packer {
             sort_period: DEFAULT_SORT_PERIOD,
             sorted_at: None,
             half_max_n: HALF_LIST_MAX_N,
-        };
-        if ellipsoids {
-            p.orient();
         }
-        p
     }
 
     /// Threads used inside one iteration (default 1). Results are bit-identical for any

@@ -180,10 +180,27 @@ impl Family for Rods {
 /// side's result was measured no faster for rods, and spheres' pairs are cheaper still).
 #[inline(always)]
 fn sphere_chunk<const POLY: bool>(v: &PairView, ch: &mut Chunk, dr: &mut [Vector3<f64>]) {
-    let mut m = v.rho;
+    gather_chunk::<false>(v.rho, ch, dr, &mut [], |a, b| v.sphere_pair::<POLY>(a, b));
+}
+
+/// The gather over one chunk of the full list: each particle's partners in order (the
+/// entries before `lower` are the pairs it comes second in), each pair in its canonical
+/// orientation through `pair` (`None`: no overlap), its push (and turn, when `ROT`)
+/// added to the particle's sum from zero; the chunk's smallest contact scale (or `rho`)
+/// and whether any pair overlaps. Spheres and ellipsoids.
+#[inline(always)]
+pub(super) fn gather_chunk<const ROT: bool>(
+    rho: f64,
+    ch: &mut Chunk,
+    dr: &mut [Vector3<f64>],
+    du: &mut [Vector3<f64>],
+    mut pair: impl FnMut(usize, usize) -> Option<PairOut>,
+) {
+    let mut m = rho;
     let mut any = false;
     for (k, s) in (ch.begin..ch.end).enumerate() {
         let mut acc = Vector3::zeros();
+        let mut turn = Vector3::zeros();
         let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
         let mid = from + ch.lower[k] as usize;
         for (e, &t) in ch.nbr[from..to].iter().enumerate() {
@@ -191,13 +208,21 @@ fn sphere_chunk<const POLY: bool>(v: &PairView, ch: &mut Chunk, dr: &mut [Vector
             // The entries before `mid` are the pairs where s comes second.
             let first = from + e >= mid;
             let (a, b) = if first { (s, t) } else { (t, s) };
-            if let Some(o) = v.sphere_pair::<POLY>(a, b) {
+            if let Some(o) = pair(a, b) {
                 any = true;
                 m = m.min(o.scale);
                 acc += if first { o.fi } else { o.fj };
+                if ROT {
+                    if let Some(t) = if first { o.ti } else { o.tj } {
+                        turn += t;
+                    }
+                }
             }
         }
         dr[k] = acc;
+        if ROT {
+            du[k] = turn;
+        }
     }
     ch.rho_min = m;
     ch.any = any;

@@ -103,6 +103,16 @@ pub fn orient(
         .collect();
 }
 
+/// The shape matrix of a particle of a finished packing: an ellipsoid's from its
+/// semi-axes and orientation, any other particle's (a sphere among ellipsoids) that of
+/// its bounding sphere, `(d/2)² I`.
+pub fn particle_shape_matrix(p: &crate::fb::Particle) -> Matrix3<f64> {
+    match (p.semi_axes, p.orientation) {
+        (Some(s), Some(o)) => shape_matrix(o, s),
+        _ => Matrix3::identity() * (0.25 * p.diameter * p.diameter),
+    }
+}
+
 /// The maximum of the contact function and where it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
@@ -129,18 +139,10 @@ impl Contact {
     }
 }
 
-/// `C⁻¹ r` for a symmetric positive definite `C` by its adjugate, with `rᵀ C⁻¹ r`.
+/// `C⁻¹ r` for a symmetric positive definite `C`, by its adjugate ([`adjugate`]).
 #[inline(always)]
 fn solve(c: &Matrix3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
-    let (a, b, cc) = (c[(0, 0)], c[(0, 1)], c[(0, 2)]);
-    let (d, e, f) = (c[(1, 1)], c[(1, 2)], c[(2, 2)]);
-    let c00 = d * f - e * e;
-    let c01 = cc * e - b * f;
-    let c02 = b * e - cc * d;
-    let c11 = a * f - cc * cc;
-    let c12 = b * cc - a * e;
-    let c22 = a * d - b * b;
-    let det = a * c00 + b * c01 + cc * c02;
+    let ([c00, c01, c02, c11, c12, c22], det) = adjugate(c);
     let inv = 1.0 / det;
     Vector3::new(
         (c00 * r.x + c01 * r.y + c02 * r.z) * inv,
