@@ -353,26 +353,32 @@ fn a_study_whose_sweep_does_not_give_its_jobs_is_refused() {
     assert!(!db.exists() || dump(&db).lines().all(|l| !l.starts_with("results")));
 }
 
-/// The compare table of docs/REPRODUCTION.md, between its markers.
-fn doc_compare_table(doc: &str) -> &str {
-    let begin = "<!-- compare:begin -->\n";
+/// A compare table of a generated page, between its markers `<!-- TAG:begin -->` and
+/// `<!-- TAG:end -->`.
+fn doc_compare_table<'a>(doc: &'a str, page: &str, tag: &str) -> &'a str {
+    let begin = format!("<!-- {tag}:begin -->\n");
     let a = doc
-        .find(begin)
-        .expect("docs/REPRODUCTION.md has a compare:begin marker")
+        .find(&begin)
+        .unwrap_or_else(|| panic!("{page} has a {tag}:begin marker"))
         + begin.len();
     let b = doc[a..]
-        .find("\n<!-- compare:end -->")
-        .expect("docs/REPRODUCTION.md has a compare:end marker");
+        .find(&format!("\n<!-- {tag}:end -->"))
+        .unwrap_or_else(|| panic!("{page} has a {tag}:end marker"));
     &doc[a..a + b]
 }
 
-#[test]
-fn the_compare_table_of_the_reproduction_is_what_the_dataset_gives() {
+/// Fails unless the compare table of `page` (between the markers `tag`) is what
+/// `fbpack compare` (with `paper`, if given) prints from the shipped dataset.
+fn check_compare_table(page: &str, tag: &str, paper: Option<&str>) {
     let (_dir, db) = scratch_db();
     import_ok(&repo().join("results"), &db);
-    let printed = compare_markdown(&db);
-    let doc = std::fs::read_to_string(repo().join("docs/REPRODUCTION.md")).unwrap();
-    let shipped = doc_compare_table(&doc);
+    let mut args = vec!["compare", "--format", "markdown", "--db", word(&db)];
+    if let Some(p) = paper {
+        args.extend(["--paper", p]);
+    }
+    let printed = stdout(&args, db.parent().unwrap());
+    let doc = std::fs::read_to_string(repo().join(page)).unwrap();
+    let shipped = doc_compare_table(&doc, page, tag);
     if shipped != printed.trim_end() {
         let diff: Vec<String> = shipped
             .lines()
@@ -382,11 +388,21 @@ fn the_compare_table_of_the_reproduction_is_what_the_dataset_gives() {
             .map(|(a, b)| format!("doc:     {a}\ndataset: {b}"))
             .collect();
         panic!(
-            "docs/REPRODUCTION.md's compare table is not what `fbpack compare` prints from \
+            "{page}'s compare table is not what `fbpack compare` prints from \
              results/ (regenerate it: scripts/reproduction-doc):\n{}",
             diff.join("\n")
         );
     }
+}
+
+#[test]
+fn the_compare_table_of_the_reproduction_is_what_the_dataset_gives() {
+    check_compare_table("docs/REPRODUCTION.md", "compare", None);
+}
+
+#[test]
+fn the_compare_table_of_the_cgw15_page_is_what_the_dataset_gives() {
+    check_compare_table("docs/CGW15.md", "compare-cgw15", Some("cgw15"));
 }
 
 #[test]
