@@ -441,8 +441,8 @@ fn each_shipped_packing_is_its_jobs_final_packing() {
         seen += 1;
     }
     assert!(
-        seen >= 4,
-        "results/packings holds {seen} packings, the four headline points expected"
+        seen >= 5,
+        "results/packings holds {seen} packings, the five headline points expected"
     );
 }
 
@@ -453,8 +453,12 @@ fn each_shipped_packing_is_its_jobs_final_packing() {
 fn shipped_packings_are_imported_and_a_missing_one_is_not_found() {
     let (dir, db) = scratch_db();
     let said = import_ok(&repo().join("results"), &db);
-    assert!(said.contains("4 shipped packings new"), "{said}");
     let packings = repo().join("results/packings");
+    let files = std::fs::read_dir(&packings).unwrap().count();
+    assert!(
+        said.contains(&format!("{files} shipped packings new")),
+        "{said}"
+    );
     let mut prefixes = Vec::new();
     for entry in std::fs::read_dir(&packings).unwrap() {
         let path = entry.unwrap().path();

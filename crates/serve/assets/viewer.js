@@ -94,6 +94,10 @@ export function createViewer(canvas, packing, legend) {
     world.add(mesh);
     meshes.push({ mesh, members: s.members });
   }
+  // the kinds of shape drawn, for tests and tools: "ellipsoid", "rod", "sphere"
+  canvas.dataset.shapes = [...new Set([...shapes.values()].map((s) => (s.e ? 'ellipsoid' : s.l > 0 ? 'rod' : 'sphere')))]
+    .sort()
+    .join(',');
 
   const controls = new OrbitControls(camera, canvas);
   controls.target.set(0, 0, 0);

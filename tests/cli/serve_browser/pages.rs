@@ -230,13 +230,14 @@ fn shipped_and_live_pages_show_no_error_fit_the_window_and_poll_quietly() {
     );
     eprintln!("finished study page: {bytes} bytes in {requests} requests in 20 s");
 
-    // --- job pages: one without its packing, and the four shipped packings -----------------
+    // --- job pages: one without its packing, and the shipped packings ------------------------
     let plain = server.get("/api/study/fig2").json()["jobs"][0]["id"]
         .as_str()
         .unwrap()
         .to_string();
     let packings = shipped_packings();
-    assert_eq!(packings.len(), 4, "{packings:?}");
+    assert!(packings.len() >= 5, "{packings:?}");
+    let mut kinds = std::collections::BTreeSet::new();
     assert!(!packings.iter().any(|p| plain.starts_with(p.as_str())));
     check_page(
         &s,
@@ -257,12 +258,22 @@ fn shipped_and_live_pages_show_no_error_fit_the_window_and_poll_quietly() {
         );
         let err = s.js("return document.getElementById('viewer').dataset.error || null;");
         assert_eq!(err, Value::Null, "job {id}: the 3D view failed");
+        let shapes = s.js("return document.getElementById('viewer').dataset.shapes || '';");
+        kinds.extend(shapes.as_str().unwrap_or("").split(',').map(str::to_string));
         let (w, h, rgb) = s.element_pixels("#viewer");
         let drawn = share_not(&rgb, BACKGROUND);
         assert!(
             w > 300 && h > 200 && drawn > 0.05,
             "job {id}: the 3D view ({w}x{h}) drew {:.1} % of its pixels",
             drawn * 100.0
+        );
+    }
+    // the shipped packings hold spheres, rods and ellipsoids (issue 25), and each kind
+    // was drawn as itself
+    for kind in ["ellipsoid", "rod", "sphere"] {
+        assert!(
+            kinds.contains(kind),
+            "no shipped packing's 3D view drew a {kind}: {kinds:?}"
         );
     }
 
