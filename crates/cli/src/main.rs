@@ -26,8 +26,8 @@ mod study;
 mod submit;
 mod text_table;
 
-/// Dense random packings of spheres and spherocylinders (force-biased algorithm), and
-/// whole parameter studies of them.
+/// Dense random packings of spheres, spherocylinders and ellipsoids (force-biased algorithm),
+/// and whole parameter studies of them.
 #[derive(Parser)]
 #[command(name = "fbpack", version)]
 #[command(after_help = "Environment: RUST_LOG sets the log filter (for example \
