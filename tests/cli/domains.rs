@@ -146,6 +146,7 @@ fn replicas_row() -> Spec {
         hi_open: false,
         text: "an integer in [1, 100000]",
         why: "",
+        names: &[],
         help: "",
     }
 }

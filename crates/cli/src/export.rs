@@ -37,19 +37,60 @@ pub struct ExportArgs {
     /// the `fbpack pack --out` JSON format.
     #[arg(long, value_name = "ID")]
     pub job: Option<String>,
-    /// Also write the final packing of every selected job to DIR/<job id>.json.
+    /// Also write the final packing of every selected job to DIR/<job id>.json (or .csv
+    /// with --packing-format xyzd-csv).
     #[arg(long, value_name = "DIR")]
     pub packings: Option<PathBuf>,
+    /// Export this packing file (JSON or gzipped JSON, as `fbpack pack --out` writes it)
+    /// instead of a stored job; no database is read. Example: fbpack export --file p.json
+    /// --packing-format xyzd-csv --out p.csv
+    #[arg(long, value_name = "PATH", conflicts_with_all = ["job", "packings"])]
+    pub file: Option<PathBuf>,
+    /// The form of an exported packing (--job, --file, --packings): json (the `fbpack pack
+    /// --out` document) or xyzd-csv (a header x,y,z,d and a line per particle: its centre
+    /// and diameter).
+    #[arg(long, value_enum, default_value_t = PackingFormat::Json)]
+    pub packing_format: PackingFormat,
+}
+
+/// The forms of an exported packing.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PackingFormat {
+    /// The packing JSON document.
+    Json,
+    /// x,y,z,d per particle.
+    XyzdCsv,
+}
+
+impl PackingFormat {
+    fn bytes(self, doc: &PackingDoc) -> Vec<u8> {
+        match self {
+            PackingFormat::Json => doc.to_json(),
+            PackingFormat::XyzdCsv => doc.to_xyzd_csv().into_bytes(),
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            PackingFormat::Json => "json",
+            PackingFormat::XyzdCsv => "csv",
+        }
+    }
 }
 
 /// Runs `fbpack export`.
 pub fn run(a: ExportArgs) -> Result<ExitCode> {
+    if let Some(path) = &a.file {
+        let doc = fbpack_format::read(path)?;
+        emit(&a.out, &a.packing_format.bytes(&doc))?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let sel = crate::query::selection(&a.study.name, &a.filter.conditions)?;
     let store = Store::open_existing(&a.db.path)?;
     if let Some(prefix) = &a.job {
         let id = store.find_job(prefix)?;
         let packing = store.packing(&id)?;
-        emit(&a.out, &PackingDoc::from_packing(&packing).to_json())?;
+        emit(&a.out, &a.packing_format.bytes(&PackingDoc::from_packing(&packing)))?;
         return Ok(ExitCode::SUCCESS);
     }
     let rows = store.results(&sel)?;
@@ -77,9 +118,9 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
     if let Some(dir) = &a.packings {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         for r in &rows {
-            let path = dir.join(format!("{}.json", r.id));
+            let path = dir.join(format!("{}.{}", r.id, a.packing_format.extension()));
             let packing = store.packing(&r.id)?;
-            write_atomic(&path, &PackingDoc::from_packing(&packing).to_json())
+            write_atomic(&path, &a.packing_format.bytes(&PackingDoc::from_packing(&packing)))
                 .with_context(|| format!("writing {}", path.display()))?;
         }
         eprintln!("wrote {} packings to {}", rows.len(), dir.display());
@@ -119,7 +160,10 @@ const RESULT_COLUMNS: [&str; 13] = [
 ];
 
 /// A parameter's value as export text (empty where absent).
-fn value_text(v: Option<Value>) -> String {
+fn value_text(p: Param, v: Option<Value>) -> String {
+    if let Some(name) = v.and_then(|v| p.spec().name_of(v)) {
+        return name.to_string();
+    }
     match v {
         Some(Value::Int(n)) => n.to_string(),
         Some(Value::Float(x)) => x.to_string(),
@@ -137,7 +181,7 @@ fn columns(rows: &[ResultRow]) -> Columns {
     let mut c = Columns::new(header);
     for r in rows {
         let mut row = vec![r.id.clone()];
-        row.extend(Param::SETTABLE.iter().map(|p| value_text(r.params.get(*p))));
+        row.extend(Param::SETTABLE.iter().map(|p| value_text(*p, r.params.get(*p))));
         row.extend([
             r.phi.to_string(),
             o(r.nematic_s),

@@ -18,7 +18,7 @@ pub struct PackArgs {
     /// The packing's parameters (one flag per row of the parameter table).
     #[command(flatten)]
     pub params: ParamFlags,
-    /// Write the final packing as JSON: {"box", "phi", "nematic_s", "particles": [{"center", "axis", "diameter", "length"}]}.
+    /// Write the final packing as JSON: {"box", "phi", "nematic_s", "particles": [{"center", "axis", "diameter", "length"}], "sizes" (a size distribution's name, sampled delta and skewness)}.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write the final packing as extended XYZ (opens in OVITO).
@@ -98,6 +98,12 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         }
     };
     println!("phi         {:.6}", packing.phi);
+    if let Some(z) = fbpack_format::SizesDoc::of(&r, &packing) {
+        println!(
+            "sizes       {} (delta {:.5}, skewness {:.4}, d {:.5} to {:.5}, mean {:.5}, at the packing's scale)",
+            z.dist, z.delta, z.skewness, z.min, z.max, z.mean
+        );
+    }
     match packing.nematic_s {
         Some(s) => println!("nematic_s   {s:.6}"),
         None => println!("nematic_s   -"),
@@ -109,7 +115,7 @@ pub fn run(a: PackArgs) -> Result<ExitCode> {
         println!("check       no overlaps (all pairs)");
     }
     if a.out.is_some() || a.xyz.is_some() {
-        let doc = PackingDoc::from_packing(&packing);
+        let doc = PackingDoc::from_packing(&packing).with_sizes(&r, &packing);
         if let Some(path) = &a.out {
             write_atomic(path, &doc.to_json())
                 .with_context(|| format!("writing {}", path.display()))?;

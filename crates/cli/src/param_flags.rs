@@ -6,7 +6,10 @@
 use clap::builder::ValueParser;
 use clap::{Arg, ArgMatches, Args, Command, FromArgMatches};
 
+use std::path::PathBuf;
+
 use fbpack_kernel::param::{Param, Settings, Value};
+use fbpack_kernel::sizes::{SizeDist, SizeTable};
 
 /// The parameters of a packing as `fbpack pack` flags (clap cannot be taught the kernel's
 /// own type: the kernel knows no command line).
@@ -18,6 +21,14 @@ pub struct ParamFlags(pub Settings);
 fn parse(p: Param, text: &str) -> Result<Value, String> {
     if p.takes_auto() && text == "auto" {
         return Ok(Value::Auto);
+    }
+    let names = p.spec().names;
+    if !names.is_empty() {
+        return p
+            .spec()
+            .code_of(text)
+            .map(Value::Int)
+            .ok_or_else(|| format!("{} must be {}, not {text:?}", p.name(), p.spec().text));
     }
     if p.is_integer() {
         text.parse::<u64>().map(Value::Int).map_err(|_| {
@@ -52,7 +63,52 @@ impl FromArgMatches for ParamFlags {
         let semi = m.get_one::<[f64; 3]>(SEMI_AXES).copied();
         shape_flags(&mut self.0, shape, semi).map_err(|e| {
             clap::Error::raw(clap::error::ErrorKind::ArgumentConflict, format!("{e}\n"))
+        })?;
+        let mix = m.get_one::<SizeTable>(SIZE_MIX).cloned();
+        let file = m.get_one::<PathBuf>(SIZE_FILE).cloned();
+        size_flags(&mut self.0, mix, file.as_deref()).map_err(|e| {
+            clap::Error::raw(clap::error::ErrorKind::ValueValidation, format!("{e}\n"))
         })
+    }
+}
+
+/// The flag `--size-mix`.
+const SIZE_MIX: &str = "size-mix";
+/// The flag `--size-file`.
+const SIZE_FILE: &str = "size-file";
+
+/// `--size-mix` and `--size-file` give the size table (one of them), whose kind
+/// `--size-dist` names.
+fn size_flags(
+    s: &mut Settings,
+    mix: Option<SizeTable>,
+    file: Option<&std::path::Path>,
+) -> Result<(), String> {
+    let dist = match s.given(Param::SizeDist) {
+        Some(Value::Int(k)) => SizeDist::from_code(k),
+        _ => None,
+    };
+    match (mix, file) {
+        (Some(_), Some(_)) => Err("--size-mix and --size-file both give the sizes: give one".into()),
+        (Some(t), None) => match dist {
+            Some(SizeDist::NumberMix | SizeDist::VolumeMix) => {
+                s.set_size_table(t);
+                Ok(())
+            }
+            _ => Err("--size-mix needs --size-dist number-mix or volume-mix".into()),
+        },
+        (None, Some(path)) => match dist {
+            Some(d) if !d.continuous() => {
+                let t = fbpack_scheduler::study::size_file::read_size_file(path, d)
+                    .map_err(|e| e.to_string())?;
+                s.set_size_table(t);
+                Ok(())
+            }
+            _ => Err(
+                "--size-file needs --size-dist list, sieve, number-mix or volume-mix".into(),
+            ),
+        },
+        (None, None) => Ok(()),
     }
 }
 
@@ -136,6 +192,34 @@ impl Args for ParamFlags {
                          and scale; the contraction sets the size). Sets alpha and beta of \
                          1 : alpha^beta : alpha. Example: --shape ellipsoid --semi-axes \
                          1,1.3,1.69",
+                    ),
+            )
+            .arg(
+                Arg::new(SIZE_MIX)
+                    .long(SIZE_MIX)
+                    .value_name("D:F,D:F,...")
+                    .value_parser(ValueParser::new(
+                        fbpack_scheduler::study::size_file::parse_mix,
+                    ))
+                    .help(
+                        "A discrete mixture of sizes (with --size-dist number-mix or \
+                         volume-mix): diameter:fraction pairs, fractions by number or by \
+                         volume, normalised by their sum. Example: --size-dist volume-mix \
+                         --size-mix 1:0.5,3:0.5",
+                    ),
+            )
+            .arg(
+                Arg::new(SIZE_FILE)
+                    .long(SIZE_FILE)
+                    .value_name("PATH")
+                    .value_parser(clap::value_parser!(PathBuf))
+                    .help(
+                        "Sizes from a text file (with --size-dist list: one diameter a line, \
+                         used as they are when the file holds n, else drawn from; sieve: size \
+                         and cumulative mass fraction a line, from 0 to 1; number-mix or \
+                         volume-mix: size and fraction a line). '#' starts a comment; \
+                         numbers split by spaces or commas. The content is part of the \
+                         job: editing the file makes another packing.",
                     ),
             );
         Param::SETTABLE.into_iter().fold(cmd, |cmd, p| {

@@ -446,6 +446,7 @@ mod tests {
             box_len: 10.0,
             iterations: 0,
             phi: Some(0.5),
+            sizes: None,
             nematic_s: None,
             particles: vec![
                 rod([5.0, 5.0, 5.0], [0.0, 0.0, 1.0], 2.0, 0),

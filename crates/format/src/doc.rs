@@ -1,8 +1,9 @@
 //! The packing document: what a packing file holds, built from a kernel packing without a
 //! trip through bytes, and written as JSON.
 
-use fbpack_kernel::{Packing, Particle};
-use serde::Serialize;
+use fbpack_kernel::sizes::SizeStats;
+use fbpack_kernel::{Packing, Particle, Resolved};
+use serde::{Deserialize, Serialize};
 
 /// A packing as its file holds it.
 ///
@@ -21,6 +22,63 @@ pub struct PackingDoc {
     pub particles: Vec<ParticleDoc>,
     /// Packing fraction φ (`None` where a file has none).
     pub phi: Option<f64>,
+    /// The size distribution the diameters were drawn from, and the statistics of the
+    /// packing's diameters (absent for one size and where a file has none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sizes: Option<SizesDoc>,
+}
+
+/// A packing's size distribution as its file holds it: what was asked (the distribution,
+/// its `δ` and exponent, its table's row count) and what the particles have (their
+/// count, mean diameter at the packing's scale, `δ = sd/mean`, skewness, smallest and
+/// largest diameter). Keys alphabetical.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SizesDoc {
+    /// Number of particles.
+    pub count: usize,
+    /// The sampled `sd/mean` of the diameters.
+    pub delta: f64,
+    /// The distribution's name (`lognormal`, `number-mix`, ...).
+    pub dist: String,
+    /// The power law's exponent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exponent: Option<f64>,
+    /// Largest diameter.
+    pub max: f64,
+    /// Mean diameter.
+    pub mean: f64,
+    /// Smallest diameter.
+    pub min: f64,
+    /// Rows of the distribution's table (mixtures, lists, sieve tables).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rows: Option<usize>,
+    /// `δ` asked for (continuous distributions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sd: Option<f64>,
+    /// Sampled skewness of the diameters.
+    pub skewness: f64,
+}
+
+impl SizesDoc {
+    /// The size description of a packing made with parameters `r` (`None` without a size
+    /// distribution); the statistics are the packing's diameters'.
+    pub fn of(r: &Resolved, p: &Packing) -> Option<SizesDoc> {
+        let dist = r.size_dist?;
+        let d: Vec<f64> = p.particles.iter().map(|q| q.diameter).collect();
+        let st = SizeStats::of(&d);
+        Some(SizesDoc {
+            count: st.count,
+            delta: st.delta,
+            dist: dist.name().to_string(),
+            exponent: r.size_exponent,
+            max: st.max,
+            mean: st.mean,
+            min: st.min,
+            rows: r.size_table.as_ref().map(|t| t.0.len()),
+            sd: r.size_sd,
+            skewness: st.skewness,
+        })
+    }
 }
 
 /// One particle of a [`PackingDoc`].
@@ -55,7 +113,28 @@ impl PackingDoc {
             nematic_s: p.nematic_s,
             particles: p.particles.iter().map(ParticleDoc::from_particle).collect(),
             phi: Some(p.phi),
+            sizes: None,
         }
+    }
+
+    /// The document with its size distribution described ([`SizesDoc::of`]).
+    pub fn with_sizes(mut self, r: &Resolved, p: &Packing) -> PackingDoc {
+        self.sizes = SizesDoc::of(r, p);
+        self
+    }
+
+    /// A plain CSV of the particles' centres and diameters: a header `x,y,z,d`, then a
+    /// line per particle (numbers in their shortest exact form), as packing codes that
+    /// read `x y z d` files take (packing-generation's `packing.xyzd` holds the same
+    /// numbers in binary).
+    pub fn to_xyzd_csv(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::from("x,y,z,d\n");
+        for q in &self.particles {
+            let [x, y, z] = q.center;
+            let _ = writeln!(s, "{x},{y},{z},{}", q.diameter);
+        }
+        s
     }
 
     /// The kernel packing of the document: box, particles, φ (NaN where the file has

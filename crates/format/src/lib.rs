@@ -9,8 +9,11 @@
 //! ```text
 //! {"box": L, "iterations": n, "nematic_s": S or null, "particles": [
 //!   {"axis": [x, y, z], "center": [x, y, z], "diameter": d, "length": l, "species": k}, ...],
-//!  "phi": φ}
+//!  "phi": φ, "sizes": {...}}
 //! ```
+//!
+//! `sizes` (only for a size distribution, [`SizesDoc`]) names the distribution and gives
+//! the sampled diameters' mean, δ, skewness, smallest and largest.
 //!
 //! JSON has no NaN or Infinity. The writer never meets them in a checked packing (and
 //! serde_json would write `null`); other writers (Python's `json.dump`, by default) do
@@ -23,7 +26,7 @@ mod file;
 mod reader;
 mod xyz;
 
-pub use doc::{PackingDoc, ParticleDoc};
+pub use doc::{PackingDoc, ParticleDoc, SizesDoc};
 pub use error::{DocError, FormatError};
 pub use file::{read_bytes, write_atomic};
 pub use reader::{parse, read};

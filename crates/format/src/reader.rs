@@ -62,6 +62,13 @@ pub fn parse(bytes: &[u8]) -> Result<PackingDoc, DocError> {
         nematic_s: optional(top, "nematic_s")?,
         particles,
         phi: optional(top, "phi")?,
+        sizes: match top.get("sizes") {
+            None | Some(Value::Null) => None,
+            Some(v) => Some(
+                serde_json::from_value(v.clone())
+                    .map_err(|e| fail(format!("field `sizes`: {e}")))?,
+            ),
+        },
     };
     doc.check()?;
     Ok(doc)

@@ -211,6 +211,7 @@ fn documents_built_in_code_are_checked_too() {
             orientation: None,
         }],
         phi: Some(0.5),
+        sizes: None,
     };
     ok.check().unwrap();
     let mut bad = ok.clone();

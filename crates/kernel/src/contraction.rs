@@ -56,10 +56,20 @@ pub fn random_contact_floor(gamma: f64) -> f64 {
 /// Fig. 5 mixtures). The start must be at least this dense, since the contraction only
 /// ever lowers the density: a start below it is (nearly) free of overlaps, and its
 /// "packing" is the random start relaxed.
+///
+/// A species with a size distribution takes the value of one size of its shape: a
+/// distribution of sizes only raises the density of random packings (Farr & Groot, J.
+/// Chem. Phys. 131, 244104, 2009; Desmond & Weeks, Phys. Rev. E 90, 022204, 2014), so
+/// the one-size value stays a lower bound, whereas the random contact equation with the
+/// distribution's mean excluded volume is not one (it would ask lognormal δ = 0.2 for
+/// φ ≥ 0.66 and δ = 0.5 for 0.86, above the densities those scenes pack to).
 pub fn min_eta0(species: &[Species]) -> f64 {
     species
         .iter()
-        .map(|s| random_contact_floor(s.elongation()) * s.volume() / excluded_volume(s, s))
+        .map(|s| match s.sizes {
+            None => random_contact_floor(s.elongation()) * s.volume() / excluded_volume(s, s),
+            Some(_) => min_eta0(&[Species::rod(1, s.gamma, 1.0)]),
+        })
         .fold(f64::INFINITY, f64::min)
 }
 

@@ -37,6 +37,7 @@ pub mod periodic;
 pub mod rng;
 pub mod scene;
 pub mod shape;
+pub mod sizes;
 pub mod snapshot;
 pub mod species;
 

@@ -18,6 +18,34 @@ impl PortableRng {
         PortableRng(ChaCha8Rng::seed_from_u64(seed))
     }
 
+    /// Stream `stream` of one seed: ChaCha8's own stream number, so its numbers are
+    /// independent of [`PortableRng::new`]'s (stream 0), which places the particles. The
+    /// particle sizes are drawn from [`SIZE_STREAM`].
+    pub fn stream(seed: u64, stream: u64) -> Self {
+        let mut r = ChaCha8Rng::seed_from_u64(seed);
+        r.set_stream(stream);
+        PortableRng(r)
+    }
+
+    /// A standard normal number, by Marsaglia's polar method (a point uniform in the unit
+    /// disc by rejection; [`ln`] and `√`, both portable); the second number of each pair is
+    /// kept in `spare` for the next call.
+    pub fn normal(&mut self, spare: &mut Option<f64>) -> f64 {
+        if let Some(z) = spare.take() {
+            return z;
+        }
+        loop {
+            let u = 2.0 * self.uniform() - 1.0;
+            let v = 2.0 * self.uniform() - 1.0;
+            let s = u * u + v * v;
+            if s < 1.0 && s > 0.0 {
+                let f = (-2.0 * ln(s) / s).sqrt();
+                *spare = Some(v * f);
+                return u * f;
+            }
+        }
+    }
+
     /// Uniform in `[0, 1)`, with 53 random bits.
     pub fn uniform(&mut self) -> f64 {
         (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
@@ -57,6 +85,76 @@ impl PortableRng {
             }
         }
     }
+}
+
+/// The stream of the particle sizes ([`PortableRng::stream`]): a size distribution draws
+/// its diameters from it, so the centres and axes of stream 0 stay those of the same seed
+/// without one.
+pub const SIZE_STREAM: u64 = 1;
+
+/// The natural logarithm of a positive finite `x`, with `+ − × ÷` only (libm's `ln` is
+/// not the same on every platform): `x = 2^e m` with `m` in `[√½, √2)` read from the bits,
+/// `ln m = 2 atanh t`, `t = (m − 1)/(m + 1)`, `|t| < 0.172`, by its series to `t^29`
+/// (the remainder is below 1e-22). Relative error about 1e-16. Returns NaN for `x ≤ 0`,
+/// NaN or a subnormal, `+∞` for `+∞`.
+pub fn ln(x: f64) -> f64 {
+    if x.is_nan() || x <= 0.0 || x < f64::MIN_POSITIVE {
+        return f64::NAN;
+    }
+    if x.is_infinite() {
+        return f64::INFINITY;
+    }
+    let bits = x.to_bits();
+    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let mut m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let mut sum = 0.0;
+    let mut k = 29.0;
+    while k >= 1.0 {
+        sum = sum * t2 + 1.0 / k;
+        k -= 2.0;
+    }
+    e as f64 * std::f64::consts::LN_2 + 2.0 * t * sum
+}
+
+/// `e^x` with `+ − × ÷` only: `x = k ln 2 + r` (Cody–Waite, `|r| ≤ 0.35`), `e^r` by its
+/// Taylor series to `r^17` (remainder below 1e-22), times `2^k` from the bits. Relative
+/// error about 1e-16; 0 below −708, `+∞` above 709.
+pub fn exp(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    if x > 709.0 {
+        return f64::INFINITY;
+    }
+    if x < -708.0 {
+        return 0.0;
+    }
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    let k = (x * std::f64::consts::LOG2_E).round();
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    let mut sum = 1.0;
+    let mut n = 17.0;
+    while n >= 1.0 {
+        sum = 1.0 + sum * r / n;
+        n -= 1.0;
+    }
+    // 2^k may leave the normal range near the ends: scale in two steps
+    let k = k as i64;
+    let half = k / 2;
+    let two = |e: i64| f64::from_bits(((e + 1023) as u64) << 52);
+    sum * two(half) * two(k - half)
+}
+
+/// `x^y` for `x > 0` as `exp(y ln x)` (portable, see [`ln`] and [`exp`]).
+pub fn pow(x: f64, y: f64) -> f64 {
+    exp(y * ln(x))
 }
 
 /// A deterministic unit vector for the pair `(i, j)`, used as the push direction when
@@ -114,6 +212,32 @@ mod tests {
         assert!(mean.norm() < 0.03, "mean {mean:?}");
         // one octant in eight
         assert!((2000..3000).contains(&neg), "{neg}");
+    }
+
+    #[test]
+    fn portable_ln_and_exp_agree_with_libm_to_a_few_ulp() {
+        let mut r = PortableRng::new(3);
+        for _ in 0..20000 {
+            let x = exp(60.0 * r.uniform() - 30.0);
+            let (a, b) = (ln(x), x.ln());
+            assert!((a - b).abs() <= 4e-16 * b.abs().max(1.0), "ln {x}: {a} {b}");
+            let y = 1400.0 * r.uniform() - 700.0;
+            let (a, b) = (exp(y), y.exp());
+            assert!((a - b).abs() <= 4e-16 * b, "exp {y}: {a} {b}");
+        }
+        assert_eq!(exp(0.0), 1.0);
+        assert_eq!(ln(1.0), 0.0);
+        assert!(ln(0.0).is_nan() && ln(-1.0).is_nan());
+    }
+
+    #[test]
+    fn the_size_stream_is_not_the_placing_stream() {
+        let mut a = PortableRng::new(5);
+        let mut b = PortableRng::stream(5, SIZE_STREAM);
+        let same = (0..100).filter(|_| a.uniform() == b.uniform()).count();
+        assert_eq!(same, 0);
+        let mut c = PortableRng::stream(5, 0);
+        assert_eq!(PortableRng::new(5).uniform(), c.uniform());
     }
 
     #[test]

@@ -114,6 +114,10 @@ impl Params {
             }
             None => Params::monodisperse(r.n as usize, r.gamma1),
         };
+        if let Some(spec) = r.size_spec() {
+            let d = crate::sizes::sample(&spec, r.n as usize, r.seed);
+            p.species = vec![Species::sized(r.gamma1, d)];
+        }
         if let Some(alpha) = r.alpha {
             let mix = r.gamma2.map(|g2| (g2, r.x1.unwrap_or(0.5)));
             let beta = r.beta.unwrap_or(0.0);
@@ -226,12 +230,34 @@ impl Params {
                     });
                 }
             }
-            if !(s.diameter.is_finite() && s.diameter > 0.0 && s.diameter <= MAX_DIAMETER) {
+            for d in [s.diameter, s.d_min(), s.d_max()] {
+                if !(d.is_finite() && d > 0.0 && d <= MAX_DIAMETER) {
+                    return Err(ParamError::Species {
+                        species: Some(k),
+                        field: "diameter",
+                        value: d,
+                        expected: "in (0, 1e6]",
+                    });
+                }
+            }
+            if let Some(z) = s.sizes.as_ref().filter(|z| z.diameters().len() != s.count) {
                 return Err(ParamError::Species {
                     species: Some(k),
-                    field: "diameter",
-                    value: s.diameter,
-                    expected: "in (0, 1e6]",
+                    field: "count",
+                    value: s.count as f64,
+                    expected: if z.diameters().is_empty() {
+                        "as many as its diameters (it has none)"
+                    } else {
+                        "as many as its diameters"
+                    },
+                });
+            }
+            if s.sizes.is_some() && s.semi_axes.is_some() {
+                return Err(ParamError::Species {
+                    species: Some(k),
+                    field: "semi_axes",
+                    value: s.semi_axes.map_or(0.0, |a| a[0]),
+                    expected: "absent with a size distribution (spheres and rods only)",
                 });
             }
             if s.count == 0 {
@@ -273,7 +299,7 @@ impl Params {
             .map(|s| s.count as f64 * s.volume())
             .sum();
         if !volume.is_finite() {
-            let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
+            let d_max = self.species.iter().map(Species::d_max).fold(0.0, f64::max);
             return Err(ParamError::Species {
                 species: None,
                 field: "diameter",
@@ -311,13 +337,13 @@ impl Params {
         let d_min = self
             .species
             .iter()
-            .map(|s| s.diameter)
+            .map(Species::d_min)
             .fold(f64::INFINITY, f64::min);
-        let d_max = self.species.iter().map(|s| s.diameter).fold(0.0, f64::max);
+        let d_max = self.species.iter().map(Species::d_max).fold(0.0, f64::max);
         let l_max = self
             .species
             .iter()
-            .map(|s| s.gamma * s.diameter)
+            .map(|s| s.gamma * s.d_max())
             .fold(0.0, f64::max);
         Ok(Scene {
             params: self.clone(),

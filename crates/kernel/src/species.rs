@@ -24,6 +24,15 @@ pub struct Species {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub semi_axes: Option<[f64; 3]>,
+    /// Per-particle diameters of a size distribution (`crate::sizes`); `None`: every
+    /// particle has `diameter`. Then `diameter` is their mean, a rod's shaft is `γ` times
+    /// its own diameter, and the volume, measures and extent are the distribution's
+    /// (means from its moments, the largest extent).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub sizes: Option<crate::sizes::Sizes>,
 }
 
 impl Species {
@@ -34,6 +43,7 @@ impl Species {
             gamma,
             diameter,
             semi_axes: None,
+            sizes: None,
         }
     }
 
@@ -48,7 +58,39 @@ impl Species {
             gamma: 0.0,
             diameter,
             semi_axes: Some([r[0] / c, r[1] / c, 1.0]),
+            sizes: None,
         }
+    }
+
+    /// A spherocylinder species (spheres at `gamma = 0`) whose particles have the
+    /// diameters `d`, each scaled whole (shaft `γ d`); `diameter` is their mean.
+    pub fn sized(gamma: f64, d: Vec<f64>) -> Species {
+        let sizes = crate::sizes::Sizes::new(d);
+        Species {
+            count: sizes.diameters().len(),
+            gamma,
+            diameter: sizes.moments().0,
+            semi_axes: None,
+            sizes: Some(sizes),
+        }
+    }
+
+    /// The diameter of particle `j` of the species.
+    pub fn diameter_of(&self, j: usize) -> f64 {
+        match &self.sizes {
+            Some(z) => z.diameters()[j],
+            None => self.diameter,
+        }
+    }
+
+    /// The smallest diameter of the species.
+    pub fn d_min(&self) -> f64 {
+        self.sizes.as_ref().map_or(self.diameter, |z| z.min())
+    }
+
+    /// The largest diameter of the species.
+    pub fn d_max(&self) -> f64 {
+        self.sizes.as_ref().map_or(self.diameter, |z| z.max())
     }
 
     /// The semi-axes of an ellipsoid at the reference scale.
@@ -60,6 +102,9 @@ impl Species {
     /// Volume of one particle at the reference scale: `π d³/6 · (1 + 1.5 γ)` (eq. 14),
     /// or `4/3 π abc`.
     pub fn volume(&self) -> f64 {
+        if let Some(z) = &self.sizes {
+            return PI / 6.0 * (1.0 + 1.5 * self.gamma) * z.moments().2;
+        }
         match self.semi_axes_ref() {
             Some(s) => crate::shape::ellipsoid::volume(s),
             None => PI * self.diameter.powi(3) / 6.0 * (1.0 + 1.5 * self.gamma),
@@ -68,7 +113,7 @@ impl Species {
     /// Full length `d (1 + γ)` of one particle at the reference scale (an ellipsoid's
     /// longest axis, `d`).
     pub fn extent(&self) -> f64 {
-        self.diameter * (1.0 + self.gamma)
+        self.d_max() * (1.0 + self.gamma)
     }
 
     /// The elongation that sets the contraction rule's contact floor: `γ`, or an
@@ -80,8 +125,15 @@ impl Species {
         }
     }
 
-    /// Volume, surface area and integrated mean curvature (the Minkowski measures).
+    /// Volume, surface area and integrated mean curvature (the Minkowski measures); of a
+    /// sized species their means over its particles, from the moments: a particle scaled
+    /// by `d` has `V ∝ d³`, `S ∝ d²`, `M ∝ d`.
     fn minkowski(&self) -> (f64, f64, f64) {
+        if let Some(z) = &self.sizes {
+            let (m1, m2, m3) = z.moments();
+            let (v, s, m) = Species::rod(1, self.gamma, 1.0).minkowski();
+            return (v * m3, s * m2, m * m1);
+        }
         if let Some(s) = self.semi_axes_ref() {
             return crate::shape::ellipsoid::minkowski(s);
         }
@@ -101,7 +153,10 @@ impl Species {
 /// `S` the surface area and `M` the integrated mean curvature. For a spherocylinder of
 /// radius `r` and shaft `l`: `V = π r² l + 4/3 π r³`, `S = 2π r l + 4π r²`,
 /// `M = π l + 4π r`. Two equal ones give Onsager's `4/3 π d³ + 2π d² l + π/2 d l²`.
-/// Ellipsoids' measures are integrated ([`crate::shape::ellipsoid::minkowski`]).
+/// Ellipsoids' measures are integrated ([`crate::shape::ellipsoid::minkowski`]). For a
+/// species with a size distribution the measures are its means, and since the formula is
+/// linear in each particle's measures, the result is the mean over independent pairs
+/// (`2E[V] + 2E[M]E[S]/(4π)` within one such species): O(1), not O(N²).
 pub fn excluded_volume(a: &Species, b: &Species) -> f64 {
     let (va, sa, ma) = a.minkowski();
     let (vb, sb, mb) = b.minkowski();

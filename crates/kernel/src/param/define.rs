@@ -32,6 +32,12 @@ macro_rules! parameters {
         #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
         pub struct Resolved {
             $($(#[doc = $doc])* $(#[$fattr])* pub $field: $ty,)*
+            /// The rows of a tabulated size distribution (`size_dist` number-mix,
+            /// volume-mix, list or sieve): not a row of the table (a list, not a number),
+            /// left out of the canonical JSON when absent, so a file's content is part of
+            /// the job's identity.
+            #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+            pub size_table: Option<crate::sizes::SizeTable>,
         }
 
         impl Resolved {
@@ -39,6 +45,7 @@ macro_rules! parameters {
             pub fn from_fn(f: impl Fn(Param) -> Option<Value>) -> Resolved {
                 Resolved {
                     $($field: FromValue::from_value(f(Param::$variant)),)*
+                    size_table: None,
                 }
             }
 

@@ -112,6 +112,17 @@ pub enum ParamError {
         /// Why, in words.
         why: &'static str,
     },
+    /// A size distribution that cannot be sampled as given (its `δ` beyond the kind's own
+    /// limit, a bad row of its table).
+    #[error("{param} = {value} is refused: {why}")]
+    Sizes {
+        /// The parameter (`size_sd`, `size_dist`).
+        param: Param,
+        /// Its value, as given.
+        value: String,
+        /// Why, in words.
+        why: String,
+    },
     /// A mixture whose number fraction leaves a species without particles.
     #[error(
         "x1 = {x1:?} at n = {n} gives species {empty} no particle (round(x1 * n) = {n1}): \
@@ -205,7 +216,8 @@ impl ParamError {
             ParamError::Species { .. } => Param::N,
             ParamError::NonFinite { param, .. }
             | ParamError::OutOfRange { param, .. }
-            | ParamError::Conflict { param, .. } => *param,
+            | ParamError::Conflict { param, .. }
+            | ParamError::Sizes { param, .. } => *param,
             ParamError::EmptySpecies { .. } => Param::X1,
             ParamError::StartTooDilute { .. } => Param::Eta0,
         }

@@ -18,6 +18,9 @@ impl Serialize for Settings {
         let mut map = serializer.serialize_map(None)?;
         for p in Param::ALL {
             match self.given(p) {
+                Some(v) if p.spec().name_of(v).is_some() => {
+                    map.serialize_entry(p.name(), &p.spec().name_of(v))?
+                }
                 Some(Value::Int(n)) => map.serialize_entry(p.name(), &n)?,
                 Some(Value::Float(x)) => map.serialize_entry(p.name(), &x)?,
                 Some(Value::Auto) => map.serialize_entry(p.name(), "auto")?,
@@ -39,6 +42,14 @@ enum Raw {
 
 fn value_of<E: de::Error>(p: Param, raw: Raw) -> Result<Value, E> {
     let kind = if p.takes_auto() { "or \"auto\"" } else { "" };
+    if !p.spec().names.is_empty() {
+        return match raw {
+            Raw::Text(t) => p.spec().code_of(&t).map(Value::Int).ok_or_else(|| {
+                E::custom(format!("`{p}` = {t:?} is not {}", p.spec().text))
+            }),
+            _ => Err(E::custom(format!("`{p}` must be a name, {}", p.spec().text))),
+        };
+    }
     match raw {
         Raw::Text(t) if t == "auto" && p.takes_auto() => Ok(Value::Auto),
         Raw::Int(n) if p.is_integer() => Ok(Value::Int(n)),

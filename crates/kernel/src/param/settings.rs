@@ -8,6 +8,7 @@ use super::error::{check, check_seed, ParamError};
 use super::table::{Param, Resolved, AUTO_N_MIN, DEFAULT_ETA0};
 use super::value::Value;
 use crate::scene::{auto_eta0, default_max_iter, min_n_eq17, Params, Scene};
+use crate::sizes::{SizeDist, SizeTable};
 use crate::species::Species;
 
 /// A packing's parameters as given: each [`Param`] set to a value, to `"auto"`, or left
@@ -15,6 +16,7 @@ use crate::species::Species;
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Settings {
     values: Vec<(Param, Value)>,
+    size_table: Option<SizeTable>,
 }
 
 impl Settings {
@@ -34,6 +36,18 @@ impl Settings {
     pub fn with(mut self, p: Param, v: Value) -> Settings {
         self.set(p, v);
         self
+    }
+
+    /// Sets the rows of a tabulated size distribution (a mixture, a list of diameters, a
+    /// sieve table): not a parameter row, since it is a list.
+    pub fn set_size_table(&mut self, t: SizeTable) -> &mut Settings {
+        self.size_table = Some(t);
+        self
+    }
+
+    /// The size table given, if any.
+    pub fn size_table(&self) -> Option<&SizeTable> {
+        self.size_table.as_ref()
     }
 
     /// The values given, in the order they were set.
@@ -100,7 +114,57 @@ impl Settings {
                 why: "species 1 is an ellipsoid when alpha is given: its gamma must be 0",
             });
         }
+        let dist = self.given(Param::SizeDist).and_then(|v| match v {
+            Value::Int(k) => SizeDist::from_code(k),
+            _ => None,
+        });
+        let continuous = dist.is_some_and(SizeDist::continuous);
+        if !continuous && self.given(Param::SizeSd).is_some() {
+            return Err(ParamError::Conflict {
+                param: Param::SizeSd,
+                needs: Param::SizeDist,
+                why: "size_sd (the polydispersity) is meaningful only with size_dist \
+                      lognormal, normal, uniform or powerlaw",
+            });
+        }
+        if dist != Some(SizeDist::PowerLaw) && self.given(Param::SizeExponent).is_some() {
+            return Err(ParamError::Conflict {
+                param: Param::SizeExponent,
+                needs: Param::SizeDist,
+                why: "size_exponent is meaningful only with size_dist powerlaw",
+            });
+        }
+        if continuous && self.given(Param::SizeSd).is_none() {
+            return Err(ParamError::Conflict {
+                param: Param::SizeDist,
+                needs: Param::SizeSd,
+                why: "a continuous size distribution is set by its polydispersity size_sd",
+            });
+        }
+        if dist.is_some() && (gamma2.is_some() || alpha.is_some()) {
+            return Err(ParamError::Conflict {
+                param: Param::SizeDist,
+                needs: Param::Gamma1,
+                why: "a size distribution applies to one species of spheres or rods: \
+                      not with gamma2 or alpha",
+            });
+        }
         let mut r = Resolved::from_fn(|p| self.number(p).map(|x| exact(p, x, self.given(p))));
+        r.size_dist = dist;
+        r.size_sd = self.given(Param::SizeSd).filter(|_| continuous).and_then(Value::number);
+        r.size_exponent = (dist == Some(SizeDist::PowerLaw))
+            .then(|| self.number(Param::SizeExponent))
+            .flatten();
+        r.size_table = self.size_table.clone().filter(|_| dist.is_some_and(|d| !d.continuous()));
+        if self.size_table.is_some() && r.size_table.is_none() {
+            return Err(ParamError::Conflict {
+                param: Param::SizeDist,
+                needs: Param::SizeDist,
+                why: "a size table (size_mix, size_file) needs size_dist number-mix, \
+                      volume-mix, list or sieve",
+            });
+        }
+        r.check_sizes()?;
         r.gamma2 = gamma2;
         r.x1 = gamma2.and(self.number(Param::X1));
         r.alpha = alpha;
@@ -117,6 +181,7 @@ impl Settings {
             let (_, min_n) = min_n_eq17(&at_min.species(), eta);
             r.n = (min_n as u64).max(AUTO_N_MIN);
         }
+        r.check_sizes()?;
         r.eta0 = eta0_given.unwrap_or_else(|| auto_eta0(&r.species()));
         if self.given(Param::MaxIter).and_then(Value::number).is_none() {
             r.max_iter = default_max_iter(r.n_tau);
@@ -179,9 +244,35 @@ impl Resolved {
         self.params().species
     }
 
+    /// The size distribution of these parameters, if any.
+    pub fn size_spec(&self) -> Option<crate::sizes::SizeSpec<'_>> {
+        self.size_dist.map(|dist| crate::sizes::SizeSpec {
+            dist,
+            sd: self.size_sd,
+            exponent: self.size_exponent,
+            table: self.size_table.as_ref(),
+        })
+    }
+
+    /// Checks the size distribution's rows against their domains and the distribution
+    /// against its own limits (before any sampling).
+    pub fn check_sizes(&self) -> Result<(), ParamError> {
+        if let Some(sd) = self.size_sd {
+            check(Param::SizeSd, None, sd)?;
+        }
+        if let Some(a) = self.size_exponent {
+            check(Param::SizeExponent, None, a)?;
+        }
+        match self.size_spec() {
+            Some(spec) => spec.check(self.n as usize),
+            None => Ok(()),
+        }
+    }
+
     /// The validated scene, the seed checked too.
     pub fn scene(&self) -> Result<Scene, ParamError> {
         check_seed(self.seed)?;
+        self.check_sizes()?;
         if let Some(a) = self.alpha {
             check(Param::Alpha, None, a)?;
         }

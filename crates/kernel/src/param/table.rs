@@ -14,6 +14,7 @@
 
 use super::define::parameters;
 use super::value::{Default, FromValue, Spec, ToValue, Value};
+use crate::sizes::SizeDist;
 
 /// Most particles a scene may hold (indices are stored as `u32`; the memory a scene
 /// needs is checked against the machine separately, see `crate::memory`).
@@ -39,6 +40,7 @@ parameters! {
         text: "an integer in [2, 50000000]",
         why: "a packing needs two particles; indices are 32-bit, and the memory a packing \
               needs is checked against the machine's",
+        names: &[],
         help: "Number of particles N: an integer in [2, 50000000], and within this \
                machine's memory (refused before any work otherwise). Eq. (17) sets a \
                minimum that grows with gamma; \"auto\" is the larger of 2000 and it.",
@@ -56,6 +58,7 @@ parameters! {
         text: "in [0, 100]",
         why: "0 is a sphere; the paper's longest rods are gamma = 80, and eq. (17) puts \
               longer ones beyond millions of particles",
+        names: &[],
         help: "Aspect ratio gamma = l/d of species 1, in [0, 100] (0 = spheres).",
     },
     /// Aspect ratio of species 2 (equal particle volume); `None`: one species.
@@ -72,6 +75,7 @@ parameters! {
         hi_open: false,
         text: "in [0, 100]",
         why: "as gamma1",
+        names: &[],
         help: "Aspect ratio of species 2, in [0, 100] (makes a bidisperse mixture with \
                equal particle volumes).",
     },
@@ -90,6 +94,7 @@ parameters! {
         text: "in [0, 1] (0: species 2 only, 1: species 1 only)",
         why: "a number fraction; strictly between 0 and 1 both species must hold a \
               particle after rounding x1 * n",
+        names: &[],
         help: "Number fraction of species 1 in a mixture (only with gamma2), in [0, 1] (0: \
                species 2 only, 1: species 1 only); strictly between, round(x1 * n) must \
                leave both species a particle.",
@@ -110,6 +115,7 @@ parameters! {
         text: "in [1, 10]",
         why: "1 is a sphere; 10 gives needles 1 : 1 : 10 and plates 1 : 10 : 10, the hard \
               cases the contact function is tested on",
+        names: &[],
         help: "Ellipsoids of semi-axes 1 : alpha^beta : alpha (Bargiel et al., CGW'15), \
                alpha in [1, 10]; species 1 becomes an ellipsoid (gamma must be 0). \
                --shape ellipsoid --semi-axes a,b,c sets alpha and beta from any triple.",
@@ -130,8 +136,75 @@ parameters! {
         text: "in [0, 1] (0: prolate, 1: oblate)",
         why: "the middle semi-axis alpha^beta lies between the short one (1) and the long \
               one (alpha)",
+        names: &[],
         help: "Ellipsoids (only with alpha): the exponent beta of 1 : alpha^beta : alpha, \
                in [0, 1] (0: prolate spheroids, 1: oblate).",
+    },
+    /// Size distribution of the particles' diameters (docs/ALGORITHM.md, "Size
+    /// distributions"); `None`: one size.
+    SizeDist size_dist: Option<SizeDist> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "size_dist",
+        flag: Some("size-dist"),
+        integer: true,
+        default: Default::Absent("one size"),
+        lo: 1.0,
+        lo_open: false,
+        hi: 8.0,
+        hi_open: false,
+        text: "one of lognormal, normal, uniform, powerlaw, number-mix, volume-mix, list, sieve",
+        why: "the distributions fbpack samples (the last four need a size table: \
+              size_mix or size_file)",
+        names: &SizeDist::NAMES,
+        help: "Size distribution of the diameters, one of lognormal, normal, uniform, \
+               powerlaw, number-mix, volume-mix, list, sieve: the first four by --size-sd \
+               with mean 1 (normal cut at +-3 sigma), the mixtures by --size-mix or \
+               --size-file, list and sieve by --size-file. Spheres; rods are scaled \
+               whole (gamma stays). Example: fbpack pack --n 10000 --size-dist lognormal \
+               --size-sd 0.2 --seed 1 --out p.json",
+    },
+    /// Polydispersity `δ = sd/mean` of a continuous size distribution; `None`: not one.
+    SizeSd size_sd: Option<f64> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "size_sd",
+        flag: Some("size-sd"),
+        integer: false,
+        default: Default::Absent("needed by lognormal, normal, uniform and powerlaw"),
+        lo: 0.0,
+        lo_open: false,
+        hi: 1.0,
+        hi_open: false,
+        text: "in [0, 1]; at most 0.3 for normal, 0.5 for uniform",
+        why: "0 is one size; the normal distribution (cut at +-3 sigma) and the uniform one \
+              reach a diameter of 0 at 1/3 and 1/sqrt(3); the power law's limit depends on \
+              its exponent (a size ratio of at most 100)",
+        names: &[],
+        help: "Polydispersity delta = sd/mean of the diameters (mean 1) for size-dist \
+               lognormal, normal, uniform or powerlaw, in [0, 1]; at most 0.3 for normal, \
+               0.5 for uniform. The sampled delta and skewness are printed.",
+    },
+    /// The power law's exponent `a` (number density `∝ d^(−a)`); `None`: not a power law.
+    SizeExponent size_exponent: Option<f64> [
+        #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    ] Spec {
+        name: "size_exponent",
+        flag: Some("size-exponent"),
+        integer: false,
+        default: Default::Is(Value::Float(crate::sizes::DEFAULT_EXPONENT)),
+        lo: 0.0,
+        lo_open: false,
+        hi: 10.0,
+        hi_open: false,
+        text: "in [0, 10]",
+        why: "0 is a uniform number density; 3.5 is Fuller's curve (mass passing as \
+              d^0.5), 4 an equal mass per size octave; at 10 the largest size ratio (100) \
+              gives delta 0.126",
+        names: &[],
+        help: "Power law (only with size-dist powerlaw): number density as d^(-a), a in \
+               [0, 10]; 3.5 is Fuller's curve (mass passing as d^0.5). size-sd sets the \
+               size ratio.",
     },
     /// Translation factor `ε`.
     Eps eps: f64 [] Spec {
@@ -147,6 +220,7 @@ parameters! {
         why: "0 moves nothing; above 0.5 the pushes overshoot and the packings fall apart \
               (N 1000 spheres, n_tau 1e4: phi 0.642 at eps 0.4, 0.625 at 0.5, 0.577 at 0.6, \
               0.442 at 0.8, at 20-50 times the cost)",
+        names: &[],
         help: "Translation factor epsilon (eq. 1), in (0, 0.5]: above 0.5 the pushes \
                overshoot and the packings fall apart.",
     },
@@ -165,6 +239,7 @@ parameters! {
               does above 0.5; an ellipsoid turns by atan(eps_r * overlap) about its torque \
               axis, which saturates (Bargiel's ellipsoid code uses 50/alpha^3: 38 at alpha = \
               1.1)",
+        names: &[],
         help: "Rotation factor epsilon_r, in [0, 100] (0: no rotation): rods turn by eq. \
                (11) and take at most 1; ellipsoids turn by atan(eps_r * overlap) per \
                iteration (docs/ALGORITHM.md).",
@@ -184,6 +259,7 @@ parameters! {
               any jammed state and the run ends in a few iterations with a shrunk random \
               start (N 1000 spheres: phi 0.0125 at n_tau 1 in 2 iterations, 0.17 at 10, \
               0.31 at 30); 1e9 is beyond any run's iteration budget",
+        names: &[],
         help: "Contraction parameter N_tau, in [100, 1e9]: the first step is 1/(2 N_tau); \
                larger is slower and denser.",
     },
@@ -199,6 +275,7 @@ parameters! {
         hi_open: false,
         text: "in (0, 1], dense enough that the start overlaps (see docs/PARAMETERS.md)",
         why: "a nominal density; the contraction rule needs an overlapped start",
+        names: &[],
         help: "Nominal (initial) density eta_0, in (0, 1], dense enough that the start \
                overlaps (see docs/PARAMETERS.md): at least the density a random packing of \
                the scene reaches (0.625 for spheres). Default 0.8, or lower where eq. (17) \
@@ -217,6 +294,7 @@ parameters! {
         hi_open: false,
         text: "an integer in [1, 1e15] (default 64 n_tau + 10000)",
         why: "a run needs one iteration; the default for the largest n_tau is below 1e15",
+        names: &[],
         help: "Iteration limit, an integer in [1, 1e15] (default 64 n_tau + 10000); a run \
                that reaches it has not converged.",
     },
@@ -233,6 +311,7 @@ parameters! {
         text: "in [0, 1] (0: no growth phase)",
         why: "a relative growth of the particles; more than doubling them overlaps \
               everything",
+        names: &[],
         help: "Growth phase for rods: first growth factor g_0, in [0, 1] (0: no growth \
                phase).",
     },
@@ -249,6 +328,7 @@ parameters! {
         text: "an integer in [1, 1000000]",
         why: "one growth attempt needs an iteration; an attempt longer than 1e6 \
               iterations is a second contraction",
+        names: &[],
         help: "Growth phase: iterations allowed to one growth attempt, an integer in [1, \
                1000000].",
     },
@@ -264,6 +344,7 @@ parameters! {
         hi_open: false,
         text: "in (0, 1]",
         why: "the growth factor halves until below it: 0 would never stop",
+        names: &[],
         help: "Growth phase: stop when the growth factor falls below this, in (0, 1].",
     },
     /// A history point `(iteration, η_nom, η_act)` every this many iterations (fixed by
@@ -279,6 +360,7 @@ parameters! {
         hi_open: false,
         text: "an integer >= 1",
         why: "a history point every so many iterations",
+        names: &[],
         help: "A history point every this many iterations, an integer >= 1.",
     },
     /// Seed of the initial configuration.
@@ -294,6 +376,7 @@ parameters! {
         text: "an integer in [0, 9223372036854775807]",
         why: "sweep files hold 64-bit signed integers, so a seed of `pack` can always be \
               given in a sweep file",
+        names: &[],
         help: "Seed of the initial configuration, an integer in [0, 9223372036854775807] \
                (same seed, same packing, bit for bit).",
     },

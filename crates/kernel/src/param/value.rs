@@ -71,6 +71,9 @@ pub struct Spec {
     pub text: &'static str,
     /// Why the bounds are where they are.
     pub why: &'static str,
+    /// A categorical row's names: its integer value `k` is the name `names[k − 1]`, as
+    /// flags, sweep files and the canonical JSON write it (empty for a number).
+    pub names: &'static [&'static str],
     /// What the parameter does: the flag's `--help` (it states the domain, `text`).
     pub help: &'static str,
 }
@@ -92,6 +95,31 @@ impl Spec {
             x <= self.hi
         };
         lo && hi && (!self.integer || x.fract() == 0.0)
+    }
+
+    /// A categorical row's code of a name (`None`: not one of its names, or not
+    /// categorical).
+    pub fn code_of(&self, name: &str) -> Option<u64> {
+        self.names
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| i as u64 + 1)
+    }
+
+    /// A categorical row's name of a value (`None`: not categorical, or no such code).
+    pub fn name_of(&self, v: Value) -> Option<&'static str> {
+        match v {
+            Value::Int(k) if k >= 1 => self.names.get(k as usize - 1).copied(),
+            _ => None,
+        }
+    }
+
+    /// A value as people read it: a categorical row's name, else the number.
+    pub fn show(&self, v: Value) -> String {
+        match self.name_of(v) {
+            Some(name) => name.to_string(),
+            None => v.to_string(),
+        }
     }
 
     /// Whether a sweep file or a flag may say `"auto"`.
@@ -158,5 +186,20 @@ impl FromValue for f64 {
 impl FromValue for Option<f64> {
     fn from_value(v: Option<Value>) -> Option<f64> {
         v.and_then(Value::number)
+    }
+}
+
+impl ToValue for Option<crate::sizes::SizeDist> {
+    fn to_value(&self) -> Option<Value> {
+        self.map(|d| Value::Int(d as u64))
+    }
+}
+
+impl FromValue for Option<crate::sizes::SizeDist> {
+    fn from_value(v: Option<Value>) -> Option<crate::sizes::SizeDist> {
+        match v {
+            Some(Value::Int(k)) => crate::sizes::SizeDist::from_code(k),
+            _ => None,
+        }
     }
 }

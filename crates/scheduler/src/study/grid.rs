@@ -49,7 +49,18 @@ impl Study {
                 Some(s) => s.iter().map(|&s| Some(s)).collect(),
                 None => vec![None],
             };
-            let resolved = resolve(&self.origin, pt)?;
+            if let Some(file) = &self.size_file {
+                return Err(SweepError::Missing {
+                    origin: self.origin.clone(),
+                    key: "size_file".into(),
+                    what: if file.is_empty() {
+                        "the size file's content (read by Study::load)"
+                    } else {
+                        "the size file's content (read by Study::load, not Study::parse)"
+                    },
+                });
+            }
+            let resolved = resolve(&self.origin, pt, self.size_table.as_ref())?;
             for seed in seeds {
                 let mut params = resolved.clone();
                 if let Some(s) = seed {
@@ -70,14 +81,21 @@ fn describe(pt: &Point) -> String {
         return "(all defaults)".into();
     }
     pt.iter()
-        .map(|(p, (v, _))| format!("{p} = {v}"))
+        .map(|(p, (v, _))| format!("{p} = {}", p.spec().show(*v)))
         .collect::<Vec<_>>()
         .join(", ")
 }
 
 /// Resolves one grid point (all but the seed) to numbers and validates it.
-fn resolve(origin: &str, pt: &Point) -> Result<JobParams, SweepError> {
+fn resolve(
+    origin: &str,
+    pt: &Point,
+    size_table: Option<&fbpack_kernel::sizes::SizeTable>,
+) -> Result<JobParams, SweepError> {
     let mut settings = Settings::new();
+    if let Some(t) = size_table {
+        settings.set_size_table(t.clone());
+    }
     for (p, (v, _)) in pt {
         settings.set(*p, *v);
     }
@@ -117,7 +135,7 @@ fn invalid(origin: &str, pt: &Point, params: Option<&JobParams>, e: ParamError) 
         param = Param::N;
     }
     let (key, value) = match pt.get(&param) {
-        Some((v, key)) => (key.clone(), v.to_string()),
+        Some((v, key)) => (key.clone(), param.spec().show(*v)),
         None => (param.name().to_string(), resolved_value(params, param)),
     };
     SweepError::Invalid {

@@ -5,4 +5,5 @@
 pub mod error;
 pub mod grid;
 pub mod job;
+pub mod size_file;
 pub mod sweep;

@@ -18,6 +18,11 @@
 //! Ellipsoids: `shape = "ellipsoid"` with `alpha` and `beta` (CGW'15's `1 : α^β : α`,
 //! either may be a grid axis), or `semi_axes = [a, b, c]` for one triple of any ratios.
 //!
+//! Size distributions: `size_dist = "lognormal"` (a name; a grid axis may list names)
+//! with `size_sd = 0.2`; a mixture's table `size_mix = [[1.0, 0.7], [3.0, 0.3]]` (size,
+//! fraction); or `size_file = "sizes.txt"`, read by [`Study::load`] relative to the sweep
+//! file (crate::study::size_file). The table is the same for every job of the study.
+//!
 //! [`Study::parse`] is pure (no I/O); [`Study::load`] reads a file; [`Study::expand`]
 //! (in `grid.rs`) turns a study into jobs.
 
@@ -103,6 +108,11 @@ pub struct Study {
     pub fixed: BTreeMap<Param, Value>,
     /// The grid tables (none: one grid point).
     pub grids: Vec<Grid>,
+    /// The table of a tabulated size distribution (`size_mix`, or `size_file` once read),
+    /// the same for every job.
+    pub size_table: Option<fbpack_kernel::sizes::SizeTable>,
+    /// `size_file` as given, until [`Study::load`] reads it into `size_table`.
+    pub size_file: Option<String>,
 }
 
 /// Most jobs one study may expand to.
@@ -115,7 +125,17 @@ const REPLICAS: std::ops::RangeInclusive<i64> = 1..=100_000;
 /// [`REPLICAS`] in words.
 const REPLICAS_TEXT: &str = "an integer in [1, 100000]";
 
-const TOP_KEYS: [&str; 5] = ["name", "description", "replicas", "seeds", "grid"];
+const TOP_KEYS: [&str; 9] = [
+    "name",
+    "description",
+    "replicas",
+    "seeds",
+    "grid",
+    "shape",
+    "semi_axes",
+    "size_mix",
+    "size_file",
+];
 
 fn unknown(origin: &str, key: &str, prefix: &str) -> SweepError {
     let bare = key.rsplit('.').next().unwrap_or(key);
@@ -165,6 +185,23 @@ fn scalar(origin: &str, key: &str, p: Param, v: &toml::Value) -> Result<Value, S
         value: show(v),
         expected,
     };
+    let names = p.spec().names;
+    if !names.is_empty() {
+        let code = match v {
+            toml::Value::String(s) => p.spec().code_of(s),
+            _ => None,
+        };
+        return code.map(Value::Int).ok_or_else(|| {
+            wrong(format!(
+                "one of {}",
+                names
+                    .iter()
+                    .map(|n| format!("{n:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        });
+    }
     let value = match (kind(p), v) {
         (Kind::FloatOrAuto | Kind::IntOrAuto, toml::Value::String(s)) if s == "auto" => Value::Auto,
         (Kind::Float | Kind::FloatOrAuto, toml::Value::Float(x)) => Value::Float(*x),
@@ -280,6 +317,47 @@ fn triple(origin: &str, key: &str, v: &toml::Value) -> Result<[f64; 3], SweepErr
     }
 }
 
+/// A mixture's table, `[[size, fraction], ...]`.
+fn size_mix(
+    origin: &str,
+    key: &str,
+    v: &toml::Value,
+) -> Result<fbpack_kernel::sizes::SizeTable, SweepError> {
+    let bad = |why: String| SweepError::WrongType {
+        origin: origin.into(),
+        key: key.into(),
+        value: show(v),
+        expected: format!("a list of [size, fraction] pairs, e.g. [[1.0, 0.7], [3.0, 0.3]] ({why})"),
+    };
+    let toml::Value::Array(items) = v else {
+        return Err(bad("not a list".into()));
+    };
+    let num = |x: &toml::Value| match x {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    };
+    let mut rows = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        match item {
+            toml::Value::Array(p) if p.len() == 2 => match (num(&p[0]), num(&p[1])) {
+                (Some(d), Some(f)) => rows.push([d, f]),
+                _ => return Err(bad(format!("entry {} is not two numbers", i + 1))),
+            },
+            _ => return Err(bad(format!("entry {} is not a pair", i + 1))),
+        }
+    }
+    let table = fbpack_kernel::sizes::SizeTable(rows);
+    fbpack_kernel::sizes::check_table(fbpack_kernel::sizes::SizeDist::NumberMix, &table, None)
+        .map_err(|(row, why)| SweepError::OutOfRange {
+            origin: origin.into(),
+            key: format!("{key}[{}]", row.saturating_sub(1)),
+            value: show(v),
+            expected: why,
+        })?;
+    Ok(table)
+}
+
 /// The shape keys: `semi_axes` sets `alpha` and `beta` (CGW'15's `1 : α^β : α`) and
 /// conflicts with them; `shape = "ellipsoid"` needs `alpha` somewhere (or `semi_axes`),
 /// and the other shapes refuse it.
@@ -351,6 +429,8 @@ impl Study {
         let mut grids = Vec::new();
         let mut shape: Option<String> = None;
         let mut semi_axes: Option<[f64; 3]> = None;
+        let mut size_table = None;
+        let mut size_file: Option<String> = None;
         for (k, v) in &table {
             match k.as_str() {
                 "name" => {
@@ -459,6 +539,8 @@ impl Study {
                     shape = Some(s);
                 }
                 "semi_axes" => semi_axes = Some(triple(origin, k, v)?),
+                "size_mix" => size_table = Some(size_mix(origin, k, v)?),
+                "size_file" => size_file = Some(string(origin, k, v)?),
                 _ => {
                     let p = Param::from_name(k).ok_or_else(|| unknown(origin, k, ""))?;
                     fixed.insert(p, scalar(origin, k, p, v)?);
@@ -466,6 +548,14 @@ impl Study {
             }
         }
         shape_rules(origin, shape.as_deref(), semi_axes, &mut fixed, &grids)?;
+        if size_table.is_some() && size_file.is_some() {
+            return Err(SweepError::Conflict {
+                origin: origin.into(),
+                key: "size_file".into(),
+                other: "size_mix".into(),
+                why: "both give the size table: give one",
+            });
+        }
         let name = name.ok_or_else(|| SweepError::Missing {
             origin: origin.into(),
             key: "name".into(),
@@ -518,6 +608,8 @@ impl Study {
             seeds,
             fixed,
             grids,
+            size_table,
+            size_file,
         };
         let count = study.job_count_bound();
         if count > MAX_JOBS {
@@ -530,6 +622,39 @@ impl Study {
         Ok(study)
     }
 
+    /// Reads `size_file` (a path relative to `base`, the sweep file's directory) into
+    /// `size_table`, for the study's `size_dist`; nothing without one. A bad file is refused
+    /// naming the file and the line.
+    pub fn read_size_file(&mut self, base: &Path) -> Result<(), SweepError> {
+        let Some(file) = self.size_file.take() else {
+            return Ok(());
+        };
+        let dist = self
+            .fixed
+            .get(&Param::SizeDist)
+            .and_then(|v| match v {
+                Value::Int(k) => fbpack_kernel::sizes::SizeDist::from_code(*k),
+                _ => None,
+            })
+            .ok_or_else(|| SweepError::Missing {
+                origin: self.origin.clone(),
+                key: "size_dist".into(),
+                what: "the kind of the size_file (list, sieve, number-mix or volume-mix), \
+                       fixed for the study",
+            })?;
+        let path = base.join(&file);
+        let table = crate::study::size_file::read_size_file(&path, dist).map_err(|e| {
+            SweepError::OutOfRange {
+                origin: self.origin.clone(),
+                key: "size_file".into(),
+                value: format!("{file:?}"),
+                expected: e.to_string(),
+            }
+        })?;
+        self.size_table = Some(table);
+        Ok(())
+    }
+
     /// Reads and parses a sweep file.
     pub fn load(path: &Path) -> Result<Study, SweepError> {
         let origin = path.display().to_string();
@@ -537,7 +662,9 @@ impl Study {
             origin: origin.clone(),
             cause,
         })?;
-        Study::parse(&text, &origin)
+        let mut study = Study::parse(&text, &origin)?;
+        study.read_size_file(path.parent().unwrap_or(Path::new(".")))?;
+        Ok(study)
     }
 
     /// An upper bound of the number of jobs (before duplicates are removed), saturating.
