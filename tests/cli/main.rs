@@ -21,3 +21,4 @@ mod figures;
 mod packing_file;
 mod serve;
 mod serve_browser;
+mod sizes;

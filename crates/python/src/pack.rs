@@ -102,7 +102,7 @@ pub fn pack(
         "threads": threads.max(1),
     });
     Ok(Document {
-        doc: PackingDoc::from_packing(&packing),
+        doc: PackingDoc::from_packing(&packing).with_sizes(&r, &packing),
         source: "fbpack.pack".into(),
         stored_phi: false,
         info: Some(info.to_string()),

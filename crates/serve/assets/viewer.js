@@ -56,12 +56,15 @@ export function createViewer(canvas, packing, legend) {
   edges.position.set(L / 2, L / 2, L / 2);
   world.add(edges);
 
-  // one instanced mesh per shape (diameter, length); ellipsoids share one unit sphere,
-  // scaled per instance by their semi-axes and turned by their orientation
+  // one instanced mesh per shape: spheres share one unit sphere and rods one unit capsule
+  // per aspect ratio l/d, each scaled per instance by its own diameter (so a size
+  // distribution is one mesh, not one per size); ellipsoids share one unit sphere, scaled
+  // per instance by their semi-axes and turned by their orientation
   const shapes = new Map();
   particles.forEach((p, i) => {
-    const key = p.semi_axes ? 'ellipsoid' : `${p.diameter}|${p.length}`;
-    if (!shapes.has(key)) shapes.set(key, { d: p.diameter, l: p.length, e: !!p.semi_axes, members: [] });
+    const g = p.length / p.diameter;
+    const key = p.semi_axes ? 'ellipsoid' : `${g.toPrecision(12)}`;
+    if (!shapes.has(key)) shapes.set(key, { g, e: !!p.semi_axes, members: [] });
     shapes.get(key).members.push(i);
   });
   const material = new THREE.MeshStandardMaterial({ roughness: 0.55, metalness: 0.05 });
@@ -73,9 +76,9 @@ export function createViewer(canvas, packing, legend) {
   for (const s of shapes.values()) {
     const geometry = s.e
       ? new THREE.SphereGeometry(1, 20, 14)
-      : s.l > 0
-        ? new THREE.CapsuleGeometry(s.d / 2, s.l, 6, 16)
-        : new THREE.SphereGeometry(s.d / 2, 20, 14);
+      : s.g > 0
+        ? new THREE.CapsuleGeometry(0.5, s.g, 6, 16)
+        : new THREE.SphereGeometry(0.5, 20, 14);
     const mesh = new THREE.InstancedMesh(geometry, material, s.members.length);
     s.members.forEach((i, k) => {
       const p = particles[i];
@@ -86,7 +89,7 @@ export function createViewer(canvas, packing, legend) {
         m.compose(new THREE.Vector3(...p.center), q, new THREE.Vector3(...p.semi_axes));
       } else {
         q.setFromUnitVectors(up, new THREE.Vector3(...p.axis).normalize());
-        m.compose(new THREE.Vector3(...p.center), q, one);
+        m.compose(new THREE.Vector3(...p.center), q, one.clone().multiplyScalar(p.diameter));
       }
       mesh.setMatrixAt(k, m);
     });

@@ -153,6 +153,18 @@ impl JobSpec {
         if let Some(g2) = p.gamma2 {
             s.push_str(&format!(" gamma2={g2} x1={}", p.x1.unwrap_or(0.5)));
         }
+        if let Some(d) = p.size_dist {
+            s.push_str(&format!(" size_dist={d}"));
+            if let Some(sd) = p.size_sd {
+                s.push_str(&format!(" size_sd={sd}"));
+            }
+            if let Some(a) = p.size_exponent {
+                s.push_str(&format!(" size_exponent={a}"));
+            }
+            if let Some(t) = &p.size_table {
+                s.push_str(&format!(" size_table=({} rows)", t.0.len()));
+            }
+        }
         s.push_str(&format!(
             " eps={} eps_r={} n_tau={} eta0={:.4} seed={}",
             p.eps, p.eps_r, p.n_tau, p.eta0, p.seed

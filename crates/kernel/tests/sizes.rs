@@ -1,0 +1,361 @@
+//! Size distributions: the sampled diameters against the distributions' analytic moments
+//! (derived here, independently of `sizes.rs`: closed forms for the lognormal and the
+//! uniform, numerical integration for the truncated normal and the power law), mixtures'
+//! volume fractions, a sieve table's cumulative mass fractions, determinism, the
+//! refusals, and the cost of setting up a large scene (linear: moments, not pairs).
+
+use fbpack_kernel::param::{Param, Settings, Value};
+use fbpack_kernel::sizes::{power_ratio, sample, SizeDist, SizeSpec, SizeStats, SizeTable};
+use fbpack_kernel::Packer;
+
+fn spec(dist: SizeDist, sd: f64) -> SizeSpec<'static> {
+    SizeSpec {
+        dist,
+        sd: Some(sd),
+        exponent: None,
+        table: None,
+    }
+}
+
+/// Raw moments `E[d^k]`, k = 1..3, of a sample.
+fn raw_moments(d: &[f64]) -> [f64; 3] {
+    let n = d.len() as f64;
+    [
+        d.iter().sum::<f64>() / n,
+        d.iter().map(|x| x * x).sum::<f64>() / n,
+        d.iter().map(|x| x * x * x).sum::<f64>() / n,
+    ]
+}
+
+/// Skewness from raw moments.
+fn skew_of(m: [f64; 3]) -> f64 {
+    let [m1, m2, m3] = m;
+    let var = m2 - m1 * m1;
+    (m3 - 3.0 * m1 * m2 + 2.0 * m1 * m1 * m1) / var.powf(1.5)
+}
+
+/// Simpson's rule of `f` on `[a, b]` with `n` (even) intervals.
+fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let mut s = f(a) + f(b);
+    for i in 1..n {
+        let x = a + i as f64 * h;
+        s += if i % 2 == 1 { 4.0 } else { 2.0 } * f(x);
+    }
+    s * h / 3.0
+}
+
+/// Checks a sample's mean, δ and skewness against the analytic values, each within `z`
+/// standard errors (standard errors from the sample itself: mean sd/√N; δ by the delta
+/// method from the fourth moment; skewness √(6/N) scaled by the kurtosis' excess, bounded
+/// generously by 4√(6/N) for these light-tailed samples).
+fn assert_moments(name: &str, d: &[f64], mean: f64, delta: f64, skew: f64) {
+    let n = d.len() as f64;
+    let st = SizeStats::of(d);
+    let sd = st.delta * st.mean;
+    let m4 = d.iter().map(|x| (x - st.mean).powi(4)).sum::<f64>() / n;
+    let se_mean = sd / n.sqrt();
+    // sd of the sample variance ≈ √((m4 − σ⁴)/N); of δ ≈ that / (2σ · mean)
+    let se_delta = ((m4 - sd.powi(4)) / n).sqrt() / (2.0 * sd * st.mean);
+    let se_skew = 4.0 * (6.0 / n).sqrt();
+    assert!(
+        (st.mean - mean).abs() < 5.0 * se_mean,
+        "{name}: mean {} against {mean} (se {se_mean})",
+        st.mean
+    );
+    assert!(
+        (st.delta - delta).abs() < 5.0 * se_delta,
+        "{name}: delta {} against {delta} (se {se_delta})",
+        st.delta
+    );
+    assert!(
+        (st.skewness - skew).abs() < 5.0 * se_skew,
+        "{name}: skewness {} against {skew} (se {se_skew})",
+        st.skewness
+    );
+    // the raw moments agree with the central ones
+    assert!((skew_of(raw_moments(d)) - st.skewness).abs() < 1e-6);
+}
+
+const N: usize = 200_000;
+
+#[test]
+fn lognormal_sizes_have_mean_one_the_asked_delta_and_skewness_3d_plus_d_cubed() {
+    for delta in [0.1, 0.2, 0.4] {
+        let d = sample(&spec(SizeDist::Lognormal, delta), N, 7);
+        // ln d ~ N(μ, s²), s² = ln(1 + δ²), μ = −s²/2: E[d] = 1, sd = δ, skewness
+        // (e^{s²} + 2) √(e^{s²} − 1) = (δ² + 3) δ
+        let skew = (delta * delta + 3.0) * delta;
+        assert_moments("lognormal", &d, 1.0, delta, skew);
+        let [_, m2, m3] = raw_moments(&d);
+        // E[d^k] = e^{k μ + k² s²/2} = (1 + δ²)^{k(k−1)/2}
+        let q = 1.0 + delta * delta;
+        assert!((m2 - q).abs() < 0.01 * q, "{m2} {q}");
+        assert!((m3 - q.powi(3)).abs() < 0.03 * q.powi(3), "{m3}");
+    }
+}
+
+#[test]
+fn truncated_normal_sizes_have_the_asked_delta_no_skew_and_stay_within_3_sigma() {
+    // the normal cut at ±3σ and resampled outside: its sd is σ √(∫ z² φ / ∫ φ) over
+    // [−3, 3]; fbpack picks σ so that this is δ
+    let phi = |z: f64| (-0.5 * z * z).exp();
+    let ratio = (simpson(|z| z * z * phi(z), -3.0, 3.0, 20000) / simpson(phi, -3.0, 3.0, 20000))
+        .sqrt();
+    for delta in [0.05, 0.2, 0.3] {
+        let d = sample(&spec(SizeDist::Normal, delta), N, 11);
+        assert_moments("normal", &d, 1.0, delta, 0.0);
+        let sigma = delta / ratio;
+        let st = SizeStats::of(&d);
+        assert!(st.min >= 1.0 - 3.0 * sigma - 1e-12, "{} {}", st.min, sigma);
+        assert!(st.max <= 1.0 + 3.0 * sigma + 1e-12, "{}", st.max);
+        // and nearly reaches the cut: P(|z| > 2.9 | |z| ≤ 3) ≈ 0.1 % of 2·10⁵
+        assert!(st.max > 1.0 + 2.9 * sigma, "{}", st.max);
+    }
+}
+
+#[test]
+fn uniform_sizes_fill_one_plus_minus_root3_delta() {
+    for delta in [0.1, 0.5] {
+        let d = sample(&spec(SizeDist::Uniform, delta), N, 3);
+        assert_moments("uniform", &d, 1.0, delta, 0.0);
+        let h = 3f64.sqrt() * delta;
+        let st = SizeStats::of(&d);
+        assert!(st.min >= 1.0 - h && st.min < 1.0 - h + 1e-3, "{}", st.min);
+        assert!(st.max <= 1.0 + h && st.max > 1.0 + h - 1e-3, "{}", st.max);
+    }
+}
+
+#[test]
+fn power_law_sizes_match_the_numerically_integrated_density() {
+    for (a, delta) in [(3.5, 0.3), (0.0, 0.2), (1.0, 0.25), (4.0, 0.4)] {
+        let s = SizeSpec {
+            dist: SizeDist::PowerLaw,
+            sd: Some(delta),
+            exponent: Some(a),
+            table: None,
+        };
+        let d = sample(&s, N, 5);
+        let r = power_ratio(a, delta);
+        // the moments of the density d^−a on [1, r], by Simpson's rule (in ln d, where
+        // the integrand is smooth): E[d^k] ∝ ∫ e^{(k+1−a) t} dt
+        let mom = |k: f64| {
+            simpson(|t: f64| ((k + 1.0 - a) * t).exp(), 0.0, r.ln(), 20000)
+                / simpson(|t: f64| ((1.0 - a) * t).exp(), 0.0, r.ln(), 20000)
+        };
+        let m = [mom(1.0), mom(2.0), mom(3.0)];
+        let want_delta = (m[1] - m[0] * m[0]).sqrt() / m[0];
+        assert!((want_delta - delta).abs() < 1e-6, "a {a}: ratio {r} gives {want_delta}");
+        assert_moments("powerlaw", &d, 1.0, delta, skew_of(m));
+        let st = SizeStats::of(&d);
+        assert!((st.max / st.min) <= r * (1.0 + 1e-9), "{} {r}", st.max / st.min);
+        assert!((st.max / st.min) > 0.9 * r, "{} {r}", st.max / st.min);
+    }
+}
+
+#[test]
+fn a_volume_mixture_gives_its_volume_fractions_and_a_number_mixture_its_counts() {
+    let t = SizeTable(vec![[1.0, 0.5], [3.0, 0.3], [2.0, 0.2]]);
+    let n = 10_000;
+    let vol = SizeSpec {
+        dist: SizeDist::VolumeMix,
+        sd: None,
+        exponent: None,
+        table: Some(&t),
+    };
+    let d = sample(&vol, n, 1);
+    assert_eq!(d.len(), n);
+    let total: f64 = d.iter().map(|x| x * x * x).sum();
+    for [size, frac] in &t.0 {
+        let v: f64 = d
+            .iter()
+            .filter(|x| *x == size)
+            .map(|x| x * x * x)
+            .sum::<f64>();
+        // counts are rounded to whole particles: one particle of the largest size is
+        // 27 / total of the volume
+        assert!(
+            (v / total - frac).abs() <= 27.0 / total,
+            "size {size}: {} against {frac}",
+            v / total
+        );
+    }
+    let num = SizeSpec {
+        dist: SizeDist::NumberMix,
+        ..vol
+    };
+    let d = sample(&num, n, 1);
+    for (size, count) in [(1.0, 5000), (3.0, 3000), (2.0, 2000)] {
+        assert_eq!(d.iter().filter(|x| **x == size).count(), count);
+    }
+}
+
+#[test]
+fn sieve_sampling_reproduces_the_cumulative_mass_fractions() {
+    // sizes in mm and cumulative mass fraction passing, as a grading curve gives them
+    let t = SizeTable(vec![
+        [0.5, 0.0],
+        [1.0, 0.2],
+        [2.0, 0.45],
+        [4.0, 0.8],
+        [8.0, 1.0],
+    ]);
+    let s = SizeSpec {
+        dist: SizeDist::Sieve,
+        sd: None,
+        exponent: None,
+        table: Some(&t),
+    };
+    let n = 100_000;
+    let d = sample(&s, n, 9);
+    assert_eq!(d.len(), n);
+    let mass: f64 = d.iter().map(|x| x * x * x).sum();
+    for [size, p] in &t.0 {
+        let below: f64 = d.iter().filter(|x| *x <= size).map(|x| x * x * x).sum();
+        // the heaviest class holds the fewest particles (≈ 0.2 % of n): its mass, uniform
+        // in d within the class, fluctuates by about 1/√(its count) of 20 %
+        assert!(
+            (below / mass - p).abs() < 0.02,
+            "at {size}: {} against {p}",
+            below / mass
+        );
+    }
+    // and mid-class, the mass is uniform in d: half of the class [2, 4] lies below 3
+    let at3: f64 = d.iter().filter(|x| **x <= 3.0).map(|x| x * x * x).sum();
+    assert!(
+        (at3 / mass - (0.45 + 0.35 / 2.0)).abs() < 0.02,
+        "{}",
+        at3 / mass
+    );
+}
+
+fn lognormal(n: u64, sd: f64, seed: u64) -> Settings {
+    Settings::new()
+        .with(Param::N, Value::Int(n))
+        .with(Param::SizeDist, Value::Int(SizeDist::Lognormal as u64))
+        .with(Param::SizeSd, Value::Float(sd))
+        .with(Param::NTau, Value::Float(1000.0))
+        .with(Param::Seed, Value::Int(seed))
+}
+
+#[test]
+fn same_seed_same_sizes_other_seed_other_sizes_and_threads_keep_the_bits() {
+    let a = sample(&spec(SizeDist::Lognormal, 0.2), 1000, 4);
+    assert_eq!(a, sample(&spec(SizeDist::Lognormal, 0.2), 1000, 4));
+    let b = sample(&spec(SizeDist::Lognormal, 0.2), 1000, 5);
+    assert!(a.iter().zip(&b).all(|(x, y)| x != y));
+    let run = |threads: usize| {
+        let r = lognormal(1500, 0.2, 2).resolve().unwrap();
+        let mut p = Packer::new(r.scene().unwrap(), r.seed);
+        p.set_threads(threads);
+        p.run_to_end();
+        p.packed().expect("finished").expect("packed")
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.phi.to_bits(), two.phi.to_bits());
+    for (p, q) in one.particles.iter().zip(&two.particles) {
+        assert_eq!(p.center.map(f64::to_bits), q.center.map(f64::to_bits));
+        assert_eq!(p.diameter.to_bits(), q.diameter.to_bits());
+    }
+    assert!(fbpack_kernel::check::find_overlap_brute_force(&one, 1e-9).is_none());
+    // the packing's diameters are the sampled ones, scaled by the final scale
+    let sizes = sample(&spec(SizeDist::Lognormal, 0.2), 1500, 2);
+    let rho = one.particles[0].diameter / sizes[0];
+    for (p, d) in one.particles.iter().zip(&sizes) {
+        assert!((p.diameter - rho * d).abs() < 1e-12 * p.diameter);
+    }
+}
+
+#[test]
+fn delta_zero_is_the_monodisperse_scene_bit_for_bit() {
+    let mono = Settings::new()
+        .with(Param::N, Value::Int(800))
+        .with(Param::NTau, Value::Float(1000.0))
+        .with(Param::Seed, Value::Int(3))
+        .resolve()
+        .unwrap();
+    let zero = lognormal(800, 0.0, 3).resolve().unwrap();
+    let run = |r: &fbpack_kernel::Resolved| {
+        let mut p = Packer::new(r.scene().unwrap(), r.seed);
+        p.run_to_end();
+        p.packing().unwrap()
+    };
+    let (a, b) = (run(&mono), run(&zero));
+    assert_eq!(a.phi.to_bits(), b.phi.to_bits());
+    assert_eq!(a.particles, b.particles);
+}
+
+#[test]
+fn bad_distributions_are_refused_naming_the_parameter() {
+    let n = || Settings::new().with(Param::N, Value::Int(500));
+    let dist = |d: SizeDist| Value::Int(d as u64);
+    for (s, want) in [
+        (
+            n().with(Param::SizeDist, dist(SizeDist::Normal))
+                .with(Param::SizeSd, Value::Float(0.31)),
+            "size_sd = 0.31 is refused: the normal distribution takes size_sd <= 0.3",
+        ),
+        (
+            n().with(Param::SizeDist, dist(SizeDist::Uniform))
+                .with(Param::SizeSd, Value::Float(0.51)),
+            "size_sd = 0.51 is refused: the uniform distribution takes size_sd <= 0.5",
+        ),
+        (
+            n().with(Param::SizeDist, dist(SizeDist::PowerLaw))
+                .with(Param::SizeSd, Value::Float(0.2))
+                .with(Param::SizeExponent, Value::Float(10.0)),
+            "a power law of exponent 10 reaches at most size_sd = 0.1260",
+        ),
+        (
+            n().with(Param::SizeDist, dist(SizeDist::Lognormal)),
+            "`size_dist` is given without `size_sd`",
+        ),
+        (
+            n().with(Param::SizeSd, Value::Float(0.2)),
+            "`size_sd` is given without `size_dist`",
+        ),
+        (
+            n().with(Param::SizeDist, dist(SizeDist::NumberMix)),
+            "needs a size table",
+        ),
+        (
+            n().with(Param::SizeDist, dist(SizeDist::Lognormal))
+                .with(Param::SizeSd, Value::Float(0.2))
+                .with(Param::Gamma2, Value::Float(0.0)),
+            "not with gamma2 or alpha",
+        ),
+        (
+            n().with(Param::SizeDist, dist(SizeDist::Lognormal))
+                .with(Param::SizeSd, Value::Float(1.5)),
+            "size_sd = 1.5 is out of range: it must be in [0, 1]",
+        ),
+    ] {
+        let e = s.resolve().unwrap_err().to_string();
+        assert!(e.contains(want), "{e}");
+    }
+    let mut s = n().with(Param::SizeDist, dist(SizeDist::NumberMix));
+    s.set_size_table(SizeTable(vec![[1.0, 0.999], [3.0, 0.001]]));
+    let e = s.resolve().unwrap_err().to_string();
+    assert!(
+        e.contains("size table row 2: size 3 gets no particle of n = 500"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_million_particle_lognormal_scene_sets_up_from_moments() {
+    // the excluded volume of the start rule comes from three moments, not from pairs:
+    // a 10⁶-particle scene resolves and validates in one pass over its sizes
+    let r = lognormal(1_000_000, 0.2, 1).resolve().unwrap();
+    let scene = r.scene().unwrap();
+    assert_eq!(scene.n(), 1_000_000);
+    let s = &scene.params().species;
+    assert_eq!(s.len(), 1);
+    let st = SizeStats::of(s[0].sizes.as_ref().unwrap().diameters());
+    assert!((st.delta - 0.2).abs() < 0.002, "{}", st.delta);
+    // the start's expected overlaps: 8 η0 for one size, η0 (2 + 6 E[d]E[d²]/E[d³]) here
+    let [m1, m2, m3] = raw_moments(s[0].sizes.as_ref().unwrap().diameters());
+    let want = r.eta0 * (2.0 + 6.0 * m1 * m2 / m3);
+    let got = fbpack_kernel::contraction::start_overlaps(s, r.eta0);
+    assert!((got - want).abs() < 1e-9 * want, "{got} {want}");
+}

@@ -1,0 +1,286 @@
+//! Size distributions through the command line: the issue's example (`pack --size-dist
+//! lognormal --size-sd 0.2`), its printout and packing file (per-particle diameters, the
+//! `sizes` description), the x,y,z,d CSV of `export`, mixtures and files (a bad file named
+//! with its line), a study with the sweep keys, and the domain edges of the new rows
+//! through flags and sweep files.
+
+use std::path::Path;
+
+use crate::support::*;
+
+fn doc_of(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+fn diameters(doc: &serde_json::Value) -> Vec<f64> {
+    doc["particles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["diameter"].as_f64().unwrap())
+        .collect()
+}
+
+fn delta_of(d: &[f64]) -> f64 {
+    let n = d.len() as f64;
+    let mean = d.iter().sum::<f64>() / n;
+    (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt() / mean
+}
+
+/// The issue's example, at n_tau 1000 to keep it short: overlap-free (the brute-force
+/// check over all pairs, `--check`), and the sampled δ within 0.01 of 0.2. At N = 10⁴
+/// the sd of the sample δ of a lognormal of δ = 0.2 is δ √((κ − 1)/(4N)) ≈ 0.0016 (κ =
+/// 3.66 its kurtosis), so 0.01 is six of them.
+#[test]
+fn the_issues_lognormal_example_packs_without_overlap_at_the_asked_delta() {
+    let dir = tempdir();
+    let d = dir.path();
+    let out = stdout(
+        &[
+            "pack",
+            "--n",
+            "10000",
+            "--size-dist",
+            "lognormal",
+            "--size-sd",
+            "0.2",
+            "--seed",
+            "1",
+            "--n-tau",
+            "1000",
+            "--check",
+            "--out",
+            "p.json",
+            "--xyz",
+            "p.xyz",
+        ],
+        d,
+    );
+    assert!(out.contains("no overlaps (all pairs)"), "{out}");
+    assert!(out.contains("sizes       lognormal (delta 0.1"), "{out}");
+    let doc = doc_of(&d.join("p.json"));
+    let dia = diameters(&doc);
+    assert_eq!(dia.len(), 10_000);
+    let delta = delta_of(&dia);
+    assert!((delta - 0.2).abs() < 0.01, "delta {delta}");
+    // the document's description says the same
+    let sizes = &doc["sizes"];
+    assert_eq!(sizes["dist"], "lognormal");
+    assert_eq!(sizes["sd"], 0.2);
+    assert!((sizes["delta"].as_f64().unwrap() - delta).abs() < 1e-12);
+    // skewness of a lognormal: (δ² + 3) δ = 0.608, within a few of its sd √(15/N)·…
+    let skew = sizes["skewness"].as_f64().unwrap();
+    assert!((skew - 0.608).abs() < 0.15, "skewness {skew}");
+    // φ from the particles' own diameters
+    let l = doc["box"].as_f64().unwrap();
+    let v: f64 = dia.iter().map(|x| std::f64::consts::PI / 6.0 * x.powi(3)).sum();
+    let phi = doc["phi"].as_f64().unwrap();
+    assert!((v / l.powi(3) - phi).abs() < 1e-12, "{phi}");
+    // the XYZ carries each particle's diameter (the 9th column)
+    let xyz = std::fs::read_to_string(d.join("p.xyz")).unwrap();
+    let first: Vec<&str> = xyz.lines().nth(2).unwrap().split_whitespace().collect();
+    assert_eq!(first[7].parse::<f64>().unwrap(), dia[0]);
+    // and export writes x,y,z,d from the file
+    let csv = stdout(
+        &["export", "--file", "p.json", "--packing-format", "xyzd-csv"],
+        d,
+    );
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("x,y,z,d"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 10_000);
+    let c0: Vec<f64> = doc["particles"][0]["center"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(rows[0], vec![c0[0], c0[1], c0[2], dia[0]]);
+}
+
+#[test]
+fn the_help_shows_the_example_and_every_new_flag() {
+    let help = stdout(&["pack", "--help"], Path::new("."));
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    for want in [
+        "fbpack pack --n 10000 --size-dist lognormal --size-sd 0.2 --seed 1 --out p.json",
+        "--size-sd <SIZE_SD>",
+        "--size-exponent <SIZE_EXPONENT>",
+        "--size-mix <D:F,D:F,...>",
+        "--size-file <PATH>",
+        "one of lognormal, normal, uniform, powerlaw, number-mix, volume-mix, list, sieve",
+    ] {
+        assert!(help.contains(want), "--help lacks {want:?}");
+    }
+}
+
+#[test]
+fn a_volume_mixture_and_a_diameter_file_pack_with_their_sizes() {
+    let dir = tempdir();
+    let d = dir.path();
+    ok(
+        &[
+            "pack",
+            "--n",
+            "600",
+            "--size-dist",
+            "volume-mix",
+            "--size-mix",
+            "1:0.5,2:0.5",
+            "--n-tau",
+            "300",
+            "--out",
+            "m.json",
+        ],
+        d,
+    );
+    let dia = diameters(&doc_of(&d.join("m.json")));
+    let small = dia.iter().copied().fold(f64::INFINITY, f64::min);
+    let big = dia.iter().filter(|x| **x > 1.5 * small).count();
+    // equal volumes of diameters 1 and 2: 1 big per 8 small, 600 / 9 = 66.7 → 67
+    assert_eq!(big, 67);
+    // the diameters keep their ratio at the packing's scale
+    let large = dia.iter().copied().fold(0.0, f64::max);
+    assert!((large / small - 2.0).abs() < 1e-12);
+    // a list file of exactly n diameters is used as it is
+    let list: String = (0..300).map(|i| format!("{}\n", 1.0 + (i % 3) as f64 * 0.25)).collect();
+    write(d, "d.txt", &format!("# diameters\n{list}"));
+    ok(
+        &[
+            "pack", "--n", "300", "--size-dist", "list", "--size-file", "d.txt", "--n-tau",
+            "300", "--out", "l.json",
+        ],
+        d,
+    );
+    let dia = diameters(&doc_of(&d.join("l.json")));
+    let rho = dia[0] / 1.0;
+    for (i, x) in dia.iter().enumerate() {
+        let want = rho * (1.0 + (i % 3) as f64 * 0.25);
+        assert!((x - want).abs() < 1e-12 * want, "{i}: {x} {want}");
+    }
+}
+
+#[test]
+fn a_bad_size_file_is_refused_naming_the_file_and_line() {
+    let dir = tempdir();
+    let d = dir.path();
+    write(d, "s.txt", "# size, passing\n0.5, 0\n1.0, 0.6\n0.8, 1\n");
+    let e = refused(
+        &["pack", "--n", "300", "--size-dist", "sieve", "--size-file", "s.txt"],
+        d,
+    );
+    assert!(e.contains("s.txt:4: size 0.8 must be larger"), "{e}");
+    let e = refused(
+        &["pack", "--n", "300", "--size-dist", "list", "--size-file", "missing.txt"],
+        d,
+    );
+    assert!(e.contains("missing.txt: cannot read the size file"), "{e}");
+    let e = refused(&["pack", "--n", "300", "--size-file", "s.txt"], d);
+    assert!(e.contains("--size-file needs --size-dist"), "{e}");
+    let e = refused(&["pack", "--size-dist", "gauss", "--size-sd", "0.1"], d);
+    assert!(e.contains("size_dist must be one of lognormal"), "{e}");
+}
+
+#[test]
+fn a_study_with_size_keys_runs_and_editing_its_file_is_another_job() {
+    let dir = tempdir();
+    let d = dir.path();
+    write(d, "sieve.csv", "0.5 0\n1 0.5\n2 1\n");
+    let sweep = "name = \"sizes\"\nn = 300\nn_tau = 300\nsize_dist = \"sieve\"\nsize_file = \"sieve.csv\"\n";
+    write(d, "s.toml", sweep);
+    let dry = |d: &Path| stdout(&["run", "s.toml", "--dry-run", "--db", "x.db"], d);
+    let first = dry(d);
+    write(d, "sieve.csv", "0.5 0\n1 0.4\n2 1\n");
+    let second = dry(d);
+    assert_ne!(first, second, "editing the size file kept the job id");
+    // a grid over distributions and their δ
+    let grid = "name = \"g\"\nn = 300\nn_tau = 300\n[grid]\nsize_dist = [\"lognormal\", \"uniform\"]\nsize_sd = [0.1, 0.2]\n";
+    write(d, "g.toml", grid);
+    run_sweep(d, "g.toml", "g.db", &["--jobs", "2"]);
+    let csv = stdout(&["export", "--db", "g.db"], d);
+    let dist = column(&csv, "size_dist");
+    assert_eq!(dist.len(), 4);
+    assert_eq!(dist.iter().filter(|x| *x == "lognormal").count(), 2);
+    assert_eq!(dist.iter().filter(|x| *x == "uniform").count(), 2);
+    // a stored packing exports as x,y,z,d
+    let id = column(&csv, "id")[0].clone();
+    let xyzd = stdout(
+        &["export", "--db", "g.db", "--job", &id, "--packing-format", "xyzd-csv"],
+        d,
+    );
+    assert_eq!(xyzd.lines().count(), 301);
+    let dia: Vec<f64> = xyzd
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(delta_of(&dia) > 0.05, "{}", delta_of(&dia));
+    // a bad key value is named
+    write(d, "b.toml", "name = \"b\"\nsize_dist = \"gauss\"\n");
+    let e = refused(&["run", "b.toml", "--dry-run", "--db", "x.db"], d);
+    assert!(e.contains("key `size_dist`") && e.contains("\"lognormal\""), "{e}");
+    write(d, "b.toml", "name = \"b\"\nn = 300\nsize_dist = \"list\"\nsize_file = \"none.txt\"\n");
+    let e = refused(&["run", "b.toml", "--dry-run", "--db", "x.db"], d);
+    assert!(e.contains("none.txt: cannot read the size file"), "{e}");
+}
+
+/// The new rows at both edges through `pack` flags and sweep files: a value on the edge
+/// is not refused for its domain, one just beyond it is, naming the row.
+#[test]
+fn the_size_rows_are_refused_beyond_their_edges_and_not_on_them() {
+    let dir = tempdir();
+    let d = dir.path();
+    // (row, flag, value, extra flags, refused)
+    let cases: [(&str, &str, &str, &[&str], bool); 8] = [
+        ("size_sd", "--size-sd", "0", &["--size-dist", "lognormal"], false),
+        ("size_sd", "--size-sd", "1.0", &["--size-dist", "lognormal"], false),
+        ("size_sd", "--size-sd", "-1e-9", &["--size-dist", "lognormal"], true),
+        ("size_sd", "--size-sd", "1.000001", &["--size-dist", "lognormal"], true),
+        ("size_exponent", "--size-exponent", "0", &["--size-dist", "powerlaw", "--size-sd", "0.1"], false),
+        ("size_exponent", "--size-exponent", "10", &["--size-dist", "powerlaw", "--size-sd", "0.1"], false),
+        ("size_exponent", "--size-exponent", "-1e-9", &["--size-dist", "powerlaw", "--size-sd", "0.1"], true),
+        ("size_exponent", "--size-exponent", "10.00001", &["--size-dist", "powerlaw", "--size-sd", "0.1"], true),
+    ];
+    for (row, flag, value, extra, refuse) in cases {
+        let mut args = vec!["pack", "--n", "200", "--n-tau", "100", "--max-iter", "1", flag, value];
+        args.extend(extra);
+        let out = run(&args, d);
+        let err = text(&out.stderr);
+        let domain = err.contains("is out of range") && err.contains(row);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(domain, refuse, "{args:?}: {err}");
+        if refuse {
+            assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        }
+        // and as a sweep file
+        let mut text_ = String::from("name = \"e\"\nn = 200\nn_tau = 100\n");
+        for pair in extra.chunks(2) {
+            let key = pair[0].trim_start_matches("--").replace('-', "_");
+            let v = if pair[1].parse::<f64>().is_ok() {
+                pair[1].to_string()
+            } else {
+                format!("{:?}", pair[1])
+            };
+            text_.push_str(&format!("{key} = {v}\n"));
+        }
+        text_.push_str(&format!("{row} = {value}\n"));
+        write(d, "e.toml", &text_);
+        let out = run(&["run", "e.toml", "--dry-run", "--db", "e.db"], d);
+        let err = text(&out.stderr);
+        let domain = err.contains("is out of range") && err.contains(&format!("`{row}`"));
+        assert_eq!(domain, refuse, "{text_}: {err}");
+    }
+    // size_dist: every name is taken, a code or another word is not
+    for name in fbpack_kernel::sizes::SizeDist::NAMES {
+        let args = ["pack", "--n", "200", "--n-tau", "100", "--max-iter", "1", "--size-dist", name];
+        let err = text(&run(&args, d).stderr);
+        assert!(!err.contains("size_dist must be"), "{name}: {err}");
+    }
+    for bad in ["0", "1", "9", "Lognormal"] {
+        let e = refused(&["pack", "--size-dist", bad], d);
+        assert!(e.contains("size_dist must be one of"), "{bad}: {e}");
+    }
+    assert!(!d.join("e.db").exists(), "a dry run wrote a database");
+}
