@@ -73,7 +73,10 @@ fn the_issues_lognormal_example_packs_without_overlap_at_the_asked_delta() {
     assert!((skew - 0.608).abs() < 0.15, "skewness {skew}");
     // φ from the particles' own diameters
     let l = doc["box"].as_f64().unwrap();
-    let v: f64 = dia.iter().map(|x| std::f64::consts::PI / 6.0 * x.powi(3)).sum();
+    let v: f64 = dia
+        .iter()
+        .map(|x| std::f64::consts::PI / 6.0 * x.powi(3))
+        .sum();
     let phi = doc["phi"].as_f64().unwrap();
     assert!((v / l.powi(3) - phi).abs() < 1e-12, "{phi}");
     // the XYZ carries each particle's diameter (the 9th column)
@@ -145,12 +148,23 @@ fn a_volume_mixture_and_a_diameter_file_pack_with_their_sizes() {
     let large = dia.iter().copied().fold(0.0, f64::max);
     assert!((large / small - 2.0).abs() < 1e-12);
     // a list file of exactly n diameters is used as it is
-    let list: String = (0..300).map(|i| format!("{}\n", 1.0 + (i % 3) as f64 * 0.25)).collect();
+    let list: String = (0..300)
+        .map(|i| format!("{}\n", 1.0 + (i % 3) as f64 * 0.25))
+        .collect();
     write(d, "d.txt", &format!("# diameters\n{list}"));
     ok(
         &[
-            "pack", "--n", "300", "--size-dist", "list", "--size-file", "d.txt", "--n-tau",
-            "300", "--out", "l.json",
+            "pack",
+            "--n",
+            "300",
+            "--size-dist",
+            "list",
+            "--size-file",
+            "d.txt",
+            "--n-tau",
+            "300",
+            "--out",
+            "l.json",
         ],
         d,
     );
@@ -168,12 +182,28 @@ fn a_bad_size_file_is_refused_naming_the_file_and_line() {
     let d = dir.path();
     write(d, "s.txt", "# size, passing\n0.5, 0\n1.0, 0.6\n0.8, 1\n");
     let e = refused(
-        &["pack", "--n", "300", "--size-dist", "sieve", "--size-file", "s.txt"],
+        &[
+            "pack",
+            "--n",
+            "300",
+            "--size-dist",
+            "sieve",
+            "--size-file",
+            "s.txt",
+        ],
         d,
     );
     assert!(e.contains("s.txt:4: size 0.8 must be larger"), "{e}");
     let e = refused(
-        &["pack", "--n", "300", "--size-dist", "list", "--size-file", "missing.txt"],
+        &[
+            "pack",
+            "--n",
+            "300",
+            "--size-dist",
+            "list",
+            "--size-file",
+            "missing.txt",
+        ],
         d,
     );
     assert!(e.contains("missing.txt: cannot read the size file"), "{e}");
@@ -205,9 +235,17 @@ fn a_study_with_size_keys_runs_and_editing_its_file_is_another_job() {
     assert_eq!(dist.iter().filter(|x| *x == "lognormal").count(), 2);
     assert_eq!(dist.iter().filter(|x| *x == "uniform").count(), 2);
     // a stored packing exports as x,y,z,d
-    let id = column(&csv, "id")[0].clone();
+    let id = column(&csv, "job")[0].clone();
     let xyzd = stdout(
-        &["export", "--db", "g.db", "--job", &id, "--packing-format", "xyzd-csv"],
+        &[
+            "export",
+            "--db",
+            "g.db",
+            "--job",
+            &id,
+            "--packing-format",
+            "xyzd-csv",
+        ],
         d,
     );
     assert_eq!(xyzd.lines().count(), 301);
@@ -220,8 +258,15 @@ fn a_study_with_size_keys_runs_and_editing_its_file_is_another_job() {
     // a bad key value is named
     write(d, "b.toml", "name = \"b\"\nsize_dist = \"gauss\"\n");
     let e = refused(&["run", "b.toml", "--dry-run", "--db", "x.db"], d);
-    assert!(e.contains("key `size_dist`") && e.contains("\"lognormal\""), "{e}");
-    write(d, "b.toml", "name = \"b\"\nn = 300\nsize_dist = \"list\"\nsize_file = \"none.txt\"\n");
+    assert!(
+        e.contains("key `size_dist`") && e.contains("\"lognormal\""),
+        "{e}"
+    );
+    write(
+        d,
+        "b.toml",
+        "name = \"b\"\nn = 300\nsize_dist = \"list\"\nsize_file = \"none.txt\"\n",
+    );
     let e = refused(&["run", "b.toml", "--dry-run", "--db", "x.db"], d);
     assert!(e.contains("none.txt: cannot read the size file"), "{e}");
 }
@@ -234,17 +279,75 @@ fn the_size_rows_are_refused_beyond_their_edges_and_not_on_them() {
     let d = dir.path();
     // (row, flag, value, extra flags, refused)
     let cases: [(&str, &str, &str, &[&str], bool); 8] = [
-        ("size_sd", "--size-sd", "0", &["--size-dist", "lognormal"], false),
-        ("size_sd", "--size-sd", "1.0", &["--size-dist", "lognormal"], false),
-        ("size_sd", "--size-sd", "-1e-9", &["--size-dist", "lognormal"], true),
-        ("size_sd", "--size-sd", "1.000001", &["--size-dist", "lognormal"], true),
-        ("size_exponent", "--size-exponent", "0", &["--size-dist", "powerlaw", "--size-sd", "0.1"], false),
-        ("size_exponent", "--size-exponent", "10", &["--size-dist", "powerlaw", "--size-sd", "0.1"], false),
-        ("size_exponent", "--size-exponent", "-1e-9", &["--size-dist", "powerlaw", "--size-sd", "0.1"], true),
-        ("size_exponent", "--size-exponent", "10.00001", &["--size-dist", "powerlaw", "--size-sd", "0.1"], true),
+        (
+            "size_sd",
+            "--size-sd",
+            "0",
+            &["--size-dist", "lognormal"],
+            false,
+        ),
+        (
+            "size_sd",
+            "--size-sd",
+            "1.0",
+            &["--size-dist", "lognormal"],
+            false,
+        ),
+        (
+            "size_sd",
+            "--size-sd",
+            "-1e-9",
+            &["--size-dist", "lognormal"],
+            true,
+        ),
+        (
+            "size_sd",
+            "--size-sd",
+            "1.000001",
+            &["--size-dist", "lognormal"],
+            true,
+        ),
+        (
+            "size_exponent",
+            "--size-exponent",
+            "0",
+            &["--size-dist", "powerlaw", "--size-sd", "0.1"],
+            false,
+        ),
+        (
+            "size_exponent",
+            "--size-exponent",
+            "10",
+            &["--size-dist", "powerlaw", "--size-sd", "0.1"],
+            false,
+        ),
+        (
+            "size_exponent",
+            "--size-exponent",
+            "-1e-9",
+            &["--size-dist", "powerlaw", "--size-sd", "0.1"],
+            true,
+        ),
+        (
+            "size_exponent",
+            "--size-exponent",
+            "10.00001",
+            &["--size-dist", "powerlaw", "--size-sd", "0.1"],
+            true,
+        ),
     ];
     for (row, flag, value, extra, refuse) in cases {
-        let mut args = vec!["pack", "--n", "200", "--n-tau", "100", "--max-iter", "1", flag, value];
+        let mut args = vec![
+            "pack",
+            "--n",
+            "200",
+            "--n-tau",
+            "100",
+            "--max-iter",
+            "1",
+            flag,
+            value,
+        ];
         args.extend(extra);
         let out = run(&args, d);
         let err = text(&out.stderr);
@@ -274,7 +377,17 @@ fn the_size_rows_are_refused_beyond_their_edges_and_not_on_them() {
     }
     // size_dist: every name is taken, a code or another word is not
     for name in fbpack_kernel::sizes::SizeDist::NAMES {
-        let args = ["pack", "--n", "200", "--n-tau", "100", "--max-iter", "1", "--size-dist", name];
+        let args = [
+            "pack",
+            "--n",
+            "200",
+            "--n-tau",
+            "100",
+            "--max-iter",
+            "1",
+            "--size-dist",
+            name,
+        ];
         let err = text(&run(&args, d).stderr);
         assert!(!err.contains("size_dist must be"), "{name}: {err}");
     }

@@ -90,7 +90,10 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
     if let Some(prefix) = &a.job {
         let id = store.find_job(prefix)?;
         let packing = store.packing(&id)?;
-        emit(&a.out, &a.packing_format.bytes(&PackingDoc::from_packing(&packing)))?;
+        emit(
+            &a.out,
+            &a.packing_format.bytes(&PackingDoc::from_packing(&packing)),
+        )?;
         return Ok(ExitCode::SUCCESS);
     }
     let rows = store.results(&sel)?;
@@ -120,8 +123,11 @@ pub fn run(a: ExportArgs) -> Result<ExitCode> {
         for r in &rows {
             let path = dir.join(format!("{}.{}", r.id, a.packing_format.extension()));
             let packing = store.packing(&r.id)?;
-            write_atomic(&path, &a.packing_format.bytes(&PackingDoc::from_packing(&packing)))
-                .with_context(|| format!("writing {}", path.display()))?;
+            write_atomic(
+                &path,
+                &a.packing_format.bytes(&PackingDoc::from_packing(&packing)),
+            )
+            .with_context(|| format!("writing {}", path.display()))?;
         }
         eprintln!("wrote {} packings to {}", rows.len(), dir.display());
     }
@@ -181,7 +187,11 @@ fn columns(rows: &[ResultRow]) -> Columns {
     let mut c = Columns::new(header);
     for r in rows {
         let mut row = vec![r.id.clone()];
-        row.extend(Param::SETTABLE.iter().map(|p| value_text(*p, r.params.get(*p))));
+        row.extend(
+            Param::SETTABLE
+                .iter()
+                .map(|p| value_text(*p, r.params.get(*p))),
+        );
         row.extend([
             r.phi.to_string(),
             o(r.nematic_s),

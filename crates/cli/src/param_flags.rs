@@ -89,7 +89,9 @@ fn size_flags(
         _ => None,
     };
     match (mix, file) {
-        (Some(_), Some(_)) => Err("--size-mix and --size-file both give the sizes: give one".into()),
+        (Some(_), Some(_)) => {
+            Err("--size-mix and --size-file both give the sizes: give one".into())
+        }
         (Some(t), None) => match dist {
             Some(SizeDist::NumberMix | SizeDist::VolumeMix) => {
                 s.set_size_table(t);
@@ -104,9 +106,7 @@ fn size_flags(
                 s.set_size_table(t);
                 Ok(())
             }
-            _ => Err(
-                "--size-file needs --size-dist list, sieve, number-mix or volume-mix".into(),
-            ),
+            _ => Err("--size-file needs --size-dist list, sieve, number-mix or volume-mix".into()),
         },
         (None, None) => Ok(()),
     }

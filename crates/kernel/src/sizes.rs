@@ -83,7 +83,9 @@ impl SizeDist {
 
     /// The kind of a code (the row's integer value).
     pub fn from_code(code: u64) -> Option<SizeDist> {
-        (1..=8).contains(&code).then(|| Self::ALL[code as usize - 1])
+        (1..=8)
+            .contains(&code)
+            .then(|| Self::ALL[code as usize - 1])
     }
 
     /// Whether it is given by `δ` (`size_sd`), not by a table.
@@ -223,7 +225,11 @@ impl SizeSpec<'_> {
             ));
         };
         check_table(self.dist, t, Some(n)).map_err(|(row, why)| {
-            refuse(Param::SizeDist, self.dist, format!("size table row {row}: {why}"))
+            refuse(
+                Param::SizeDist,
+                self.dist,
+                format!("size table row {row}: {why}"),
+            )
         })
     }
 }
@@ -234,11 +240,7 @@ pub const DEFAULT_EXPONENT: f64 = 3.5;
 /// Checks a table for a kind at `n` particles (`None`: the rows alone, as a file reader
 /// checks them before `n` is known); `Err((row, why))` with the row counted from 1 (0: the
 /// table as a whole). What a file reader maps back to the file's line.
-pub fn check_table(
-    dist: SizeDist,
-    t: &SizeTable,
-    n: Option<usize>,
-) -> Result<(), (usize, String)> {
+pub fn check_table(dist: SizeDist, t: &SizeTable, n: Option<usize>) -> Result<(), (usize, String)> {
     if t.0.is_empty() {
         return Err((0, "the table has no rows".into()));
     }
@@ -290,7 +292,10 @@ pub fn check_table(
             for i in 1..t.0.len() {
                 let ([d0, p0], [d1, p1]) = (t.0[i - 1], t.0[i]);
                 if d1 <= d0 {
-                    return Err((i + 1, format!("size {d1} must be larger than the row above's {d0}")));
+                    return Err((
+                        i + 1,
+                        format!("size {d1} must be larger than the row above's {d0}"),
+                    ));
                 }
                 if p1 < p0 || p1 > 1.0 {
                     return Err((
@@ -319,20 +324,19 @@ pub fn check_table(
 /// volume fractions divided by `d³`, normalised), rounded by largest remainder (ties to
 /// the earlier row) so that they sum to `n`.
 pub fn mixture_counts(dist: SizeDist, t: &SizeTable, n: usize) -> Vec<usize> {
-    let w: Vec<f64> = t
-        .0
-        .iter()
-        .map(|[d, f]| match dist {
-            SizeDist::VolumeMix => f / (d * d * d),
-            _ => *f,
-        })
-        .collect();
+    let w: Vec<f64> =
+        t.0.iter()
+            .map(|[d, f]| match dist {
+                SizeDist::VolumeMix => f / (d * d * d),
+                _ => *f,
+            })
+            .collect();
     largest_remainder(&w, n)
 }
 
 fn largest_remainder(w: &[f64], n: usize) -> Vec<usize> {
     let total: f64 = w.iter().sum();
-    if !(total > 0.0) || w.is_empty() {
+    if total.is_nan() || total <= 0.0 || w.is_empty() {
         return vec![0; w.len()];
     }
     let exact: Vec<f64> = w.iter().map(|x| x / total * n as f64).collect();
@@ -437,7 +441,11 @@ fn draw(spec: &SizeSpec<'_>, n: usize, seed: u64) -> Vec<f64> {
             let r = power_ratio(a, sd);
             let (m1, _, _) = power_moments(a, r);
             let c = 1.0 - a;
-            let rc = if c.abs() < 1e-12 { 0.0 } else { pow(r, c) - 1.0 };
+            let rc = if c.abs() < 1e-12 {
+                0.0
+            } else {
+                pow(r, c) - 1.0
+            };
             (0..n)
                 .map(|_| {
                     let u = rng.uniform();

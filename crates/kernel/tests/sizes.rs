@@ -100,8 +100,8 @@ fn truncated_normal_sizes_have_the_asked_delta_no_skew_and_stay_within_3_sigma()
     // the normal cut at ±3σ and resampled outside: its sd is σ √(∫ z² φ / ∫ φ) over
     // [−3, 3]; fbpack picks σ so that this is δ
     let phi = |z: f64| (-0.5 * z * z).exp();
-    let ratio = (simpson(|z| z * z * phi(z), -3.0, 3.0, 20000) / simpson(phi, -3.0, 3.0, 20000))
-        .sqrt();
+    let ratio =
+        (simpson(|z| z * z * phi(z), -3.0, 3.0, 20000) / simpson(phi, -3.0, 3.0, 20000)).sqrt();
     for delta in [0.05, 0.2, 0.3] {
         let d = sample(&spec(SizeDist::Normal, delta), N, 11);
         assert_moments("normal", &d, 1.0, delta, 0.0);
@@ -145,10 +145,17 @@ fn power_law_sizes_match_the_numerically_integrated_density() {
         };
         let m = [mom(1.0), mom(2.0), mom(3.0)];
         let want_delta = (m[1] - m[0] * m[0]).sqrt() / m[0];
-        assert!((want_delta - delta).abs() < 1e-6, "a {a}: ratio {r} gives {want_delta}");
+        assert!(
+            (want_delta - delta).abs() < 1e-6,
+            "a {a}: ratio {r} gives {want_delta}"
+        );
         assert_moments("powerlaw", &d, 1.0, delta, skew_of(m));
         let st = SizeStats::of(&d);
-        assert!((st.max / st.min) <= r * (1.0 + 1e-9), "{} {r}", st.max / st.min);
+        assert!(
+            (st.max / st.min) <= r * (1.0 + 1e-9),
+            "{} {r}",
+            st.max / st.min
+        );
         assert!((st.max / st.min) > 0.9 * r, "{} {r}", st.max / st.min);
     }
 }

@@ -44,10 +44,15 @@ fn value_of<E: de::Error>(p: Param, raw: Raw) -> Result<Value, E> {
     let kind = if p.takes_auto() { "or \"auto\"" } else { "" };
     if !p.spec().names.is_empty() {
         return match raw {
-            Raw::Text(t) => p.spec().code_of(&t).map(Value::Int).ok_or_else(|| {
-                E::custom(format!("`{p}` = {t:?} is not {}", p.spec().text))
-            }),
-            _ => Err(E::custom(format!("`{p}` must be a name, {}", p.spec().text))),
+            Raw::Text(t) => p
+                .spec()
+                .code_of(&t)
+                .map(Value::Int)
+                .ok_or_else(|| E::custom(format!("`{p}` = {t:?} is not {}", p.spec().text))),
+            _ => Err(E::custom(format!(
+                "`{p}` must be a name, {}",
+                p.spec().text
+            ))),
         };
     }
     match raw {
@@ -115,6 +120,27 @@ mod tests {
         assert_eq!(text, r#"{"n":"auto","gamma1":0.4,"n_tau":1000.0,"seed":3}"#);
         let back: Settings = serde_json::from_str(&text).unwrap();
         assert_eq!(back.resolve().unwrap(), s.resolve().unwrap());
+    }
+
+    #[test]
+    fn a_categorical_row_reads_and_writes_by_name() {
+        let s: Settings =
+            serde_json::from_str(r#"{"size_dist": "lognormal", "size_sd": 0.2}"#).unwrap();
+        assert_eq!(s.given(Param::SizeDist), Some(Value::Int(1)));
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(text, r#"{"size_dist":"lognormal","size_sd":0.2}"#);
+        for (text, want) in [
+            (
+                r#"{"size_dist": "gauss"}"#,
+                "`size_dist` = \"gauss\" is not one of",
+            ),
+            (r#"{"size_dist": 1}"#, "`size_dist` must be a name"),
+        ] {
+            let e = serde_json::from_str::<Settings>(text)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{text}: {e}");
+        }
     }
 
     #[test]

@@ -151,11 +151,17 @@ impl Settings {
         }
         let mut r = Resolved::from_fn(|p| self.number(p).map(|x| exact(p, x, self.given(p))));
         r.size_dist = dist;
-        r.size_sd = self.given(Param::SizeSd).filter(|_| continuous).and_then(Value::number);
+        r.size_sd = self
+            .given(Param::SizeSd)
+            .filter(|_| continuous)
+            .and_then(Value::number);
         r.size_exponent = (dist == Some(SizeDist::PowerLaw))
             .then(|| self.number(Param::SizeExponent))
             .flatten();
-        r.size_table = self.size_table.clone().filter(|_| dist.is_some_and(|d| !d.continuous()));
+        r.size_table = self
+            .size_table
+            .clone()
+            .filter(|_| dist.is_some_and(|d| !d.continuous()));
         if self.size_table.is_some() && r.size_table.is_none() {
             return Err(ParamError::Conflict {
                 param: Param::SizeDist,

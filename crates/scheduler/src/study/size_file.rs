@@ -36,11 +36,7 @@ pub fn read_size_file(path: &Path, dist: SizeDist) -> Result<SizeTable, SizeFile
 }
 
 /// Parses the text of a size file (`file` names it in errors).
-pub fn parse_size_text(
-    text: &str,
-    file: &str,
-    dist: SizeDist,
-) -> Result<SizeTable, SizeFileError> {
+pub fn parse_size_text(text: &str, file: &str, dist: SizeDist) -> Result<SizeTable, SizeFileError> {
     let fail = |line: Option<usize>, why: String| SizeFileError {
         file: file.to_string(),
         line,
@@ -81,7 +77,10 @@ pub fn parse_size_text(
         let mut row = [1.0; 2];
         for (k, f) in fields.iter().enumerate() {
             row[k] = f.parse::<f64>().map_err(|_| {
-                fail(Some(i + 1), format!("{f:?} is not a number (expected {what})"))
+                fail(
+                    Some(i + 1),
+                    format!("{f:?} is not a number (expected {what})"),
+                )
             })?;
         }
         rows.push(row);
@@ -121,25 +120,59 @@ mod tests {
 
     #[test]
     fn a_sieve_table_reads_with_comments_and_commas() {
-        let t = parse_size_text("# d, P\n0.5, 0\n1.0, 0.4\n\n2.0 1\n", "s.csv", SizeDist::Sieve)
-            .unwrap();
+        let t = parse_size_text(
+            "# d, P\n0.5, 0\n1.0, 0.4\n\n2.0 1\n",
+            "s.csv",
+            SizeDist::Sieve,
+        )
+        .unwrap();
         assert_eq!(t.0, vec![[0.5, 0.0], [1.0, 0.4], [2.0, 1.0]]);
     }
 
     #[test]
     fn a_bad_line_is_named_by_file_and_line() {
         for (text, dist, want) in [
-            ("1.0\nabc\n", SizeDist::List, "d.txt:2: \"abc\" is not a number"),
-            ("1.0 2.0\n", SizeDist::List, "d.txt:1: \"1.0 2.0\" has 2 fields"),
-            ("1.0\n-2\n", SizeDist::List, "d.txt:2: size -2 must be in (0, 1e6]"),
-            ("# c\n1 0\n2 0.5\n1.5 1\n", SizeDist::Sieve, "d.txt:4: size 1.5 must be larger"),
-            ("1 0\n2 0.7\n3 0.6\n", SizeDist::Sieve, "d.txt:3: cumulative mass fraction 0.6"),
+            (
+                "1.0\nabc\n",
+                SizeDist::List,
+                "d.txt:2: \"abc\" is not a number",
+            ),
+            (
+                "1.0 2.0\n",
+                SizeDist::List,
+                "d.txt:1: \"1.0 2.0\" has 2 fields",
+            ),
+            (
+                "1.0\n-2\n",
+                SizeDist::List,
+                "d.txt:2: size -2 must be in (0, 1e6]",
+            ),
+            (
+                "# c\n1 0\n2 0.5\n1.5 1\n",
+                SizeDist::Sieve,
+                "d.txt:4: size 1.5 must be larger",
+            ),
+            (
+                "1 0\n2 0.7\n3 0.6\n",
+                SizeDist::Sieve,
+                "d.txt:3: cumulative mass fraction 0.6",
+            ),
             ("1 0.1\n2 1\n", SizeDist::Sieve, "d.txt:1: the first row"),
             ("1 0\n2 0.9\n", SizeDist::Sieve, "d.txt:2: the last row's"),
-            ("1 0.5\n2 0\n", SizeDist::NumberMix, "d.txt:2: fraction 0 must be > 0"),
-            ("# nothing\n", SizeDist::List, "d.txt: the table has no rows"),
+            (
+                "1 0.5\n2 0\n",
+                SizeDist::NumberMix,
+                "d.txt:2: fraction 0 must be > 0",
+            ),
+            (
+                "# nothing\n",
+                SizeDist::List,
+                "d.txt: the table has no rows",
+            ),
         ] {
-            let e = parse_size_text(text, "d.txt", dist).unwrap_err().to_string();
+            let e = parse_size_text(text, "d.txt", dist)
+                .unwrap_err()
+                .to_string();
             assert!(e.starts_with(want), "{text:?}: {e}");
         }
     }
@@ -154,7 +187,10 @@ mod tests {
 
     #[test]
     fn inline_mixtures_parse_or_name_the_entry() {
-        assert_eq!(parse_mix("1:0.7, 3:0.3").unwrap().0, vec![[1.0, 0.7], [3.0, 0.3]]);
+        assert_eq!(
+            parse_mix("1:0.7, 3:0.3").unwrap().0,
+            vec![[1.0, 0.7], [3.0, 0.3]]
+        );
         assert!(parse_mix("1-0.7").unwrap_err().contains("SIZE:FRACTION"));
         assert!(parse_mix("1:0.7,0:0.3").unwrap_err().contains("entry 2"));
     }

@@ -327,7 +327,9 @@ fn size_mix(
         origin: origin.into(),
         key: key.into(),
         value: show(v),
-        expected: format!("a list of [size, fraction] pairs, e.g. [[1.0, 0.7], [3.0, 0.3]] ({why})"),
+        expected: format!(
+            "a list of [size, fraction] pairs, e.g. [[1.0, 0.7], [3.0, 0.3]] ({why})"
+        ),
     };
     let toml::Value::Array(items) = v else {
         return Err(bad("not a list".into()));
@@ -827,5 +829,75 @@ mod tests {
                 .to_string();
             assert!(e.contains(want), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn size_keys_parse_by_name_and_tables_enter_every_job() {
+        use fbpack_kernel::sizes::SizeDist;
+        let s = Study::parse(
+            "name = \"s\"\nn = 300\nsize_dist = \"volume-mix\"\nsize_mix = [[1, 0.5], [3.0, 0.5]]\n",
+            "t",
+        )
+        .unwrap();
+        assert_eq!(
+            s.fixed.get(&Param::SizeDist),
+            Some(&Value::Int(SizeDist::VolumeMix as u64))
+        );
+        assert_eq!(
+            s.size_table.as_ref().unwrap().0,
+            vec![[1.0, 0.5], [3.0, 0.5]]
+        );
+        let jobs = s.expand().unwrap();
+        assert_eq!(jobs[0].params.size_table, s.size_table);
+        assert!(
+            jobs[0].canonical.contains(r#""size_dist":"volume-mix""#)
+                && jobs[0]
+                    .canonical
+                    .contains(r#""size_table":[[1.0,0.5],[3.0,0.5]]"#),
+            "{}",
+            jobs[0].canonical
+        );
+        // a grid over names
+        let s = Study::parse(
+            "name = \"g\"\nn = 300\nsize_sd = 0.1\n[grid]\nsize_dist = [\"lognormal\", \"normal\"]\n",
+            "t",
+        )
+        .unwrap();
+        let jobs = s.expand().unwrap();
+        assert_eq!(jobs.len(), 2);
+        assert_eq!(jobs[1].params.size_dist, Some(SizeDist::Normal));
+        for (text, want) in [
+            (
+                "size_dist = \"gauss\"",
+                "key `size_dist`: \"gauss\" is not one of \"lognormal\"",
+            ),
+            ("size_dist = 1", "key `size_dist`: 1 is not one of"),
+            ("size_mix = [[1, 0.5], [0, 0.5]]", "key `size_mix[1]`"),
+            ("size_mix = [1, 2]", "entry 1 is not a pair"),
+            (
+                "size_mix = [[1, 1]]\nsize_file = \"f.txt\"",
+                "key `size_file`",
+            ),
+        ] {
+            let e = Study::parse(&format!("name = \"e\"\n{text}\n"), "t")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{text}: {e}");
+        }
+        // a size file is read by load, relative to the sweep file, and named when bad
+        let dir = std::env::temp_dir().join(format!("fbpack-size-keys-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("d.txt"), "1.0\n1.5\nx\n").unwrap();
+        std::fs::write(
+            dir.join("s.toml"),
+            "name = \"f\"\nn = 300\nsize_dist = \"list\"\nsize_file = \"d.txt\"\n",
+        )
+        .unwrap();
+        let e = Study::load(&dir.join("s.toml")).unwrap_err().to_string();
+        assert!(e.contains("d.txt:3: \"x\" is not a number"), "{e}");
+        std::fs::write(dir.join("d.txt"), "1.0\n1.5\n").unwrap();
+        let s = Study::load(&dir.join("s.toml")).unwrap();
+        assert_eq!(s.size_table.unwrap().0, vec![[1.0, 1.0], [1.5, 1.0]]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
