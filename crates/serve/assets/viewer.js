@@ -98,7 +98,7 @@ export function createViewer(canvas, packing, legend) {
     meshes.push({ mesh, members: s.members });
   }
   // the kinds of shape drawn, for tests and tools: "ellipsoid", "rod", "sphere"
-  canvas.dataset.shapes = [...new Set([...shapes.values()].map((s) => (s.e ? 'ellipsoid' : s.l > 0 ? 'rod' : 'sphere')))]
+  canvas.dataset.shapes = [...new Set([...shapes.values()].map((s) => (s.e ? 'ellipsoid' : s.g > 0 ? 'rod' : 'sphere')))]
     .sort()
     .join(',');
 
