@@ -4,7 +4,7 @@
 use fbpack_kernel::check::verify;
 use fbpack_kernel::param::{alpha_beta, Param, Settings, Value};
 use fbpack_kernel::rng::PortableRng;
-use fbpack_kernel::shape::ellipsoid::{contact, shape_matrix, volume, MAX_STEPS};
+use fbpack_kernel::shape::ellipsoid::{contact, contact_below, shape_matrix, volume, MAX_STEPS};
 use fbpack_kernel::shape::oracle::touch_scale;
 use fbpack_kernel::Packer;
 use nalgebra::Vector3;
@@ -53,6 +53,43 @@ fn perram_wertheim_agrees_with_the_oracle_on_random_pairs() {
 #[ignore = "long: 10^6 pairs, about a minute; run by scripts/long-tests"]
 fn perram_wertheim_agrees_with_the_oracle_on_a_million_pairs() {
     agree_on_random_pairs(1_000_000, 2);
+}
+
+/// The loop's cut-off form decides every pair as the full contact function does: `None`
+/// exactly when `max F ≥ 1`, and otherwise the same `F`, `λ` and normal, bit for bit (its
+/// early exit after the first solve, `F(λ₀) ≥ 1`, only skips work). Pairs are drawn
+/// around touching (centre distances 0.3–2.5, bounding radius 1), where a wrong exit
+/// would show.
+#[test]
+fn the_cut_off_contact_decides_as_the_full_contact_function() {
+    let mut rng = PortableRng::new(7);
+    let (mut none, mut some) = (0, 0);
+    for k in 0..50_000 {
+        let mut axes = || {
+            let s = 0.1 + 0.9 * rng.uniform();
+            [s, s + (1.0 - s) * rng.uniform(), 1.0]
+        };
+        let (sa, sb) = (axes(), axes());
+        let (qa, qb) = (quat(&mut rng), quat(&mut rng));
+        let (ma, mb) = (shape_matrix(qa, sa), shape_matrix(qb, sb));
+        let r = rng.unit_vector() * (0.3 + 2.2 * rng.uniform());
+        let full = contact(r, &ma, &mb);
+        match contact_below(r, &ma, &mb, 1.0) {
+            None => {
+                assert!(full.f >= 1.0, "pair {k}: cut off, but max F = {}", full.f);
+                none += 1;
+            }
+            Some(c) => {
+                assert!(full.f < 1.0, "pair {k}: kept, but max F = {}", full.f);
+                assert_eq!(c.f.to_bits(), full.f.to_bits(), "pair {k}: F");
+                assert_eq!(c.lambda.to_bits(), full.lambda.to_bits(), "pair {k}: lambda");
+                assert_eq!(c.n, full.n, "pair {k}: normal");
+                some += 1;
+            }
+        }
+    }
+    // both outcomes are well represented, so the test says something about each
+    assert!(none > 5_000 && some > 5_000, "{none} cut off, {some} kept");
 }
 
 fn identity() -> [f64; 4] {
