@@ -82,7 +82,11 @@ fn the_cut_off_contact_decides_as_the_full_contact_function() {
             Some(c) => {
                 assert!(full.f < 1.0, "pair {k}: kept, but max F = {}", full.f);
                 assert_eq!(c.f.to_bits(), full.f.to_bits(), "pair {k}: F");
-                assert_eq!(c.lambda.to_bits(), full.lambda.to_bits(), "pair {k}: lambda");
+                assert_eq!(
+                    c.lambda.to_bits(),
+                    full.lambda.to_bits(),
+                    "pair {k}: lambda"
+                );
                 assert_eq!(c.n, full.n, "pair {k}: normal");
                 some += 1;
             }
