@@ -298,6 +298,18 @@ impl Packer {
             }
         }
         self.built_at = Some(self.iteration);
+        self.build_list::<F>(pool, half);
+    }
+
+    /// Builds the neighbour list now (re-sorting the storage first when the sort period
+    /// has passed), with the current skin factor.
+    fn build_list<F: Family>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
+        let rho = self.rho_out;
+        let parallel = pool.is_some();
+        let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
+            Some(p) => p.install(f),
+            None => f(),
+        };
         let due = !half
             && self.sort_period > 0
             && self
@@ -350,6 +362,20 @@ impl Packer {
         }
     }
 
+    /// Small scenes on one thread, still in the original order, use the half list.
+    fn uses_half(&self) -> bool {
+        self.threads <= 1 && self.pos.len() <= self.half_max_n && self.sorted_at.is_none()
+    }
+
+    /// Builds the list that the next iteration of family `F` would use, now, whether or
+    /// not it has expired (a diagnostic: [`Packer::rebuild_list_now`]).
+    pub(super) fn rebuild_list<F: Family, const POLY: bool>(&mut self) {
+        let half = self.uses_half();
+        self.update_sizes(F::SHAFTS || half, POLY || half || F::QUATERNIONS);
+        let pool = self.pool();
+        self.build_list::<F>(pool.as_deref(), half);
+    }
+
     /// One overlap-elimination iteration at `ρ_out`. Updates `ρ_in` of the current
     /// configuration; returns whether `ρ_in ≥ accept_at` (then nothing moves).
     pub(super) fn iterate<F: Family, const POLY: bool, const ROT: bool>(
@@ -357,8 +383,7 @@ impl Packer {
         accept_at: f64,
     ) -> bool {
         let n = self.pos.len();
-        // Small scenes on one thread, still in the original order: the half list.
-        let half = self.threads <= 1 && n <= self.half_max_n && self.sorted_at.is_none();
+        let half = self.uses_half();
         self.update_sizes(F::SHAFTS || half, POLY || half || F::QUATERNIONS);
         let pool = self.pool();
         let pool = pool.as_deref();

@@ -261,6 +261,21 @@ impl Packer {
         self.skin_factor = 1.0;
     }
 
+    /// Builds the neighbour list now, whether or not it has expired, with the current
+    /// skin (a diagnostic for benchmarks: what one build costs). The list is exact for
+    /// any build time, so this changes no result.
+    #[doc(hidden)]
+    pub fn rebuild_list_now(&mut self) {
+        let k = self.loop_kind();
+        match (k.ellipsoids, k.rods, k.polydisperse) {
+            (true, _, _) => self.rebuild_list::<Ellipsoids, true>(),
+            (false, false, false) => self.rebuild_list::<Spheres, false>(),
+            (false, false, true) => self.rebuild_list::<Spheres, true>(),
+            (false, true, false) => self.rebuild_list::<Rods, false>(),
+            (false, true, true) => self.rebuild_list::<Rods, true>(),
+        }
+    }
+
     /// Threads used inside one iteration.
     pub fn threads(&self) -> usize {
         self.threads
