@@ -7,8 +7,10 @@
 //! ε = 0.1, N_τ = 10⁴), and its cost is the thread's CPU seconds over N · iterations,
 //! the best of `REPS` runs taken round-robin over the rows (a burst of load then slows one
 //! run of every row). The rows: monodisperse spheres; binary mixtures of diameters 1 and
-//! r at equal *number* fractions (r = 2, 5, 10, 20; `number-mix`); lognormal and uniform
-//! distributions of polydispersity δ = sd/mean. `CASES`, a comma-separated list of row
+//! r at equal *number* fractions (r = 2, 5, 10, 20; `number-mix`) and at equal *volume*
+//! fractions (`volume-mix`: r³ small spheres for each large one; r = 20 breaks eq. (17)
+//! at N = 10⁴ and is left out there); lognormal and uniform distributions of
+//! polydispersity δ = sd/mean. `CASES`, a comma-separated list of row
 //! labels' prefixes (`mono,mix,lognormal,uniform`, or `mix 1:10`), picks rows.
 //!
 //! Beside the cost: the number of list builds per 100 iterations, the list's entries per
@@ -45,6 +47,19 @@ fn rows(n: usize) -> Vec<Row> {
         };
         rows.push(Row {
             label: format!("mix 1:{r} by number"),
+            params: sized(n, spec),
+        });
+    }
+    for r in [2.0, 5.0, 10.0, 20.0] {
+        let table = SizeTable(vec![[1.0, 0.5], [r, 0.5]]);
+        let spec = SizeSpec {
+            dist: SizeDist::VolumeMix,
+            sd: None,
+            exponent: None,
+            table: Some(&table),
+        };
+        rows.push(Row {
+            label: format!("mix 1:{r} by volume"),
             params: sized(n, spec),
         });
     }
@@ -105,12 +120,17 @@ fn main() {
         .map(|s| s.split(',').map(str::to_string).collect())
         .unwrap_or_default();
     let all = rows(n);
-    let rows: Vec<&Row> = all
-        .iter()
-        .enumerate()
-        .filter(|(k, r)| *k == 0 || pick.is_empty() || pick.iter().any(|p| r.label.starts_with(p)))
-        .map(|(_, r)| r)
-        .collect();
+    let mut rows: Vec<&Row> = Vec::new();
+    for (k, r) in all.iter().enumerate() {
+        if k > 0 && !pick.is_empty() && !pick.iter().any(|p| r.label.starts_with(p)) {
+            continue;
+        }
+        // A large sphere among few small ones may break eq. (17) at this N.
+        match r.params.validate() {
+            Ok(_) => rows.push(r),
+            Err(e) => println!("{}: left out at N = {n}: {e}", r.label),
+        }
+    }
     let mut best: Vec<Option<(f64, u64, u64, f64, f64, f64)>> = vec![None; rows.len()];
     for _ in 0..reps.max(1) {
         for (b, r) in best.iter_mut().zip(&rows) {

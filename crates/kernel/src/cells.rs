@@ -116,6 +116,185 @@ impl Sampling {
     }
 }
 
+/// Above this ratio of the largest to the smallest diameter a sphere scene's neighbour
+/// search sorts its particles into size classes, each with its own cell grid
+/// ([`Levels`]); at or below it, one grid of edge `d_max + skin` (what monodisperse scenes
+/// and narrow distributions always had).
+pub(crate) const WIDE_RATIO: f64 = 2.0;
+
+/// The ratio of the largest to the smallest diameter of one size class of [`Levels`].
+pub(crate) const CLASS_RATIO: f64 = 2.0;
+
+/// At most this many cells per particle of a class: a class of few particles (the large
+/// spheres of a 1 : 10 mixture by volume, the small ones of a mixture by number) gets
+/// cells wider than its reach, so that memory and the empty cells visited stay O(N).
+const CELLS_PER_PARTICLE: f64 = 2.0;
+
+/// One size class of [`Levels`]: its largest diameter and its cell grid (cells of edge at
+/// least `d_hi + skin`; each cell lists the particles of the class in it, in index order).
+#[derive(Clone, Debug, Default)]
+struct Level {
+    d_hi: f64,
+    ncell: usize,
+    f: f64,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+/// The neighbour search of a sphere scene of widely spread sizes (d_max > [`WIDE_RATIO`]
+/// d_min): the particles in size classes of ratio [`CLASS_RATIO`] (class `k` holds the
+/// diameters in `[2^k d_min, 2^(k+1) d_min)`), each class in its own cell grid of edge
+/// at least its largest diameter plus the skin. A particle of diameter `d` finds its
+/// partners in class `k` among the cells of that grid that meet the cube of half-edge
+/// `R = (d + d_hi,k)/2 + skin` around its centre: every partner within `σ + skin` lies
+/// in that cube. A small sphere thus looks at a few small cells, and a large one at the
+/// fine cells over its own reach, instead of every sphere looking at 27 cells sized for
+/// the largest. Every particle lies in one cell of one class, so no partner is found
+/// twice. The buffers are kept between builds.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Levels {
+    levels: Vec<Level>,
+    class: Vec<u8>,
+    cell: Vec<u32>,
+    skin: f64,
+    box_len: f64,
+}
+
+impl Levels {
+    /// Whether a sphere scene with these diameters (at any one scale) is wide enough for
+    /// size classes.
+    pub(crate) fn wide(d_min: f64, d_max: f64) -> bool {
+        d_max > WIDE_RATIO * d_min
+    }
+
+    /// Heap bytes held by the grids.
+    pub(crate) fn heap_bytes(&self) -> usize {
+        self.levels
+            .iter()
+            .map(|l| vec_bytes(&l.start) + vec_bytes(&l.items))
+            .sum::<usize>()
+            + vec_bytes(&self.class)
+            + vec_bytes(&self.cell)
+    }
+
+    /// Sorts the particles (centres inside `[0, box_len)`, diameters at the current
+    /// scale) into their classes' grids for partners within `σ + skin`.
+    pub(crate) fn build(&mut self, centre: &[Vector3<f64>], diam: &[f64], skin: f64, box_len: f64) {
+        let n = centre.len();
+        self.skin = skin;
+        self.box_len = box_len;
+        let d_min = diam.iter().cloned().fold(f64::INFINITY, f64::min);
+        // Class of each particle, by doubling (no logarithm: the classes are plain
+        // comparisons, the same on every machine; they change the cost, never the list).
+        self.class.clear();
+        let mut top = 0usize;
+        for &d in diam {
+            let mut k = 0usize;
+            let mut edge = CLASS_RATIO * d_min;
+            while d >= edge && k < u8::MAX as usize {
+                k += 1;
+                edge *= CLASS_RATIO;
+            }
+            top = top.max(k);
+            self.class.push(k as u8);
+        }
+        let nclass = if n == 0 { 0 } else { top + 1 };
+        self.levels.resize_with(nclass, Level::default);
+        self.levels.truncate(nclass);
+        let mut count = vec![0usize; nclass];
+        for lv in self.levels.iter_mut() {
+            lv.d_hi = 0.0;
+        }
+        for (&k, &d) in self.class.iter().zip(diam) {
+            let lv = &mut self.levels[k as usize];
+            lv.d_hi = lv.d_hi.max(d);
+            count[k as usize] += 1;
+        }
+        for (lv, &m) in self.levels.iter_mut().zip(&count) {
+            let reach = ((box_len / (lv.d_hi + skin)).floor() as usize).max(1);
+            let sparse = ((CELLS_PER_PARTICLE * m as f64).cbrt().floor() as usize).max(1);
+            lv.ncell = reach.min(sparse);
+            lv.f = lv.ncell as f64 / box_len;
+            lv.start.clear();
+            lv.start.resize(lv.ncell * lv.ncell * lv.ncell + 1, 0);
+        }
+        self.cell.clear();
+        for (p, &k) in centre.iter().zip(&self.class) {
+            let lv = &mut self.levels[k as usize];
+            let c = lv.cell_of(p);
+            lv.start[c + 1] += 1;
+            self.cell.push(c as u32);
+        }
+        for lv in self.levels.iter_mut() {
+            for c in 0..lv.start.len() - 1 {
+                lv.start[c + 1] += lv.start[c];
+            }
+            lv.items.clear();
+            lv.items.resize(lv.start[lv.start.len() - 1] as usize, 0);
+        }
+        // Fill by counting down from each cell's end, in reverse index order: each cell
+        // then lists its particles in increasing index.
+        let mut fill: Vec<Vec<u32>> = self.levels.iter().map(|l| l.start[1..].to_vec()).collect();
+        for i in (0..n).rev() {
+            let k = self.class[i] as usize;
+            let c = self.cell[i] as usize;
+            fill[k][c] -= 1;
+            self.levels[k].items[fill[k][c] as usize] = i as u32;
+        }
+    }
+
+    /// Calls `visit` with every particle (the particle itself included) of every class
+    /// whose cell meets the cube of half-edge `(d + d_hi)/2 + skin` around `x` (a centre
+    /// inside the box): a superset of the partners within `σ + skin` of a sphere of
+    /// diameter `d` there. Each particle at most once.
+    #[inline]
+    pub(crate) fn candidates(&self, x: &Vector3<f64>, d: f64, mut visit: impl FnMut(u32)) {
+        // A margin far above the rounding of a centre's fold and of the cell index, far
+        // below any cell.
+        let margin = 1e-9 * self.box_len;
+        for lv in &self.levels {
+            let reach = 0.5 * (d + lv.d_hi) + self.skin + margin;
+            let n = lv.ncell;
+            let span = |c: f64| {
+                let lo = ((c - reach) * lv.f).floor() as isize;
+                let hi = ((c + reach) * lv.f).floor() as isize;
+                if hi - lo + 1 >= n as isize {
+                    (0, n as isize - 1)
+                } else {
+                    (lo, hi)
+                }
+            };
+            let (x0, x1) = span(x.x);
+            let (y0, y1) = span(x.y);
+            let (z0, z1) = span(x.z);
+            let nc = n as isize;
+            for cx in x0..=x1 {
+                let cx = cx.rem_euclid(nc);
+                for cy in y0..=y1 {
+                    let cy = cy.rem_euclid(nc);
+                    let row = (cx * nc + cy) * nc;
+                    for cz in z0..=z1 {
+                        let c = (row + cz.rem_euclid(nc)) as usize;
+                        for &t in &lv.items[lv.start[c] as usize..lv.start[c + 1] as usize] {
+                            visit(t);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Level {
+    fn cell_of(&self, p: &Vector3<f64>) -> usize {
+        let n = self.ncell;
+        let cx = ((p.x * self.f) as usize).min(n - 1);
+        let cy = ((p.y * self.f) as usize).min(n - 1);
+        let cz = ((p.z * self.f) as usize).min(n - 1);
+        (cx * n + cy) * n + cz
+    }
+}
+
 /// The geometry the neighbour search needs.
 pub struct Geometry<'a> {
     /// Box edge.
@@ -303,6 +482,13 @@ impl PairList {
             }
         };
 
+        let d_min = g.diam.iter().cloned().fold(f64::INFINITY, f64::min);
+        // (Whatever the box: a class's grid may have fewer than 3 cells per edge.)
+        if !rods && Levels::wide(d_min, d_max) {
+            self.build_levels(&centre, g, skin, parallel, keep);
+            return;
+        }
+
         if grid.brute() {
             for i in 0..n {
                 for j in i + 1..n {
@@ -398,6 +584,61 @@ impl PairList {
         if parallel && n >= 2048 {
             // Ranges of particles in parallel (in the caller's rayon pool), concatenated in
             // order: the same sorted list as one thread builds.
+            use rayon::prelude::*;
+            let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(512);
+            let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
+                .into_par_iter()
+                .map(|k| {
+                    let mut out = Vec::new();
+                    collect(k * chunk..((k + 1) * chunk).min(n), &mut out);
+                    out
+                })
+                .collect();
+            for part in parts {
+                self.pairs.extend_from_slice(&part);
+            }
+        } else {
+            let mut out = std::mem::take(&mut self.pairs);
+            collect(0..n, &mut out);
+            self.pairs = out;
+        }
+    }
+}
+
+impl PairList {
+    /// The build of a wide sphere scene: each particle's partners of higher index from
+    /// the size classes' grids ([`Levels`]), tested by `keep`, sorted.
+    fn build_levels(
+        &mut self,
+        centre: &[Vector3<f64>],
+        g: &Geometry,
+        skin: f64,
+        parallel: bool,
+        keep: impl Fn(usize, usize) -> bool + Sync,
+    ) {
+        let n = centre.len();
+        let mut levels = Levels::default();
+        levels.build(centre, g.diam, skin, g.box_len);
+        let collect = |range: std::ops::Range<usize>, out: &mut Vec<(u32, u32)>| {
+            let mut cand: Vec<u32> = Vec::new();
+            for i in range {
+                cand.clear();
+                levels.candidates(&centre[i], g.diam[i], |j| {
+                    if j as usize > i {
+                        cand.push(j);
+                    }
+                });
+                let mut m = 0;
+                for q in 0..cand.len() {
+                    let j = cand[q];
+                    cand[m] = j;
+                    m += keep(i, j as usize) as usize;
+                }
+                cand[..m].sort_unstable();
+                out.extend(cand[..m].iter().map(|&j| (i as u32, j)));
+            }
+        };
+        if parallel && n >= 2048 {
             use rayon::prelude::*;
             let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(512);
             let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))

@@ -1,7 +1,8 @@
 //! Property tests against brute-force oracles:
 //! - the neighbour structure's pair set equals the all-pairs minimum-image set, for
 //!   spheres, short rods, long rods (γ up to 80 at small N) and mixtures, with polydisperse
-//!   diameters, centres outside the box and a random skin;
+//!   diameters, spheres of size ratios up to 20 (the size classes of a wide scene), centres
+//!   outside the box and a random skin;
 //! - the shaft distance agrees with a densely sampled brute-force minimum (`oracle/mod.rs`).
 
 use fbpack_kernel::cells::{brute_force_pairs, Geometry, PairList};
@@ -27,6 +28,8 @@ enum Kind {
     ShortRods,
     LongRods,
     Mixture,
+    /// Spheres of diameters spread over a ratio of up to 20 (log-uniform).
+    WideSpheres,
 }
 
 #[derive(Debug)]
@@ -45,22 +48,32 @@ fn scene() -> impl Strategy<Value = Scene> {
         Just(Kind::Spheres),
         Just(Kind::ShortRods),
         Just(Kind::LongRods),
-        Just(Kind::Mixture)
+        Just(Kind::Mixture),
+        Just(Kind::WideSpheres)
     ];
     (kind, 2usize..120, 0u64..u64::MAX, 0.0..0.5f64, 0.0..1.0f64).prop_map(
         |(kind, n, seed, skin_frac, cluster)| {
             let mut rng = fbpack_kernel::rng::PortableRng::new(seed);
             let max_gamma: f64 = match kind {
-                Kind::Spheres => 0.0,
+                Kind::Spheres | Kind::WideSpheres => 0.0,
                 Kind::ShortRods => 1.0,
                 Kind::LongRods | Kind::Mixture => 1.0 + 79.0 * rng.uniform(),
+            };
+            // (drawn for wide scenes only: the other kinds keep their streams)
+            let ratio = match kind {
+                Kind::WideSpheres => 1.0 + 19.0 * rng.uniform(),
+                _ => 1.0,
             };
             let mut diam = Vec::with_capacity(n);
             let mut len = Vec::with_capacity(n);
             for k in 0..n {
-                let d = 0.5 + 1.5 * rng.uniform();
+                let d = match kind {
+                    // a few large spheres among many small ones, or the reverse
+                    Kind::WideSpheres => 0.3 * ratio.powf(rng.uniform().powf(0.5 + 2.0 * cluster)),
+                    _ => 0.5 + 1.5 * rng.uniform(),
+                };
                 let g = match kind {
-                    Kind::Spheres => 0.0,
+                    Kind::Spheres | Kind::WideSpheres => 0.0,
                     Kind::ShortRods => max_gamma * rng.uniform(),
                     Kind::LongRods => max_gamma * (0.5 + 0.5 * rng.uniform()),
                     Kind::Mixture => match k % 3 {
@@ -105,7 +118,7 @@ fn scene() -> impl Strategy<Value = Scene> {
                 diam,
                 len,
                 skin: skin_frac * d_max,
-                rods: !matches!(kind, Kind::Spheres),
+                rods: !matches!(kind, Kind::Spheres | Kind::WideSpheres),
             }
         },
     )

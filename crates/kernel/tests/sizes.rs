@@ -366,3 +366,59 @@ fn a_million_particle_lognormal_scene_sets_up_from_moments() {
     let got = fbpack_kernel::contraction::start_overlaps(s, r.eta0);
     assert!((got - want).abs() < 1e-9 * want, "{got} {want}");
 }
+
+/// Wide size ratios (issue 26, part 2): a wide sphere scene's neighbour search (size
+/// classes, a skin of the mean diameter) lists every pair within contact + skin, so a
+/// packing is the same bit for bit whatever the skin (a tiny one rebuilds the list nearly
+/// every iteration), the number of threads (the full list in Morton order) or the list
+/// kind (the half list in original order, or the full list on one thread), and it passes
+/// the O(N²) overlap check.
+#[test]
+fn wide_packings_do_not_depend_on_the_skin_the_threads_or_the_list() {
+    use fbpack_kernel::{Params, Species};
+    let mix = |r: f64| SizeTable(vec![[1.0, 0.5], [r, 0.5]]);
+    let (t10, t20) = (mix(10.0), mix(20.0));
+    let by_number = |t: &SizeTable| SizeSpec {
+        dist: SizeDist::NumberMix,
+        sd: None,
+        exponent: None,
+        table: Some(t),
+    };
+    let cases = [
+        ("lognormal 0.3", spec(SizeDist::Lognormal, 0.3), 1500),
+        ("1:10 by number", by_number(&t10), 1000),
+        ("1:20 by number", by_number(&t20), 800),
+    ];
+    for (name, sizes, n) in cases {
+        let d = sample(&sizes, n, 5);
+        let mut params = Params::with_species(vec![Species::sized(0.0, d)]);
+        params.n_tau = 1000.0;
+        let params = params.with_default_max_iter();
+        let run = |setup: &dyn Fn(&mut Packer)| {
+            let mut p = Packer::new(params.validate().unwrap(), 5);
+            setup(&mut p);
+            let pr = p.run_to_end();
+            (pr.iteration, p.list_builds(), p.packing().expect("converged"))
+        };
+        let (it, builds, base) = run(&|_| {});
+        let variants: [(&str, &dyn Fn(&mut Packer)); 4] = [
+            ("a tiny skin", &|p| p.set_skin(0.002, 0.1)),
+            ("a skin 10x the default", &|p| p.set_skin(3.0, 0.1)),
+            ("two threads", &|p| p.set_threads(2)),
+            ("the full list, one thread", &|p| p.set_half_list_limit(0)),
+        ];
+        for (what, setup) in variants {
+            let (it2, builds2, other) = run(setup);
+            assert_eq!(it, it2, "{name}, {what}: iterations");
+            assert_eq!(base.phi.to_bits(), other.phi.to_bits(), "{name}, {what}: phi");
+            assert_eq!(base.particles, other.particles, "{name}, {what}: particles");
+            if what == "a tiny skin" {
+                assert!(builds2 > 2 * builds, "{name}: the tiny skin rebuilds more ({builds2} against {builds})");
+            }
+        }
+        assert!(
+            fbpack_kernel::check::find_overlap_brute_force(&base, 1e-9).is_none(),
+            "{name}: overlap"
+        );
+    }
+}

@@ -16,7 +16,7 @@
 
 use nalgebra::Vector3;
 
-use crate::cells::Sampling;
+use crate::cells::{Levels, Sampling};
 use crate::distance::shaft_shaft;
 use crate::memory::vec_bytes as bytes;
 use crate::periodic::{minimum_image, minimum_image_inside, wrap_vec};
@@ -60,6 +60,8 @@ pub(super) struct ListGeometry<'a> {
     pub len: &'a [f64],
     pub orig: &'a [u32],
     pub d_max: f64,
+    /// The smallest diameter (at the current scale).
+    pub d_min: f64,
     pub l_max: f64,
 }
 
@@ -78,6 +80,8 @@ pub(super) struct NeighbourList {
     items: Vec<u32>,
     sample_cell: Vec<u32>,
     sample_start: Vec<u32>,
+    /// The size classes' grids of a wide sphere scene ([`Levels`]).
+    levels: Levels,
 }
 
 impl NeighbourList {
@@ -110,6 +114,7 @@ impl NeighbourList {
                     + bytes(&self.items)
                     + bytes(&self.sample_cell)
                     + bytes(&self.sample_start)
+                    + self.levels.heap_bytes()
                     + chunks(|c| bytes(&c.cells)),
             ),
             ("list build scratch", chunks(|c| bytes(&c.cand))),
@@ -199,8 +204,14 @@ impl NeighbourList {
         let l = g.box_len;
         let (d_max, l_max) = (g.d_max, g.l_max);
         let grid = Sampling::new(d_max, l_max, skin, l);
-        let brute = grid.brute();
         let multi = grid.multi(l_max);
+        // A wide sphere scene: size classes, each in its own grid (whatever the box: a
+        // class's grid may have fewer than 3 cells per edge).
+        let levels = !rods && !g.diam.is_empty() && Levels::wide(g.d_min, d_max);
+        let brute = grid.brute() && !levels;
+        if levels {
+            self.levels.build(g.pos, g.diam, skin, l);
+        }
 
         // Samples and their cells; a counting sort of the samples into cells (stored
         // as their owners, in storage order inside a cell).
@@ -208,7 +219,7 @@ impl NeighbourList {
         let cell_of = |p: &Vector3<f64>| grid.cell_of(p) as u32;
         self.sample_cell.clear();
         self.sample_start.clear();
-        if !brute {
+        if !brute && !levels {
             self.sample_start.push(0);
             for i in 0..n {
                 let m = if multi { grid.pieces(g.len[i]) } else { 1 };
@@ -275,6 +286,7 @@ impl NeighbourList {
             &self.sample_cell,
             &self.sample_start,
         );
+        let classes = &self.levels;
         let fill = |ch: &mut Chunk| {
             let (cell_start, items, sample_cell, sample_start) = cells;
             ch.offs.clear();
@@ -286,7 +298,14 @@ impl NeighbourList {
             ch.offs.push(0);
             for s in ch.begin..ch.end {
                 ch.cand.clear();
-                if brute {
+                if levels {
+                    let cand = &mut ch.cand;
+                    classes.candidates(&g.pos[s], g.diam[s], |t| {
+                        if t as usize != s {
+                            cand.push(((g.orig[t as usize] as u64) << 32) | t as u64);
+                        }
+                    });
+                } else if brute {
                     ch.cand.extend(
                         (0..n)
                             .filter(|&t| t != s)
@@ -354,6 +373,112 @@ impl NeighbourList {
             self.chunks.par_iter_mut().for_each(fill);
         } else {
             self.chunks.iter_mut().for_each(fill);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::PortableRng;
+
+    /// Every stored particle's entries, as original indices.
+    fn partners(list: &NeighbourList, orig: &[u32]) -> Vec<Vec<u32>> {
+        let mut out = Vec::new();
+        for ch in &list.chunks {
+            for k in 0..ch.end - ch.begin {
+                let e = &ch.nbr[ch.offs[k] as usize..ch.offs[k + 1] as usize];
+                out.push(e.iter().map(|&t| orig[t as usize]).collect());
+            }
+        }
+        out
+    }
+
+    /// A scene of spheres: `n` centres uniform in a box of edge `l`, diameters from
+    /// `size`, stored in a shuffled order (original indices `orig`).
+    fn scene(
+        n: usize,
+        l: f64,
+        seed: u64,
+        size: impl Fn(&mut PortableRng) -> f64,
+    ) -> (Vec<Vector3<f64>>, Vec<f64>, Vec<u32>) {
+        let mut rng = PortableRng::new(seed);
+        let pos = (0..n)
+            .map(|_| Vector3::new(rng.uniform() * l, rng.uniform() * l, rng.uniform() * l))
+            .collect();
+        let diam = (0..n).map(|_| size(&mut rng)).collect();
+        let mut orig: Vec<u32> = (0..n as u32).collect();
+        for i in (1..n).rev() {
+            let j = (rng.uniform() * (i + 1) as f64) as usize;
+            orig.swap(i, j.min(i));
+        }
+        (pos, diam, orig)
+    }
+
+    /// The full list of a wide sphere scene (size classes) against the O(N²) search: each
+    /// particle's entries are exactly its partners within `σ + skin` by minimum image, in
+    /// increasing original index, with `lower` counting those below it; one thread and a
+    /// pool of two build the same list.
+    #[test]
+    fn wide_sphere_list_is_every_pair_within_reach() {
+        let binary = |r: f64| move |g: &mut PortableRng| if g.uniform() < 0.5 { 1.0 } else { r };
+        // Many small spheres, a few large ones (a mixture by volume).
+        let few_large = |g: &mut PortableRng| if g.uniform() < 0.01 { 10.0 } else { 1.0 };
+        // Log-uniform over a ratio of 20.
+        let spread = |g: &mut PortableRng| 0.5 * (20f64.ln() * g.uniform()).exp();
+        let cases: Vec<(&str, usize, f64, Box<dyn Fn(&mut PortableRng) -> f64>)> = vec![
+            ("1:20 by number", 400, 80.0, Box::new(binary(20.0))),
+            ("1:10 by number", 700, 45.0, Box::new(binary(10.0))),
+            ("1:10, 1 % large", 3000, 40.0, Box::new(few_large)),
+            ("log-uniform over 20", 1500, 40.0, Box::new(spread)),
+        ];
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        for (name, n, l, size) in cases {
+            let (pos, diam, orig) = scene(n, l, 7, size);
+            let d_max = diam.iter().cloned().fold(0.0, f64::max);
+            let d_min = diam.iter().cloned().fold(f64::INFINITY, f64::min);
+            assert!(Levels::wide(d_min, d_max), "{name}: a wide scene");
+            let g = ListGeometry {
+                box_len: l,
+                pos: &pos,
+                axis: &[],
+                diam: &diam,
+                len: &[],
+                orig: &orig,
+                d_max,
+                d_min,
+                l_max: 0.0,
+            };
+            for skin in [0.0, 0.3, 2.0] {
+                let mut one = NeighbourList::new();
+                one.build(&g, 1.0, skin, false, false);
+                let mut two = NeighbourList::new();
+                pool.install(|| two.build(&g, 1.0, skin, false, true));
+                let got = partners(&one, &orig);
+                assert_eq!(got, partners(&two, &orig), "{name}, skin {skin}: threads");
+                let mut pairs = 0;
+                for s in 0..n {
+                    let mut want: Vec<u32> = (0..n)
+                        .filter(|&t| t != s)
+                        .filter(|&t| {
+                            let r = minimum_image(pos[t] - pos[s], l);
+                            let reach = 0.5 * (diam[s] + diam[t]) + skin;
+                            r.norm_squared() < reach * reach
+                        })
+                        .map(|t| orig[t])
+                        .collect();
+                    want.sort_unstable();
+                    pairs += want.len();
+                    assert_eq!(got[s], want, "{name}, skin {skin}: particle {s}");
+                    let ch = &one.chunks[s / one.chunk];
+                    let below = want.iter().filter(|&&o| o < orig[s]).count();
+                    assert_eq!(ch.lower[s - ch.begin] as usize, below, "{name}: lower");
+                }
+                assert!(pairs > n, "{name}, skin {skin}: a scene with pairs ({pairs})");
+            }
         }
     }
 }

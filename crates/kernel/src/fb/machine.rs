@@ -13,6 +13,7 @@ use super::state::{
     Packer, GAP_THRESHOLDS, SKIN_ADAPT_MAX_GAMMA, SKIN_FACTOR_MAX, SKIN_LONG, SKIN_MAX_ENTRIES,
     SKIN_SHORT, SKIN_STEP,
 };
+use crate::cells::Levels;
 use crate::periodic::wrap_vec;
 use crate::shape::ellipsoid;
 use crate::snapshot::{HistoryPoint, Phase};
@@ -323,7 +324,8 @@ impl Packer {
             }
         }
         let skin = rho
-            * (self.skin_factor * self.skin.0 * self.scene.d_max + self.skin.1 * self.scene.l_max);
+            * (self.skin_factor * self.skin.0 * self.skin_diameter::<F>()
+                + self.skin.1 * self.scene.l_max);
         // The list is moved out while the geometry borrows the packer (no copy, no
         // allocation), and put back.
         if half {
@@ -336,6 +338,23 @@ impl Packer {
         let g = self.geometry();
         in_pool(&mut || list.build(&g, rho, skin, F::SHAFTS, parallel));
         self.list = list;
+    }
+
+    /// The diameter the skin is a fraction of: the largest, except in a wide sphere
+    /// scene ([`Levels::wide`]), where a skin of a fraction of the largest diameter
+    /// would list hundreds of partners for each small sphere: there the mean diameter
+    /// (by number). Moves are bounded by the overlaps, not by a particle's size (a small
+    /// sphere pressed by a large one moves as far as the large one's overlap), so one skin
+    /// for every particle, of the size of a typical one, lasts as long as a monodisperse
+    /// scene's.
+    fn skin_diameter<F: Family>(&self) -> f64 {
+        let sc = &self.scene;
+        if F::SHAFTS || F::QUATERNIONS || !Levels::wide(sc.d_min, sc.d_max) {
+            return sc.d_max;
+        }
+        let species = &sc.params.species;
+        let total: f64 = species.iter().map(|s| s.count as f64 * s.diameter).sum();
+        total / sc.n as f64
     }
 
     fn half_geometry(&self) -> crate::cells::Geometry<'_> {
@@ -358,6 +377,7 @@ impl Packer {
             len: &self.len,
             orig: &self.orig,
             d_max: rho * self.scene.d_max,
+            d_min: rho * self.scene.d_min,
             l_max: rho * self.scene.l_max,
         }
     }

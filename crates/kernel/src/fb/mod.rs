@@ -241,7 +241,8 @@ impl Packer {
 
     /// Sets the neighbour list's Verlet skin to `per_diameter · d_max + per_length ·
     /// l_max` at the current scale (largest diameter and shaft length; defaults 0.3 and
-    /// 0.1). The list is exact for any skin ≥ 0, so this changes the speed and never a
+    /// 0.1; in a sphere scene of widely spread sizes, the mean diameter instead of
+    /// `d_max`: docs/ALGORITHM.md, "Neighbour search"). The list is exact for any skin ≥ 0, so this changes the speed and never a
     /// result; it is not part of the state. For tests and tuning.
     #[doc(hidden)]
     pub fn set_skin(&mut self, per_diameter: f64, per_length: f64) {
