@@ -378,12 +378,14 @@ fn wide_packings_do_not_depend_on_the_skin_the_threads_or_the_list() {
     use fbpack_kernel::{Params, Species};
     let mix = |r: f64| SizeTable(vec![[1.0, 0.5], [r, 0.5]]);
     let (t10, t20) = (mix(10.0), mix(20.0));
-    let by_number = |t: &SizeTable| SizeSpec {
-        dist: SizeDist::NumberMix,
-        sd: None,
-        exponent: None,
-        table: Some(t),
-    };
+    fn by_number(t: &SizeTable) -> SizeSpec<'_> {
+        SizeSpec {
+            dist: SizeDist::NumberMix,
+            sd: None,
+            exponent: None,
+            table: Some(t),
+        }
+    }
     let cases = [
         ("lognormal 0.3", spec(SizeDist::Lognormal, 0.3), 1500),
         ("1:10 by number", by_number(&t10), 1000),

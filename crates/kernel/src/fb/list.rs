@@ -429,8 +429,8 @@ mod tests {
         let cases: Vec<(&str, usize, f64, Box<dyn Fn(&mut PortableRng) -> f64>)> = vec![
             ("1:20 by number", 400, 80.0, Box::new(binary(20.0))),
             ("1:10 by number", 700, 45.0, Box::new(binary(10.0))),
-            ("1:10, 1 % large", 3000, 40.0, Box::new(few_large)),
-            ("log-uniform over 20", 1500, 40.0, Box::new(spread)),
+            ("1:10, 1 % large", 3000, 24.0, Box::new(few_large)),
+            ("log-uniform over 20", 1500, 30.0, Box::new(spread)),
         ];
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(2)
