@@ -167,7 +167,9 @@ fn main() {
     for (r, b) in rows.iter().zip(&best) {
         let (phi, it, builds, us, entries, build) = b.expect("a run");
         let d = r.params.species.iter().map(|s| (s.d_min(), s.d_max()));
-        let (lo, hi) = d.fold((f64::INFINITY, 0.0f64), |(a, b), (c, e)| (a.min(c), b.max(e)));
+        let (lo, hi) = d.fold((f64::INFINITY, 0.0f64), |(a, b), (c, e)| {
+            (a.min(c), b.max(e))
+        });
         let share = 100.0 * builds as f64 * build / (us * it as f64);
         println!(
             "{:<24} {:>11.2} {:>6.4} {:>9} {:>10.4} {:>7.2} {:>9.1} {:>9.1} {:>11.3} {:>7.1}",

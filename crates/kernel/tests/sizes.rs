@@ -400,7 +400,11 @@ fn wide_packings_do_not_depend_on_the_skin_the_threads_or_the_list() {
             let mut p = Packer::new(params.validate().unwrap(), 5);
             setup(&mut p);
             let pr = p.run_to_end();
-            (pr.iteration, p.list_builds(), p.packing().expect("converged"))
+            (
+                pr.iteration,
+                p.list_builds(),
+                p.packing().expect("converged"),
+            )
         };
         let (it, builds, base) = run(&|_| {});
         let variants: [(&str, &dyn Fn(&mut Packer)); 4] = [
@@ -412,10 +416,17 @@ fn wide_packings_do_not_depend_on_the_skin_the_threads_or_the_list() {
         for (what, setup) in variants {
             let (it2, builds2, other) = run(setup);
             assert_eq!(it, it2, "{name}, {what}: iterations");
-            assert_eq!(base.phi.to_bits(), other.phi.to_bits(), "{name}, {what}: phi");
+            assert_eq!(
+                base.phi.to_bits(),
+                other.phi.to_bits(),
+                "{name}, {what}: phi"
+            );
             assert_eq!(base.particles, other.particles, "{name}, {what}: particles");
             if what == "a tiny skin" {
-                assert!(builds2 > 2 * builds, "{name}: the tiny skin rebuilds more ({builds2} against {builds})");
+                assert!(
+                    builds2 > 2 * builds,
+                    "{name}: the tiny skin rebuilds more ({builds2} against {builds})"
+                );
             }
         }
         assert!(

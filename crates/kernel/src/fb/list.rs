@@ -477,7 +477,10 @@ mod tests {
                     let below = want.iter().filter(|&&o| o < orig[s]).count();
                     assert_eq!(ch.lower[s - ch.begin] as usize, below, "{name}: lower");
                 }
-                assert!(pairs > n, "{name}, skin {skin}: a scene with pairs ({pairs})");
+                assert!(
+                    pairs > n,
+                    "{name}, skin {skin}: a scene with pairs ({pairs})"
+                );
             }
         }
     }
