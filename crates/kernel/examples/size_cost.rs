@@ -83,9 +83,13 @@ fn rows(n: usize) -> Vec<Row> {
     rows
 }
 
-/// One whole packing: (φ, iterations, builds, CPU µs per particle-iteration, entries per
-/// particle at the end, µs per particle of one build at the end).
-fn once(p: &Params) -> (f64, u64, u64, f64, f64, f64) {
+/// What one whole packing measured: φ, iterations, builds, CPU µs per
+/// particle-iteration, entries per particle at the end, µs per particle of one build at
+/// the end.
+type Measured = (f64, u64, u64, f64, f64, f64);
+
+/// One whole packing.
+fn once(p: &Params) -> Measured {
     let scene = p.validate().expect("valid scene");
     let n = scene.n() as f64;
     let t = ThreadTime::now();
@@ -131,7 +135,7 @@ fn main() {
             Err(e) => println!("{}: left out at N = {n}: {e}", r.label),
         }
     }
-    let mut best: Vec<Option<(f64, u64, u64, f64, f64, f64)>> = vec![None; rows.len()];
+    let mut best: Vec<Option<Measured>> = vec![None; rows.len()];
     for _ in 0..reps.max(1) {
         for (b, r) in best.iter_mut().zip(&rows) {
             let m = once(&r.params);

@@ -407,7 +407,8 @@ fn wide_packings_do_not_depend_on_the_skin_the_threads_or_the_list() {
             )
         };
         let (it, builds, base) = run(&|_| {});
-        let variants: [(&str, &dyn Fn(&mut Packer)); 4] = [
+        type Setup<'a> = &'a dyn Fn(&mut Packer);
+        let variants: [(&str, Setup); 4] = [
             ("a tiny skin", &|p| p.set_skin(0.002, 0.1)),
             ("a skin 10x the default", &|p| p.set_skin(3.0, 0.1)),
             ("two threads", &|p| p.set_threads(2)),

@@ -426,7 +426,8 @@ mod tests {
         let few_large = |g: &mut PortableRng| if g.uniform() < 0.01 { 10.0 } else { 1.0 };
         // Log-uniform over a ratio of 20.
         let spread = |g: &mut PortableRng| 0.5 * (20f64.ln() * g.uniform()).exp();
-        let cases: Vec<(&str, usize, f64, Box<dyn Fn(&mut PortableRng) -> f64>)> = vec![
+        type Size = Box<dyn Fn(&mut PortableRng) -> f64>;
+        let cases: Vec<(&str, usize, f64, Size)> = vec![
             ("1:20 by number", 400, 80.0, Box::new(binary(20.0))),
             ("1:10 by number", 700, 45.0, Box::new(binary(10.0))),
             ("1:10, 1 % large", 3000, 24.0, Box::new(few_large)),
