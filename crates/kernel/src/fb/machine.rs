@@ -13,6 +13,7 @@ use super::state::{
     Packer, GAP_THRESHOLDS, SKIN_ADAPT_MAX_GAMMA, SKIN_FACTOR_MAX, SKIN_LONG, SKIN_MAX_ENTRIES,
     SKIN_SHORT, SKIN_STEP,
 };
+use crate::cells::Levels;
 use crate::periodic::wrap_vec;
 use crate::shape::ellipsoid;
 use crate::snapshot::{HistoryPoint, Phase};
@@ -298,6 +299,18 @@ impl Packer {
             }
         }
         self.built_at = Some(self.iteration);
+        self.build_list::<F>(pool, half);
+    }
+
+    /// Builds the neighbour list now (re-sorting the storage first when the sort period
+    /// has passed), with the current skin factor.
+    fn build_list<F: Family>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
+        let rho = self.rho_out;
+        let parallel = pool.is_some();
+        let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
+            Some(p) => p.install(f),
+            None => f(),
+        };
         let due = !half
             && self.sort_period > 0
             && self
@@ -311,7 +324,8 @@ impl Packer {
             }
         }
         let skin = rho
-            * (self.skin_factor * self.skin.0 * self.scene.d_max + self.skin.1 * self.scene.l_max);
+            * (self.skin_factor * self.skin.0 * self.skin_diameter::<F>()
+                + self.skin.1 * self.scene.l_max);
         // The list is moved out while the geometry borrows the packer (no copy, no
         // allocation), and put back.
         if half {
@@ -324,6 +338,23 @@ impl Packer {
         let g = self.geometry();
         in_pool(&mut || list.build(&g, rho, skin, F::SHAFTS, parallel));
         self.list = list;
+    }
+
+    /// The diameter the skin is a fraction of: the largest, except in a wide sphere
+    /// scene ([`Levels::wide`]), where a skin of a fraction of the largest diameter
+    /// would list hundreds of partners for each small sphere: there the mean diameter
+    /// (by number). Moves are bounded by the overlaps, not by a particle's size (a small
+    /// sphere pressed by a large one moves as far as the large one's overlap), so one skin
+    /// for every particle, of the size of a typical one, lasts as long as a monodisperse
+    /// scene's.
+    fn skin_diameter<F: Family>(&self) -> f64 {
+        let sc = &self.scene;
+        if F::SHAFTS || F::QUATERNIONS || !Levels::wide(sc.d_min, sc.d_max) {
+            return sc.d_max;
+        }
+        let species = &sc.params.species;
+        let total: f64 = species.iter().map(|s| s.count as f64 * s.diameter).sum();
+        total / sc.n as f64
     }
 
     fn half_geometry(&self) -> crate::cells::Geometry<'_> {
@@ -346,8 +377,23 @@ impl Packer {
             len: &self.len,
             orig: &self.orig,
             d_max: rho * self.scene.d_max,
+            d_min: rho * self.scene.d_min,
             l_max: rho * self.scene.l_max,
         }
+    }
+
+    /// Small scenes on one thread, still in the original order, use the half list.
+    fn uses_half(&self) -> bool {
+        self.threads <= 1 && self.pos.len() <= self.half_max_n && self.sorted_at.is_none()
+    }
+
+    /// Builds the list that the next iteration of family `F` would use, now, whether or
+    /// not it has expired (a diagnostic: [`Packer::rebuild_list_now`]).
+    pub(super) fn rebuild_list<F: Family, const POLY: bool>(&mut self) {
+        let half = self.uses_half();
+        self.update_sizes(F::SHAFTS || half, POLY || half || F::QUATERNIONS);
+        let pool = self.pool();
+        self.build_list::<F>(pool.as_deref(), half);
     }
 
     /// One overlap-elimination iteration at `ρ_out`. Updates `ρ_in` of the current
@@ -357,8 +403,7 @@ impl Packer {
         accept_at: f64,
     ) -> bool {
         let n = self.pos.len();
-        // Small scenes on one thread, still in the original order: the half list.
-        let half = self.threads <= 1 && n <= self.half_max_n && self.sorted_at.is_none();
+        let half = self.uses_half();
         self.update_sizes(F::SHAFTS || half, POLY || half || F::QUATERNIONS);
         let pool = self.pool();
         let pool = pool.as_deref();

@@ -241,7 +241,8 @@ impl Packer {
 
     /// Sets the neighbour list's Verlet skin to `per_diameter · d_max + per_length ·
     /// l_max` at the current scale (largest diameter and shaft length; defaults 0.3 and
-    /// 0.1). The list is exact for any skin ≥ 0, so this changes the speed and never a
+    /// 0.1; in a sphere scene of widely spread sizes, the mean diameter instead of
+    /// `d_max`: docs/ALGORITHM.md, "Neighbour search"). The list is exact for any skin ≥ 0, so this changes the speed and never a
     /// result; it is not part of the state. For tests and tuning.
     #[doc(hidden)]
     pub fn set_skin(&mut self, per_diameter: f64, per_length: f64) {
@@ -259,6 +260,21 @@ impl Packer {
     pub fn set_skin_adapts(&mut self, adapts: bool) {
         self.skin_adapts = adapts;
         self.skin_factor = 1.0;
+    }
+
+    /// Builds the neighbour list now, whether or not it has expired, with the current
+    /// skin (a diagnostic for benchmarks: what one build costs). The list is exact for
+    /// any build time, so this changes no result.
+    #[doc(hidden)]
+    pub fn rebuild_list_now(&mut self) {
+        let k = self.loop_kind();
+        match (k.ellipsoids, k.rods, k.polydisperse) {
+            (true, _, _) => self.rebuild_list::<Ellipsoids, true>(),
+            (false, false, false) => self.rebuild_list::<Spheres, false>(),
+            (false, false, true) => self.rebuild_list::<Spheres, true>(),
+            (false, true, false) => self.rebuild_list::<Rods, false>(),
+            (false, true, true) => self.rebuild_list::<Rods, true>(),
+        }
     }
 
     /// Threads used inside one iteration.
