@@ -150,7 +150,8 @@ struct Level {
 /// in that cube. A small sphere thus looks at a few small cells, and a large one at the
 /// fine cells over its own reach, instead of every sphere looking at 27 cells sized for
 /// the largest. Every particle lies in one cell of one class, so no partner is found
-/// twice. The buffers are kept between builds.
+/// twice. The packer's full list keeps its `Levels` between builds; the half list of
+/// small scenes makes one per build.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Levels {
     levels: Vec<Level>,
@@ -581,9 +582,21 @@ impl PairList {
                 out[from..].sort_unstable();
             }
         };
+        self.collect_pairs(n, parallel, collect);
+    }
+}
+
+impl PairList {
+    /// Appends the pairs that `collect` gives for the particles `0..n`: in ranges in
+    /// parallel (in the caller's rayon pool) when asked and worth it, concatenated in
+    /// order, so the list is the one a single thread builds.
+    fn collect_pairs(
+        &mut self,
+        n: usize,
+        parallel: bool,
+        collect: impl Fn(std::ops::Range<usize>, &mut Vec<(u32, u32)>) + Sync,
+    ) {
         if parallel && n >= 2048 {
-            // Ranges of particles in parallel (in the caller's rayon pool), concatenated in
-            // order: the same sorted list as one thread builds.
             use rayon::prelude::*;
             let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(512);
             let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
@@ -603,9 +616,7 @@ impl PairList {
             self.pairs = out;
         }
     }
-}
 
-impl PairList {
     /// The build of a wide sphere scene: each particle's partners of higher index from
     /// the size classes' grids ([`Levels`]), tested by `keep`, sorted.
     fn build_levels(
@@ -638,25 +649,7 @@ impl PairList {
                 out.extend(cand[..m].iter().map(|&j| (i as u32, j)));
             }
         };
-        if parallel && n >= 2048 {
-            use rayon::prelude::*;
-            let chunk = n.div_ceil(4 * rayon::current_num_threads()).max(512);
-            let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
-                .into_par_iter()
-                .map(|k| {
-                    let mut out = Vec::new();
-                    collect(k * chunk..((k + 1) * chunk).min(n), &mut out);
-                    out
-                })
-                .collect();
-            for part in parts {
-                self.pairs.extend_from_slice(&part);
-            }
-        } else {
-            let mut out = std::mem::take(&mut self.pairs);
-            collect(0..n, &mut out);
-            self.pairs = out;
-        }
+        self.collect_pairs(n, parallel, collect);
     }
 }
 

@@ -92,71 +92,24 @@ impl PortableRng {
 /// without one.
 pub const SIZE_STREAM: u64 = 1;
 
-/// The natural logarithm of a positive finite `x`, with `+ − × ÷` only (libm's `ln` is
-/// not the same on every platform): `x = 2^e m` with `m` in `[√½, √2)` read from the bits,
-/// `ln m = 2 atanh t`, `t = (m − 1)/(m + 1)`, `|t| < 0.172`, by its series to `t^29`
-/// (the remainder is below 1e-22). Relative error about 1e-16. Returns NaN for `x ≤ 0`,
-/// NaN or a subnormal, `+∞` for `+∞`.
+/// The natural logarithm of a positive `x`, from the `libm` crate (a software libm: the
+/// platform's `ln` is not the same on every machine, `libm`'s is); NaN for `x ≤ 0`, NaN or
+/// a subnormal, `+∞` for `+∞`.
 pub fn ln(x: f64) -> f64 {
-    if x.is_nan() || x <= 0.0 || x < f64::MIN_POSITIVE {
+    if x.is_nan() || x < f64::MIN_POSITIVE {
         return f64::NAN;
     }
-    if x.is_infinite() {
-        return f64::INFINITY;
-    }
-    let bits = x.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let mut m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
-    if m > std::f64::consts::SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
-    let t = (m - 1.0) / (m + 1.0);
-    let t2 = t * t;
-    let mut sum = 0.0;
-    let mut k = 29.0;
-    while k >= 1.0 {
-        sum = sum * t2 + 1.0 / k;
-        k -= 2.0;
-    }
-    e as f64 * std::f64::consts::LN_2 + 2.0 * t * sum
+    libm::log(x)
 }
 
-/// `e^x` with `+ − × ÷` only: `x = k ln 2 + r` (Cody–Waite, `|r| ≤ 0.35`), `e^r` by its
-/// Taylor series to `r^17` (remainder below 1e-22), times `2^k` from the bits. Relative
-/// error about 1e-16; 0 below −708, `+∞` above 709.
+/// `e^x`, from the `libm` crate (portable, as [`ln`]).
 pub fn exp(x: f64) -> f64 {
-    if x.is_nan() {
-        return f64::NAN;
-    }
-    if x > 709.0 {
-        return f64::INFINITY;
-    }
-    if x < -708.0 {
-        return 0.0;
-    }
-    // ln 2 split as fdlibm does: the high part has its last 32 bits zero, so k·LN2_HI is
-    // exact for every k here
-    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-    let k = (x * std::f64::consts::LOG2_E).round();
-    let r = (x - k * LN2_HI) - k * LN2_LO;
-    let mut sum = 1.0;
-    let mut n = 17.0;
-    while n >= 1.0 {
-        sum = 1.0 + sum * r / n;
-        n -= 1.0;
-    }
-    // 2^k may leave the normal range near the ends: scale in two steps
-    let k = k as i64;
-    let half = k / 2;
-    let two = |e: i64| f64::from_bits(((e + 1023) as u64) << 52);
-    sum * two(half) * two(k - half)
+    libm::exp(x)
 }
 
-/// `x^y` for `x > 0` as `exp(y ln x)` (portable, see [`ln`] and [`exp`]).
+/// `x^y` for `x > 0`, from the `libm` crate (portable, as [`ln`]).
 pub fn pow(x: f64, y: f64) -> f64 {
-    exp(y * ln(x))
+    libm::pow(x, y)
 }
 
 /// A deterministic unit vector for the pair `(i, j)`, used as the push direction when

@@ -8,7 +8,7 @@
 //! reference diameter, the unit of length) and polydispersity `δ = sd/mean`; mixtures
 //! and tables keep their sizes as given. The diameters are drawn from the seed's own
 //! size stream ([`crate::rng::SIZE_STREAM`]), independent of the stream that places the
-//! particles, with transcendental functions written out ([`crate::rng::ln`],
+//! particles, with transcendental functions from a software libm ([`crate::rng::ln`],
 //! [`crate::rng::exp`]) so that the same seed gives the same bits everywhere.
 //! docs/ALGORITHM.md, "Size distributions", states how each is sampled.
 

@@ -260,10 +260,6 @@ impl Packer {
     fn refresh_list<F: Family>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
         let rho = self.rho_out;
         let parallel = pool.is_some();
-        let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
-            Some(p) => p.install(f),
-            None => f(),
-        };
         let age = self.built_at.map(|b| self.iteration - b);
         let stale = self.skin_factor > 1.0 && age.is_some_and(|a| a >= SKIN_LONG);
         let mut valid = false;
@@ -273,7 +269,9 @@ impl Packer {
         } else if !stale {
             let g = self.geometry();
             let list = &self.list;
-            in_pool(&mut || valid = list.is_valid(&g, rho, F::SHAFTS, parallel));
+            in_pool(pool, &mut || {
+                valid = list.is_valid(&g, rho, F::SHAFTS, parallel)
+            });
         }
         if valid {
             return;
@@ -307,21 +305,13 @@ impl Packer {
     fn build_list<F: Family>(&mut self, pool: Option<&rayon::ThreadPool>, half: bool) {
         let rho = self.rho_out;
         let parallel = pool.is_some();
-        let in_pool = |f: &mut (dyn FnMut() + Send)| match pool {
-            Some(p) => p.install(f),
-            None => f(),
-        };
         let due = !half
             && self.sort_period > 0
             && self
                 .sorted_at
                 .is_none_or(|t| self.iteration - t >= self.sort_period);
         if due {
-            let mut sort = || self.sort_storage(parallel);
-            match pool {
-                Some(p) => p.install(sort),
-                None => sort(),
-            }
+            in_pool(pool, &mut || self.sort_storage(parallel));
         }
         let skin = rho
             * (self.skin_factor * self.skin.0 * self.skin_diameter::<F>()
@@ -336,7 +326,7 @@ impl Packer {
         }
         let mut list = std::mem::take(&mut self.list);
         let g = self.geometry();
-        in_pool(&mut || list.build(&g, rho, skin, F::SHAFTS, parallel));
+        in_pool(pool, &mut || list.build(&g, rho, skin, F::SHAFTS, parallel));
         self.list = list;
     }
 
@@ -554,5 +544,13 @@ impl Packer {
         }
         self.iteration += 1;
         false
+    }
+}
+
+/// Runs `f` in `pool` when there is one (the iteration's threads), else here.
+fn in_pool(pool: Option<&rayon::ThreadPool>, f: &mut (dyn FnMut() + Send)) {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
     }
 }
