@@ -280,37 +280,54 @@ impl Levels {
     /// diameter `d` there. Each particle at most once.
     #[inline]
     pub(crate) fn candidates(&self, x: &Vector3<f64>, d: f64, mut visit: impl FnMut(u32)) {
+        self.cells_near(x, d, |items| items.iter().for_each(|&t| visit(t)));
+    }
+
+    /// [`Levels::candidates`] a few cells at a time: `visit` gets the particles of runs of
+    /// consecutive cells.
+    #[inline]
+    pub(crate) fn cells_near(&self, x: &Vector3<f64>, d: f64, mut visit: impl FnMut(&[u32])) {
         // A margin far above the rounding of a centre's fold and of the cell index, far
         // below any cell.
         let margin = 1e-9 * self.box_len.max();
         for lv in &self.levels {
             let reach = 0.5 * (d + lv.d_hi) + self.skin + margin;
+            // The cells' range on an axis: its first cell folded into the grid, and how
+            // many (each cell at most once).
             let span = |c: f64, a: usize| {
                 let n = lv.ncell[a] as isize;
                 let lo = ((c - reach) * lv.f[a]).floor() as isize;
                 let hi = ((c + reach) * lv.f[a]).floor() as isize;
                 if hi - lo + 1 >= n {
-                    (0, n - 1)
+                    (0, n as usize)
                 } else {
-                    (lo, hi)
+                    (lo.rem_euclid(n) as usize, (hi - lo + 1) as usize)
                 }
             };
-            let (x0, x1) = span(x.x, 0);
-            let (y0, y1) = span(x.y, 1);
-            let (z0, z1) = span(x.z, 2);
-            let [nx, ny, nz] = lv.ncell.map(|n| n as isize);
-            for cx in x0..=x1 {
-                let cx = cx.rem_euclid(nx);
-                for cy in y0..=y1 {
-                    let cy = cy.rem_euclid(ny);
+            let (x0, kx) = span(x.x, 0);
+            let (y0, ky) = span(x.y, 1);
+            let (z0, kz) = span(x.z, 2);
+            let [nx, ny, nz] = lv.ncell;
+            let next = |c: usize, n: usize| if c + 1 == n { 0 } else { c + 1 };
+            // A row's cells along z are consecutive, and so are their particles: one
+            // slice, or two where the range wraps.
+            let z1 = (z0 + kz).min(nz);
+            let wrap = z0 + kz - z1;
+            let mut cx = x0;
+            for _ in 0..kx {
+                let mut cy = y0;
+                for _ in 0..ky {
                     let row = (cx * ny + cy) * nz;
-                    for cz in z0..=z1 {
-                        let c = (row + cz.rem_euclid(nz)) as usize;
-                        for &t in &lv.items[lv.start[c] as usize..lv.start[c + 1] as usize] {
-                            visit(t);
-                        }
+                    let run = |a: usize, b: usize| {
+                        &lv.items[lv.start[row + a] as usize..lv.start[row + b] as usize]
+                    };
+                    visit(run(z0, z1));
+                    if wrap > 0 {
+                        visit(run(0, wrap));
                     }
+                    cy = next(cy, ny);
                 }
+                cx = next(cx, nx);
             }
         }
     }
@@ -558,24 +575,22 @@ impl PairList {
         }
         added.sort_unstable();
         added.dedup();
-        // Merge the sorted additions into the sorted list, once each.
+        // Merge the sorted additions into the sorted list, once each: the list's runs
+        // between them are copied whole (the additions are few).
         let old = std::mem::take(&mut self.pairs);
         let mut merged = std::mem::take(&mut self.merge);
         merged.clear();
         merged.reserve(old.len() + added.len());
-        let (mut a, mut b) = (0, 0);
-        while a < old.len() || b < added.len() {
-            let next = if b == added.len() || (a < old.len() && old[a] <= added[b]) {
-                a += 1;
-                old[a - 1]
-            } else {
-                b += 1;
-                added[b - 1]
-            };
-            if merged.last() != Some(&next) {
+        let mut a = 0;
+        for &next in &added {
+            let k = a + old[a..].partition_point(|&q| q < next);
+            merged.extend_from_slice(&old[a..k]);
+            a = k;
+            if old.get(a) != Some(&next) {
                 merged.push(next);
             }
         }
+        merged.extend_from_slice(&old[a..]);
         self.pairs = merged;
         self.merge = old;
         self.repairs += 1;
@@ -656,7 +671,7 @@ impl PairList {
         let d_min = g.diam.iter().cloned().fold(f64::INFINITY, f64::min);
         // (Whatever the box: a class's grid may have fewer than 3 cells per edge.)
         if !rods && Levels::wide(d_min, d_max) {
-            self.build_levels(&centre, g, skin, parallel, keep);
+            self.build_levels(&centre, g, skin, parallel);
             return;
         }
 
@@ -788,35 +803,38 @@ impl PairList {
     }
 
     /// The build of a wide sphere scene: each particle's partners of higher index from
-    /// the size classes' grids ([`Levels`]), tested by `keep`, sorted.
-    fn build_levels(
-        &mut self,
-        centre: &[Vector3<f64>],
-        g: &Geometry,
-        skin: f64,
-        parallel: bool,
-        keep: impl Fn(usize, usize) -> bool + Sync,
-    ) {
+    /// the size classes' grids ([`Levels`]) within `σ + skin`, sorted. The candidates
+    /// are compacted in place without branching on the outcome (a partner of higher
+    /// index, then one within reach: both random from candidate to candidate).
+    fn build_levels(&mut self, centre: &[Vector3<f64>], g: &Geometry, skin: f64, parallel: bool) {
         let n = centre.len();
+        let l = g.box_len;
+        let diam = g.diam;
         let mut levels = Levels::default();
-        levels.build(centre, g.diam, skin, g.box_len);
+        levels.build(centre, diam, skin, l);
         let collect = |range: std::ops::Range<usize>, out: &mut Vec<(u32, u32)>| {
-            let mut cand: Vec<u32> = Vec::new();
+            // Written by index (each particle is a candidate at most once).
+            let mut cand = vec![0u32; n];
             for i in range {
-                cand.clear();
-                levels.candidates(&centre[i], g.diam[i], |j| {
-                    if j as usize > i {
-                        cand.push(j);
+                let above = i as u32;
+                let mut m = 0;
+                levels.cells_near(&centre[i], diam[i], |items| {
+                    for &j in items {
+                        cand[m] = j;
+                        m += (j > above) as usize;
                     }
                 });
-                let mut m = 0;
-                for q in 0..cand.len() {
+                let (xi, di) = (centre[i], diam[i]);
+                let mut k = 0;
+                for q in 0..m {
                     let j = cand[q];
-                    cand[m] = j;
-                    m += keep(i, j as usize) as usize;
+                    let r = minimum_image_inside(centre[j as usize] - xi, l);
+                    let reach = 0.5 * (di + diam[j as usize]) + skin;
+                    cand[k] = j;
+                    k += (r.norm_squared() < reach * reach) as usize;
                 }
-                cand[..m].sort_unstable();
-                out.extend(cand[..m].iter().map(|&j| (i as u32, j)));
+                cand[..k].sort_unstable();
+                out.extend(cand[..k].iter().map(|&j| (i as u32, j)));
             }
         };
         self.collect_pairs(n, parallel, collect);
