@@ -73,6 +73,14 @@ impl PairView<'_> {
         }
     }
 
+    /// Whether the sphere pair `(a, b)` (canonical) overlaps at `ρ_out`: exactly when
+    /// [`PairView::sphere_pair`] gives `Some` (the same operations).
+    #[inline(always)]
+    pub fn spheres_overlap<const POLY: bool>(&self, a: usize, b: usize) -> bool {
+        let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
+        r.norm_squared() < self.sigma::<POLY>(a, b).1
+    }
+
     /// The sphere pair `(a, b)` (canonical): push and contact scale, `None` when it does
     /// not overlap at `ρ_out`.
     #[inline(always)]

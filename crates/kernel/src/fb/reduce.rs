@@ -96,8 +96,55 @@ impl Family for Spheres {
         du: &mut [Vector3<f64>],
         _cands: &mut Vec<Candidate>,
     ) -> (f64, bool) {
-        half_pass::<false>(v.rho, pairs, dr, du, |i, j| v.sphere_pair::<POLY>(i, j))
+        let _ = du;
+        sphere_half::<POLY>(v, pairs, dr)
     }
+}
+
+/// Pairs of one particle's run tested at a time by [`sphere_half`].
+const ROW_BLOCK: usize = 64;
+
+/// The spheres' half-list pass: [`half_pass`] a particle's run of pairs at a time (the
+/// list is sorted by the first particle). A block of the run is first tested for overlap
+/// without branching on the outcome (which is random from pair to pair), keeping the
+/// overlapping partners; then those, in the same order, are computed and added. Each
+/// particle's sum thus has the same terms in the same order: the same bits.
+#[inline(always)]
+fn sphere_half<const POLY: bool>(
+    v: &PairView,
+    pairs: &[(u32, u32)],
+    dr: &mut [Vector3<f64>],
+) -> (f64, bool) {
+    let mut m = v.rho;
+    let mut any = false;
+    let mut hits = [0u32; ROW_BLOCK];
+    let mut k = 0;
+    while k < pairs.len() {
+        let i = pairs[k].0;
+        let mut end = k + 1;
+        while end < pairs.len() && pairs[end].0 == i {
+            end += 1;
+        }
+        let iu = i as usize;
+        for block in pairs[k..end].chunks(ROW_BLOCK) {
+            let mut h = 0;
+            for &(_, j) in block {
+                hits[h] = j;
+                h += v.spheres_overlap::<POLY>(iu, j as usize) as usize;
+            }
+            for &j in &hits[..h] {
+                let j = j as usize;
+                if let Some(o) = v.sphere_pair::<POLY>(iu, j) {
+                    any = true;
+                    m = m.min(o.scale);
+                    dr[iu] += o.fi;
+                    dr[j] += o.fj;
+                }
+            }
+        }
+        k = end;
+    }
+    (m, any)
 }
 
 /// One pass over a half list of pairs `(i, j)`, `i < j`, sorted: each pair's
