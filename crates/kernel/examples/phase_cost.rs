@@ -4,13 +4,14 @@
 //! particles moved over one iteration and over BLOCK (quantiles, in units of the smallest
 //! reference diameter).
 //!
-//! `cargo run --release -p fbpack-kernel --example phase_cost -- [SCENE] [EPS] [N_TAU] [BLOCK] [SKIN]`
+//! `cargo run --release -p fbpack-kernel --example phase_cost -- [SCENE] [EPS] [N_TAU] [BLOCK] [SKIN] [ETA0]`
 //!
 //! SCENE: `mono`, `lognormal` (δ = 0.3) or `binary` (sizes 1 and 3 at equal volume
 //! fractions; the default). SKIN, when given, fixes the skin at that fraction of the
 //! mean diameter (the adaptive skin off), to show what a build costs and how long lists
-//! last at that skin. Every setting gives the same φ and iterations (the list is exact);
-//! the example prints both so that runs can be compared.
+//! last at that skin (`-` for the adaptive skin). ETA0, when given, is the start density
+//! (default 0.8). Every skin gives the same φ and iterations (the list is exact); the
+//! example prints both so that runs can be compared.
 use cpu_time::ThreadTime;
 use fbpack_kernel::sizes::{sample, SizeDist, SizeSpec, SizeTable};
 use fbpack_kernel::{Packer, Params, Species};
@@ -65,7 +66,11 @@ fn main() {
     let block = arg(args.next(), "BLOCK", 200.0) as u64;
     let skin = args
         .next()
-        .map(|s| s.parse::<f64>().expect("SKIN: a number"));
+        .filter(|s| s != "-")
+        .map(|s| s.parse::<f64>().expect("SKIN: a number or -"));
+    let eta0 = args
+        .next()
+        .map(|s| s.parse::<f64>().expect("ETA0: a number"));
     let n = 10_000;
     let mix = SizeTable(vec![[1.0, 0.5], [3.0, 0.5]]);
     let (mut p, d_min) = match scene.as_str() {
@@ -84,6 +89,9 @@ fn main() {
     };
     p.eps = eps;
     p.n_tau = n_tau;
+    if let Some(e0) = eta0 {
+        p.eta0 = e0;
+    }
     let p = p.with_default_max_iter();
     let mut packer = Packer::new(p.validate().expect("valid scene"), 1);
     if let Some(s) = skin {
@@ -92,7 +100,8 @@ fn main() {
     }
     let l = packer.scene().box_lens();
     println!(
-        "scene {scene}, eps {eps}, n_tau {n_tau}, N = {n}, one thread, seed 1{}",
+        "scene {scene}, eps {eps}, n_tau {n_tau}, eta0 {}, N = {n}, one thread, seed 1{}",
+        p.eta0,
         skin.map(|s| format!(", fixed skin {s}"))
             .unwrap_or_default()
     );
