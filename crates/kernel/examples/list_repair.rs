@@ -11,17 +11,6 @@ use cpu_time::ThreadTime;
 use fbpack_kernel::sizes::{sample, SizeDist, SizeSpec, SizeTable};
 use fbpack_kernel::{Packer, Params, Species};
 
-fn spec(dist: SizeDist, sd: Option<f64>, table: Option<&SizeTable>) -> SizeSpec<'_> {
-    SizeSpec {
-        dist,
-        sd,
-        exponent: None,
-        table,
-        ratio: None,
-        small: None,
-    }
-}
-
 fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().map(|s| s.parse().expect("N")).unwrap_or(10_000);
@@ -36,13 +25,13 @@ fn main() {
     let mix = SizeTable(vec![[1.0, 0.5], [3.0, 0.5]]);
     let mut scenes: Vec<(String, Params)> = vec![("one size".into(), Params::monodisperse(n, 0.0))];
     for sd in [0.1, 0.2, 0.3] {
-        let d = sample(&spec(SizeDist::Lognormal, Some(sd), None), n, 1);
+        let d = sample(&SizeSpec::continuous(SizeDist::Lognormal, sd), n, 1);
         scenes.push((
             format!("lognormal {sd}"),
             Params::with_species(vec![Species::sized(0.0, d)]),
         ));
     }
-    let d = sample(&spec(SizeDist::VolumeMix, None, Some(&mix)), n, 1);
+    let d = sample(&SizeSpec::tabulated(SizeDist::VolumeMix, &mix), n, 1);
     scenes.push((
         "1:3 by volume".into(),
         Params::with_species(vec![Species::sized(0.0, d)]),

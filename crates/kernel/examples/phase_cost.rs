@@ -16,17 +16,6 @@ use cpu_time::ThreadTime;
 use fbpack_kernel::sizes::{sample, SizeDist, SizeSpec, SizeTable};
 use fbpack_kernel::{Packer, Params, Species};
 
-fn spec(dist: SizeDist, sd: Option<f64>, table: Option<&SizeTable>) -> SizeSpec<'_> {
-    SizeSpec {
-        dist,
-        sd,
-        exponent: None,
-        table,
-        ratio: None,
-        small: None,
-    }
-}
-
 /// Distances moved between two configurations (original order), minimum image.
 fn moves(a: &[[f64; 3]], b: &[[f64; 3]], l: [f64; 3]) -> Vec<f64> {
     let mut m: Vec<f64> = a
@@ -77,9 +66,9 @@ fn main() {
         "mono" => (Params::monodisperse(n, 0.0), 1.0),
         "lognormal" | "binary" => {
             let s = if scene == "binary" {
-                spec(SizeDist::VolumeMix, None, Some(&mix))
+                SizeSpec::tabulated(SizeDist::VolumeMix, &mix)
             } else {
-                spec(SizeDist::Lognormal, Some(0.3), None)
+                SizeSpec::continuous(SizeDist::Lognormal, 0.3)
             };
             let d = sample(&s, n, 1);
             let d_min = d.iter().cloned().fold(f64::INFINITY, f64::min);

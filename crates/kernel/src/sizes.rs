@@ -200,6 +200,18 @@ impl SizeSpec<'static> {
     }
 }
 
+impl<'a> SizeSpec<'a> {
+    /// A tabulated distribution (a mixture by number or volume, a list of diameters, a
+    /// sieve table) of `table`, nothing else given.
+    pub fn tabulated(dist: SizeDist, table: &'a SizeTable) -> SizeSpec<'a> {
+        SizeSpec {
+            table: Some(table),
+            sd: None,
+            ..SizeSpec::continuous(dist, 0.0)
+        }
+    }
+}
+
 fn refuse(param: Param, value: impl std::fmt::Display, why: impl Into<String>) -> ParamError {
     ParamError::Sizes {
         param,

@@ -80,7 +80,7 @@ impl Family for Ellipsoids {
     const SHAFTS: bool = false;
     const QUATERNIONS: bool = true;
 
-    /// The gather over the chunk, as for spheres ([`gather_chunk`]).
+    /// The gather over the chunk ([`gather_chunk`]).
     fn chunk<const POLY: bool, const ROT: bool>(
         v: &PairView,
         ch: &mut Chunk,

@@ -227,14 +227,52 @@ impl Family for Rods {
 /// side's result was measured no faster for rods, and spheres' pairs are cheaper still).
 #[inline(always)]
 fn sphere_chunk<const POLY: bool>(v: &PairView, ch: &mut Chunk, dr: &mut [Vector3<f64>]) {
-    gather_chunk::<false>(v.rho, ch, dr, &mut [], |a, b| v.sphere_pair::<POLY>(a, b));
+    let mut m = v.rho;
+    let mut any = false;
+    // A particle's entries a block at a time, as in [`sphere_half`]: tested for overlap
+    // without branching on the outcome, then the overlapping ones computed in order.
+    let mut hits = [0u32; ROW_BLOCK];
+    for (k, s) in (ch.begin..ch.end).enumerate() {
+        let mut acc = Vector3::zeros();
+        let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
+        // The entries before `mid` are the pairs where s comes second.
+        let mid = from + ch.lower[k] as usize;
+        let pair_of = |e: usize| {
+            let t = ch.nbr[e] as usize;
+            if e >= mid {
+                (s, t)
+            } else {
+                (t, s)
+            }
+        };
+        for start in (from..to).step_by(ROW_BLOCK) {
+            let mut h = 0;
+            for e in start..(start + ROW_BLOCK).min(to) {
+                let (a, b) = pair_of(e);
+                hits[h] = e as u32;
+                h += v.spheres_overlap::<POLY>(a, b) as usize;
+            }
+            for &e in &hits[..h] {
+                let e = e as usize;
+                let (a, b) = pair_of(e);
+                if let Some(o) = v.sphere_pair::<POLY>(a, b) {
+                    any = true;
+                    m = m.min(o.scale);
+                    acc += if e >= mid { o.fi } else { o.fj };
+                }
+            }
+        }
+        dr[k] = acc;
+    }
+    ch.rho_min = m;
+    ch.any = any;
 }
 
 /// The gather over one chunk of the full list: each particle's partners in order (the
 /// entries before `lower` are the pairs it comes second in), each pair in its canonical
 /// orientation through `pair` (`None`: no overlap), its push (and turn, when `ROT`)
 /// added to the particle's sum from zero; the chunk's smallest contact scale (or `rho`)
-/// and whether any pair overlaps. Spheres and ellipsoids.
+/// and whether any pair overlaps. Ellipsoids (spheres have their own, [`sphere_chunk`]).
 #[inline(always)]
 pub(super) fn gather_chunk<const ROT: bool>(
     rho: f64,
