@@ -805,7 +805,9 @@ impl PairList {
     /// The build of a wide sphere scene: each particle's partners of higher index from
     /// the size classes' grids ([`Levels`]) within `σ + skin`, sorted. The candidates
     /// are compacted in place without branching on the outcome (a partner of higher
-    /// index, then one within reach: both random from candidate to candidate).
+    /// index, then one within reach: both random from candidate to candidate). The
+    /// spheres' test is written here rather than taken from `build_pairs`' `keep`: through
+    /// that closure a build of the 1 : 3 mixture cost about 10 % more.
     fn build_levels(&mut self, centre: &[Vector3<f64>], g: &Geometry, skin: f64, parallel: bool) {
         let n = centre.len();
         let l = g.box_len;

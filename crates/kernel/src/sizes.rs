@@ -205,9 +205,12 @@ impl<'a> SizeSpec<'a> {
     /// sieve table) of `table`, nothing else given.
     pub fn tabulated(dist: SizeDist, table: &'a SizeTable) -> SizeSpec<'a> {
         SizeSpec {
-            table: Some(table),
+            dist,
             sd: None,
-            ..SizeSpec::continuous(dist, 0.0)
+            exponent: None,
+            table: Some(table),
+            ratio: None,
+            small: None,
         }
     }
 }

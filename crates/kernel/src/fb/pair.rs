@@ -73,12 +73,21 @@ impl PairView<'_> {
         }
     }
 
+    /// The sphere pair `(a, b)` (canonical): its minimum-image centre vector and its
+    /// square, and `σ`, `σ²`.
+    #[inline(always)]
+    fn sphere_gap<const POLY: bool>(&self, a: usize, b: usize) -> (Vector3<f64>, f64, f64, f64) {
+        let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
+        let (sigma, sigma2) = self.sigma::<POLY>(a, b);
+        (r, r.norm_squared(), sigma, sigma2)
+    }
+
     /// Whether the sphere pair `(a, b)` (canonical) overlaps at `ρ_out`: exactly when
-    /// [`PairView::sphere_pair`] gives `Some` (the same operations).
+    /// [`PairView::sphere_pair`] gives `Some`.
     #[inline(always)]
     pub fn spheres_overlap<const POLY: bool>(&self, a: usize, b: usize) -> bool {
-        let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
-        r.norm_squared() < self.sigma::<POLY>(a, b).1
+        let (_, dist2, _, sigma2) = self.sphere_gap::<POLY>(a, b);
+        dist2 < sigma2
     }
 
     /// The sphere pair `(a, b)` (canonical): push and contact scale, `None` when it does
@@ -86,9 +95,7 @@ impl PairView<'_> {
     #[inline(always)]
     pub fn sphere_pair<const POLY: bool>(&self, a: usize, b: usize) -> Option<PairOut> {
         let rho = self.rho;
-        let r = minimum_image_inside(self.pos[b] - self.pos[a], self.box_len);
-        let (sigma, sigma2) = self.sigma::<POLY>(a, b);
-        let dist2 = r.norm_squared();
+        let (r, dist2, sigma, sigma2) = self.sphere_gap::<POLY>(a, b);
         if dist2 >= sigma2 {
             return None;
         }

@@ -93,58 +93,20 @@ impl Family for Spheres {
         v: &PairView,
         pairs: &[(u32, u32)],
         dr: &mut [Vector3<f64>],
-        du: &mut [Vector3<f64>],
+        _du: &mut [Vector3<f64>],
         _cands: &mut Vec<Candidate>,
     ) -> (f64, bool) {
-        let _ = du;
-        sphere_half::<POLY>(v, pairs, dr)
+        // Through the batch loop: each pair's push added to both particles as it comes,
+        // in list order.
+        let mut m = v.rho;
+        let it = pairs.iter().map(|&(i, j)| (i as usize, j as usize, ()));
+        let any = sphere_batches::<POLY, ()>(v, it, |i, j, (), o| {
+            m = m.min(o.scale);
+            dr[i] += o.fi;
+            dr[j] += o.fj;
+        });
+        (m, any)
     }
-}
-
-/// Pairs of one particle's run tested at a time by [`sphere_half`].
-const ROW_BLOCK: usize = 64;
-
-/// The spheres' half-list pass: [`half_pass`] a particle's run of pairs at a time (the
-/// list is sorted by the first particle). A block of the run is first tested for overlap
-/// without branching on the outcome (which is random from pair to pair), keeping the
-/// overlapping partners; then those, in the same order, are computed and added. Each
-/// particle's sum thus has the same terms in the same order: the same bits.
-#[inline(always)]
-fn sphere_half<const POLY: bool>(
-    v: &PairView,
-    pairs: &[(u32, u32)],
-    dr: &mut [Vector3<f64>],
-) -> (f64, bool) {
-    let mut m = v.rho;
-    let mut any = false;
-    let mut hits = [0u32; ROW_BLOCK];
-    let mut k = 0;
-    while k < pairs.len() {
-        let i = pairs[k].0;
-        let mut end = k + 1;
-        while end < pairs.len() && pairs[end].0 == i {
-            end += 1;
-        }
-        let iu = i as usize;
-        for block in pairs[k..end].chunks(ROW_BLOCK) {
-            let mut h = 0;
-            for &(_, j) in block {
-                hits[h] = j;
-                h += v.spheres_overlap::<POLY>(iu, j as usize) as usize;
-            }
-            for &j in &hits[..h] {
-                let j = j as usize;
-                if let Some(o) = v.sphere_pair::<POLY>(iu, j) {
-                    any = true;
-                    m = m.min(o.scale);
-                    dr[iu] += o.fi;
-                    dr[j] += o.fj;
-                }
-            }
-        }
-        k = end;
-    }
-    (m, any)
 }
 
 /// One pass over a half list of pairs `(i, j)`, `i < j`, sorted: each pair's
@@ -227,45 +189,34 @@ impl Family for Rods {
 /// side's result was measured no faster for rods, and spheres' pairs are cheaper still).
 #[inline(always)]
 fn sphere_chunk<const POLY: bool>(v: &PairView, ch: &mut Chunk, dr: &mut [Vector3<f64>]) {
-    let mut m = v.rho;
-    let mut any = false;
-    // A particle's entries a block at a time, as in [`sphere_half`]: tested for overlap
-    // without branching on the outcome, then the overlapping ones computed in order.
-    let mut hits = [0u32; ROW_BLOCK];
-    for (k, s) in (ch.begin..ch.end).enumerate() {
-        let mut acc = Vector3::zeros();
-        let (from, to) = (ch.offs[k] as usize, ch.offs[k + 1] as usize);
-        // The entries before `mid` are the pairs where s comes second.
-        let mid = from + ch.lower[k] as usize;
-        let pair_of = |e: usize| {
-            let t = ch.nbr[e] as usize;
-            if e >= mid {
-                (s, t)
-            } else {
-                (t, s)
-            }
-        };
-        for start in (from..to).step_by(ROW_BLOCK) {
-            let mut h = 0;
-            for e in start..(start + ROW_BLOCK).min(to) {
-                let (a, b) = pair_of(e);
-                hits[h] = e as u32;
-                h += v.spheres_overlap::<POLY>(a, b) as usize;
-            }
-            for &e in &hits[..h] {
-                let e = e as usize;
-                let (a, b) = pair_of(e);
-                if let Some(o) = v.sphere_pair::<POLY>(a, b) {
-                    any = true;
-                    m = m.min(o.scale);
-                    acc += if e >= mid { o.fi } else { o.fj };
-                }
-            }
-        }
-        dr[k] = acc;
+    for d in dr.iter_mut() {
+        *d = Vector3::zeros();
     }
+    let mut m = v.rho;
+    let any = sphere_batches::<POLY, _>(v, chunk_entries(ch), |_, _, (k, first), o| {
+        m = m.min(o.scale);
+        dr[k as usize] += if first { o.fi } else { o.fj };
+    });
     ch.rho_min = m;
     ch.any = any;
+}
+
+/// A chunk's entries in order as canonical pairs `(a, b)`, tagged with the entry's
+/// particle (its index in the chunk) and whether that particle comes first.
+#[inline(always)]
+fn chunk_entries(ch: &Chunk) -> impl Iterator<Item = (usize, usize, (u32, bool))> + '_ {
+    let begin = ch.begin;
+    let (offs, lower, nbr) = (&ch.offs, &ch.lower, &ch.nbr);
+    (0..ch.end - ch.begin).flat_map(move |k| {
+        let (from, to) = (offs[k] as usize, offs[k + 1] as usize);
+        let mid = from + lower[k] as usize;
+        (from..to).map(move |e| {
+            let (s, t) = (begin + k, nbr[e] as usize);
+            let first = e >= mid;
+            let (a, b) = if first { (s, t) } else { (t, s) };
+            (a, b, (k as u32, first))
+        })
+    })
 }
 
 /// The gather over one chunk of the full list: each particle's partners in order (the
@@ -316,39 +267,31 @@ pub(super) fn gather_chunk<const ROT: bool>(
 /// Entries of a rod batch.
 const B: usize = 64;
 
-/// The one rod batch loop: the listed pairs `(a, b, tag)` (canonical orientation) in
-/// batches of [`B`], two passes per batch: first every pair's shaft distance
+/// The one batch loop of the pair passes: the listed pairs `(a, b, tag)` (canonical
+/// orientation) in batches of [`B`], two passes per batch: first `test` of every pair
 /// (independent work with no unpredictable branch, so the CPU overlaps several pairs),
-/// kept when it overlaps; then `on_hit` with the push and torques of each kept pair, in
-/// the order the pairs came. A NaN distance is kept, so that it shows as NaN downstream
-/// instead of vanishing. Returns whether any pair overlaps.
+/// the pair kept when it says so, with what it found; then `on_hit` with each kept pair,
+/// in the order the pairs came. Returns whether any pair was kept.
 #[inline(always)]
-fn rod_batches<const POLY: bool, const ROT: bool, T: Copy + Default>(
-    v: &PairView,
+fn batches<T: Copy + Default, H: Copy>(
     pairs: impl Iterator<Item = (usize, usize, T)>,
-    mut on_hit: impl FnMut(usize, usize, T, &PairOut),
+    none: H,
+    test: impl Fn(usize, usize) -> (bool, H),
+    mut on_hit: impl FnMut(usize, usize, T, H),
 ) -> bool {
-    let none = Contact {
-        dist2: 0.0,
-        s: 0.0,
-        t: 0.0,
-        delta: Vector3::zeros(),
-    };
     let mut batch = [(0u32, 0u32, T::default()); B];
-    let mut hit = [(0u32, 0u32, T::default(), none, 0.0f64, 0.0f64); B];
+    let mut hit = [(0u32, 0u32, T::default(), none); B];
     let mut any = false;
     let mut flush = |batch: &[(u32, u32, T)]| {
         let mut nh = 0;
         for &(a, b, tag) in batch {
-            let (c, sigma, sigma2) = v.rod_contact::<POLY>(a as usize, b as usize);
-            hit[nh] = (a, b, tag, c, sigma, sigma2);
-            nh += ((c.dist2 < sigma2) | c.dist2.is_nan()) as usize;
+            let (keep, h) = test(a as usize, b as usize);
+            hit[nh] = (a, b, tag, h);
+            nh += keep as usize;
         }
         any |= nh > 0;
-        for &(a, b, tag, c, sigma, sigma2) in &hit[..nh] {
-            let (a, b) = (a as usize, b as usize);
-            let o = v.rod_push::<POLY, ROT>(a, b, &c, sigma, sigma2);
-            on_hit(a, b, tag, &o);
+        for &(a, b, tag, h) in &hit[..nh] {
+            on_hit(a as usize, b as usize, tag, h);
         }
     };
     let mut nb = 0;
@@ -362,6 +305,55 @@ fn rod_batches<const POLY: bool, const ROT: bool, T: Copy + Default>(
     }
     flush(&batch[..nb]);
     any
+}
+
+/// Rods through [`batches`]: the test is the shaft distance (a NaN distance is kept, so
+/// that it shows as NaN downstream instead of vanishing), `on_hit` gets the push and
+/// torques of each overlapping pair.
+#[inline(always)]
+fn rod_batches<const POLY: bool, const ROT: bool, T: Copy + Default>(
+    v: &PairView,
+    pairs: impl Iterator<Item = (usize, usize, T)>,
+    mut on_hit: impl FnMut(usize, usize, T, &PairOut),
+) -> bool {
+    let none = Contact {
+        dist2: 0.0,
+        s: 0.0,
+        t: 0.0,
+        delta: Vector3::zeros(),
+    };
+    batches(
+        pairs,
+        (none, 0.0, 0.0),
+        |a, b| {
+            let (c, sigma, sigma2) = v.rod_contact::<POLY>(a, b);
+            ((c.dist2 < sigma2) | c.dist2.is_nan(), (c, sigma, sigma2))
+        },
+        |a, b, tag, (c, sigma, sigma2)| {
+            let o = v.rod_push::<POLY, ROT>(a, b, &c, sigma, sigma2);
+            on_hit(a, b, tag, &o);
+        },
+    )
+}
+
+/// Spheres through [`batches`]: the test is the overlap, `on_hit` gets the push and
+/// contact scale of each overlapping pair.
+#[inline(always)]
+fn sphere_batches<const POLY: bool, T: Copy + Default>(
+    v: &PairView,
+    pairs: impl Iterator<Item = (usize, usize, T)>,
+    mut on_hit: impl FnMut(usize, usize, T, PairOut),
+) -> bool {
+    batches(
+        pairs,
+        (),
+        |a, b| (v.spheres_overlap::<POLY>(a, b), ()),
+        |a, b, tag, ()| {
+            if let Some(o) = v.sphere_pair::<POLY>(a, b) {
+                on_hit(a, b, tag, o);
+            }
+        },
+    )
 }
 
 thread_local! {
@@ -394,19 +386,7 @@ fn rod_chunk<const POLY: bool, const ROT: bool>(
             *d = Vector3::zeros();
         }
     }
-    let begin = ch.begin;
-    let (offs, lower, nbr) = (&ch.offs, &ch.lower, &ch.nbr);
-    let entries = (0..ch.end - ch.begin).flat_map(|k| {
-        let (from, to) = (offs[k] as usize, offs[k + 1] as usize);
-        let mid = from + lower[k] as usize;
-        (from..to).map(move |e| {
-            let (s, t) = (begin + k, nbr[e] as usize);
-            let first = e >= mid;
-            let (a, b) = if first { (s, t) } else { (t, s) };
-            (a, b, (k as u32, first))
-        })
-    });
-    let any = rod_batches::<POLY, ROT, _>(v, entries, |a, b, (k, first), o| {
+    let any = rod_batches::<POLY, ROT, _>(v, chunk_entries(ch), |a, b, (k, first), o| {
         let k = k as usize;
         if first {
             cands.extend(o.candidate(a, b));
