@@ -24,6 +24,14 @@ use serde_json::{json, Value};
 
 use crate::support::*;
 
+/// A study of one job that runs while pages are open. The job must outlast the front
+/// page's idle poll (10 s: nothing runs before it starts), then the study page's load and
+/// two of its 1.5 s polls, and in the page test stay running while three live pages are
+/// checked at two widths: at n_tau 10^6 it takes about 40 s of one core on a machine like
+/// CI's. At n_tau 2·10^5 it took 8.6 s in CI's run of bae7217, shorter than that poll,
+/// and the front page missed it.
+const SLOW_STUDY: &str = "name = \"slow\"\ndescription = \"one slower job\"\nn = 2000\ngamma1 = 1.0\nn_tau = 1000000\nseed = 0\n";
+
 fn fmt_pm(st: &Value, digits: usize) -> String {
     if st.is_null() {
         return "–".into();
@@ -375,15 +383,7 @@ fn each_view_shows_what_the_cli_says_and_stays_live_in_chromium() {
         "return document.querySelector('#studies tr[data-study=\"watch\"]');",
     );
     s.js("window.fbpackNoReload = 1; return 1;");
-    // The job must outlast the front page's idle poll (10 s, nothing running before it
-    // starts), then the study page's load and two of its 1.5 s polls: at n_tau 10^6 it
-    // takes about 40 s of one core on a machine like CI's. At n_tau 2·10^5 it took 8.6 s
-    // in CI's run of bae7217, shorter than that poll, and the front page missed it.
-    let slow = write(
-        dir.path(),
-        "slow.toml",
-        "name = \"slow\"\ndescription = \"one slower job\"\nn = 2000\ngamma1 = 1.0\nn_tau = 1000000\nseed = 0\n",
-    );
+    let slow = write(dir.path(), "slow.toml", SLOW_STUDY);
     let runner = run_in_background(&slow, &db);
     let row = s.wait(
         "the new study, running",

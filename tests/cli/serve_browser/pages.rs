@@ -279,14 +279,8 @@ fn shipped_and_live_pages_show_no_error_fit_the_window_and_poll_quietly() {
 
     // --- a study that runs while its pages are open ---------------------------------------
     let live = dir.path().join("live.sqlite");
-    // The job must still run while three pages are checked at two widths; at n_tau 10^6 it
-    // takes about 40 s of one core on a machine like CI's (8.6 s at 2·10^5), and it is
-    // killed once they are.
-    let slow = write(
-        dir.path(),
-        "slow.toml",
-        "name = \"slow\"\ndescription = \"one slower job\"\nn = 2000\ngamma1 = 1.0\nn_tau = 1000000\nseed = 0\n",
-    );
+    // killed once the pages are checked
+    let slow = write(dir.path(), "slow.toml", super::SLOW_STUDY);
     let mut runner = background(
         &[
             "run",
