@@ -339,7 +339,7 @@ fn rod_batches<const POLY: bool, const ROT: bool, T: Copy + Default>(
 /// Spheres through [`batches`]: the test is the overlap, `on_hit` gets the push and
 /// contact scale of each overlapping pair. An overlapping pair's gap is computed again
 /// for its push rather than kept from the test, as the rods keep their contact: keeping
-/// it (a batch entry four times larger) was measured slower, 2–6 % of whole runs on
+/// it (a batch entry four times larger) was measured slower, 2–7 % of whole runs on
 /// polydisperse scenes of 10⁴ spheres, with the same bits.
 #[inline(always)]
 fn sphere_batches<const POLY: bool, T: Copy + Default>(
